@@ -1,0 +1,446 @@
+// Micro-benchmarks of the per-call kernels of belief planning: the W2 metric, one propagation
+// step, one chance-constraint check and one covariance sample. Every benchmark cycles through
+// kInputs precomputed random inputs, so that branches and caches see realistic variety.
+#include "common.h"
+
+#include "gbt/belief/BeliefMetric.h"
+#include "gbt/belief/BeliefStateSpace.h"
+#include "gbt/belief/CovarianceSampler.h"
+#include "gbt/geometry/ConvexPolytope.h"
+#include "gbt/model/BeliefPropagator.h"
+#include "gbt/model/LinearSystem.h"
+#include "gbt/model/MeasurementModel.h"
+#include "gbt/risk/BeliefValidityChecker.h"
+#include "gbt/risk/Checkers.h"
+
+#include <benchmark/benchmark.h>
+#include <ompl/control/SpaceInformation.h>
+#include <ompl/control/spaces/RealVectorControlSpace.h>
+#include <vector>
+
+namespace
+{
+using namespace gbt;
+using bench::kInputs;
+
+constexpr std::size_t kMask = kInputs - 1;
+
+// ---------------------------------------------------------------------------------------------
+// 1. 2-Wasserstein distance
+// ---------------------------------------------------------------------------------------------
+
+/// kInputs pairs (mu1, P1, mu2, P2) of dimension n, packed back to back.
+struct BeliefPairs
+{
+    unsigned n;
+    std::size_t stride;
+    std::vector<double> data;
+
+    explicit BeliefPairs(unsigned dim, std::uint64_t seed) : n(dim), stride(2 * dim + 2 * dim * dim)
+    {
+        std::mt19937_64 rng(seed);
+        const Eigen::VectorXd lo = Eigen::VectorXd::Zero(n), hi = Eigen::VectorXd::Constant(n, 100.0);
+        data.resize(kInputs * stride);
+        for (std::size_t k = 0; k < kInputs; ++k)
+        {
+            double *p = data.data() + k * stride;
+            Eigen::Map<Eigen::VectorXd>(p, n) = bench::randomInBox(rng, lo, hi);
+            Eigen::Map<Eigen::MatrixXd>(p + n, n, n) = bench::randomSpd(rng, n, 0.01, 10.0);
+            Eigen::Map<Eigen::VectorXd>(p + n + n * n, n) = bench::randomInBox(rng, lo, hi);
+            Eigen::Map<Eigen::MatrixXd>(p + 2 * n + n * n, n, n) = bench::randomSpd(rng, n, 0.01, 10.0);
+        }
+    }
+    const double *mu1(std::size_t k) const { return data.data() + k * stride; }
+    const double *P1(std::size_t k) const { return mu1(k) + n; }
+    const double *mu2(std::size_t k) const { return mu1(k) + n + n * n; }
+    const double *P2(std::size_t k) const { return mu1(k) + 2 * n + n * n; }
+};
+
+void BM_W2Distance(benchmark::State &state)
+{
+    const auto n = static_cast<unsigned>(state.range(0));
+    const BeliefPairs pairs(n, 11 + n);
+    // Called through the base class, as BeliefStateSpace::distance does.
+    const belief::BeliefMetricPtr metric = belief::makeMetric("wasserstein");
+    std::size_t i = 0;
+    for (auto _ : state)
+    {
+        const std::size_t k = i++ & kMask;
+        double d = metric->distance(pairs.mu1(k), pairs.P1(k), pairs.mu2(k), pairs.P2(k), n);
+        benchmark::DoNotOptimize(d);
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK(BM_W2Distance)->ArgName("n")->Arg(2)->Arg(3)->Arg(4)->Arg(6);
+
+/// The general eigen-solver path of tr((P1^1/2 P2 P1^1/2)^1/2), for comparison with the fast
+/// paths that distance() takes for n = 2 (closed form) and n = 3 (direct 3x3 eigen solver).
+void BM_W2TraceSqrtGeneral(benchmark::State &state)
+{
+    const auto n = static_cast<unsigned>(state.range(0));
+    const BeliefPairs pairs(n, 11 + n);
+    std::size_t i = 0;
+    for (auto _ : state)
+    {
+        const std::size_t k = i++ & kMask;
+        double t = belief::WassersteinMetric::traceSqrtProductGeneral(pairs.P1(k), pairs.P2(k), n);
+        benchmark::DoNotOptimize(t);
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK(BM_W2TraceSqrtGeneral)->ArgName("n")->Arg(2)->Arg(3);
+
+/// BeliefStateSpace::distance: Sigma + Lambda of both states, then W2 (what GNAT calls).
+void BM_BeliefSpaceDistance(benchmark::State &state)
+{
+    const auto n = static_cast<unsigned>(state.range(0));
+    belief::BeliefStateSpace space(n, n, belief::makeMetric("wasserstein"));
+    std::mt19937_64 rng(23);
+    const Eigen::VectorXd lo = Eigen::VectorXd::Zero(n), hi = Eigen::VectorXd::Constant(n, 100.0);
+    std::vector<ompl::base::State *> states(2 * kInputs);
+    for (auto &s : states)
+    {
+        s = space.allocState();
+        auto *b = s->as<belief::BeliefStateSpace::StateType>();
+        Eigen::Map<Eigen::VectorXd>(b->mean(), n) = bench::randomInBox(rng, lo, hi);
+        Eigen::Map<Eigen::MatrixXd>(b->sigma(n), n, n) = bench::randomSpd(rng, n, 0.01, 10.0);
+        Eigen::Map<Eigen::MatrixXd>(b->lambda(n), n, n) = bench::randomSpd(rng, n, 0.001, 1.0);
+    }
+    std::size_t i = 0;
+    for (auto _ : state)
+    {
+        const std::size_t k = i++ & kMask;
+        double d = space.distance(states[2 * k], states[2 * k + 1]);
+        benchmark::DoNotOptimize(d);
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+    for (auto *s : states)
+        space.freeState(s);
+}
+BENCHMARK(BM_BeliefSpaceDistance)->ArgName("n")->Arg(2)->Arg(6);
+
+// ---------------------------------------------------------------------------------------------
+// 2. One propagation step
+// ---------------------------------------------------------------------------------------------
+
+/// A BeliefPropagator with the space information it needs.
+struct PropagatorFixture
+{
+    std::shared_ptr<belief::BeliefStateSpace> space;
+    ompl::control::SpaceInformationPtr si;
+    std::shared_ptr<model::BeliefPropagator> propagator;
+};
+
+PropagatorFixture makeFixture(const model::LinearSystem &system, std::vector<model::MeasurementRegion> regions,
+                              const Eigen::VectorXd &stateLo, const Eigen::VectorXd &stateHi, double uMax)
+{
+    PropagatorFixture f;
+    const unsigned n = system.stateDim(), m = system.controlDim();
+    f.space = std::make_shared<belief::BeliefStateSpace>(n, system.workspaceDim, belief::makeMetric("wasserstein"));
+    ompl::base::RealVectorBounds bounds(n);
+    for (unsigned i = 0; i < n; ++i)
+    {
+        bounds.setLow(i, stateLo[i]);
+        bounds.setHigh(i, stateHi[i]);
+    }
+    f.space->setBounds(bounds);
+    auto cspace = std::make_shared<ompl::control::RealVectorControlSpace>(f.space, m);
+    ompl::base::RealVectorBounds cbounds(m);
+    cbounds.setLow(-uMax);
+    cbounds.setHigh(uMax);
+    cspace->setBounds(cbounds);
+    f.si = std::make_shared<ompl::control::SpaceInformation>(f.space, cspace);
+    f.propagator = std::make_shared<model::BeliefPropagator>(
+        f.si, system, std::make_shared<model::MeasurementModel>(std::move(regions)));
+    return f;
+}
+
+/// Single integrator 2D of the narrow-passage scene: dt 0.1, Q = 0.04 I, k = 7 1/s, measured
+/// with R = 0.01 I in [50,100]x[0,30].
+const PropagatorFixture &singleIntegrator2D()
+{
+    static const PropagatorFixture f = []
+    {
+        const auto sys =
+            model::singleIntegrator(2, 0.1, 0.04 * Eigen::Matrix2d::Identity(), 7.0 * Eigen::Matrix2d::Identity());
+        model::MeasurementRegion region{geometry::Region::box(Eigen::Vector2d(50, 0), Eigen::Vector2d(100, 30)),
+                                        0.01 * Eigen::Matrix2d::Identity()};
+        return makeFixture(sys, {region}, Eigen::Vector2d(0, 0), Eigen::Vector2d(100, 100), 10.0);
+    }();
+    return f;
+}
+
+/// Double integrator 3D (n = 6) of the UAV scene: dt 0.1, Q = diag(0.0025 I, 0.01 I), discrete
+/// LQR with weights I and 0.1 I, position measured with R = 0.25 I for z >= 12.
+const PropagatorFixture &doubleIntegrator3D()
+{
+    static const PropagatorFixture f = []
+    {
+        Eigen::VectorXd q(6);
+        q << 0.0025, 0.0025, 0.0025, 0.01, 0.01, 0.01;
+        const auto sys = model::doubleIntegrator(3, 0.1, q.asDiagonal(), Eigen::MatrixXd::Identity(6, 6),
+                                                 0.1 * Eigen::MatrixXd::Identity(3, 3));
+        model::MeasurementRegion region{geometry::Region::box(Eigen::Vector3d(0, 0, 12), Eigen::Vector3d(100, 100, 30)),
+                                        0.25 * Eigen::Matrix3d::Identity()};
+        Eigen::VectorXd lo(6), hi(6);
+        lo << 0, 0, 0, -5, -5, -5;
+        hi << 100, 100, 30, 5, 5, 5;
+        return makeFixture(sys, {region}, lo, hi, 3.0);
+    }();
+    return f;
+}
+
+/// Runs step() over kInputs random beliefs with means in [meanLo, meanHi] and controls in
+/// [-uMax, uMax]; the boxes are chosen so that the next mean stays on one side of the region.
+void runStep(benchmark::State &state, const PropagatorFixture &f, const Eigen::VectorXd &meanLo,
+             const Eigen::VectorXd &meanHi, double uMax, double sigmaMax)
+{
+    const auto &sys = f.propagator->system();
+    const unsigned n = sys.stateDim(), m = sys.controlDim();
+    const std::size_t stride = n + 2 * n * n;
+    std::mt19937_64 rng(31 + n);
+    std::vector<double> in(kInputs * stride), u(kInputs * m), out(stride);
+    const Eigen::VectorXd uLo = Eigen::VectorXd::Constant(m, -uMax), uHi = Eigen::VectorXd::Constant(m, uMax);
+    for (std::size_t k = 0; k < kInputs; ++k)
+    {
+        double *b = in.data() + k * stride;
+        Eigen::Map<Eigen::VectorXd>(b, n) = bench::randomInBox(rng, meanLo, meanHi);
+        Eigen::Map<Eigen::MatrixXd>(b + n, n, n) = bench::randomSpd(rng, n, 0.001, sigmaMax);
+        Eigen::Map<Eigen::MatrixXd>(b + n + n * n, n, n) = bench::randomSpd(rng, n, 0.0001, 0.1 * sigmaMax);
+        Eigen::Map<Eigen::VectorXd>(u.data() + k * m, m) = bench::randomInBox(rng, uLo, uHi);
+    }
+    // Check that the inputs are on the intended side of the measurement region.
+    std::size_t measured = 0;
+    for (std::size_t k = 0; k < kInputs; ++k)
+    {
+        f.propagator->step(in.data() + k * stride, u.data() + k * m, out.data());
+        if (f.propagator->measurements()->noiseAt(out.data()) != nullptr)
+            ++measured;
+    }
+    std::size_t i = 0;
+    for (auto _ : state)
+    {
+        const std::size_t k = i++ & kMask;
+        f.propagator->step(in.data() + k * stride, u.data() + k * m, out.data());
+        benchmark::DoNotOptimize(out.data());
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+    state.counters["measured_fraction"] = static_cast<double>(measured) / static_cast<double>(kInputs);
+}
+
+void BM_PropagateStep2D_InRegion(benchmark::State &state)
+{
+    runStep(state, singleIntegrator2D(), Eigen::Vector2d(52, 2), Eigen::Vector2d(98, 28), 10.0, 5.0);
+}
+BENCHMARK(BM_PropagateStep2D_InRegion);
+
+void BM_PropagateStep2D_OutOfRegion(benchmark::State &state)
+{
+    runStep(state, singleIntegrator2D(), Eigen::Vector2d(2, 2), Eigen::Vector2d(48, 98), 10.0, 5.0);
+}
+BENCHMARK(BM_PropagateStep2D_OutOfRegion);
+
+void BM_PropagateStep6D_InRegion(benchmark::State &state)
+{
+    Eigen::VectorXd lo(6), hi(6);
+    lo << 2, 2, 14, -5, -5, -5;
+    hi << 98, 98, 28, 5, 5, 5;
+    runStep(state, doubleIntegrator3D(), lo, hi, 3.0, 1.0);
+}
+BENCHMARK(BM_PropagateStep6D_InRegion);
+
+void BM_PropagateStep6D_OutOfRegion(benchmark::State &state)
+{
+    Eigen::VectorXd lo(6), hi(6);
+    lo << 2, 2, 1, -5, -5, -5;
+    hi << 98, 98, 10, 5, 5, 5;
+    runStep(state, doubleIntegrator3D(), lo, hi, 3.0, 1.0);
+}
+BENCHMARK(BM_PropagateStep6D_OutOfRegion);
+
+// ---------------------------------------------------------------------------------------------
+// 3. One chance-constraint check
+// ---------------------------------------------------------------------------------------------
+
+/// The two boxes of the narrow passage, [0,43]x[50,80] and [50,100]x[50,80].
+risk::ObstacleSetPtr narrowPassageObstacles()
+{
+    std::vector<geometry::ConvexPolytope> parts;
+    parts.push_back(geometry::ConvexPolytope::box(Eigen::Vector2d(0, 50), Eigen::Vector2d(43, 80)));
+    parts.push_back(geometry::ConvexPolytope::box(Eigen::Vector2d(50, 50), Eigen::Vector2d(100, 80)));
+    return std::make_shared<risk::ObstacleSet>(std::move(parts), 2);
+}
+
+/// kInputs position beliefs near the gap: means in [40,53]x[45,85], sigma 0.2 .. 2 m.
+std::vector<risk::WorkspaceBelief> beliefsNearGap()
+{
+    std::mt19937_64 rng(41);
+    std::vector<risk::WorkspaceBelief> beliefs(kInputs);
+    for (auto &b : beliefs)
+    {
+        b.mean = bench::randomInBox(rng, Eigen::Vector2d(40, 45), Eigen::Vector2d(53, 85));
+        b.P = bench::randomSpd(rng, 2, 0.04, 4.0);
+    }
+    return beliefs;
+}
+
+enum class CheckKind
+{
+    IsSafe,
+    CollisionBound
+};
+
+template <class Checker, CheckKind Kind> void BM_Check(benchmark::State &state)
+{
+    const Checker checker(narrowPassageObstacles(), 0.05);
+    const auto beliefs = beliefsNearGap();
+    std::size_t safe = 0;
+    for (const auto &b : beliefs)
+        safe += checker.isSafe(b) ? 1 : 0;
+    // Called through the base class, as BeliefValidityChecker does.
+    const risk::ChanceChecker &base = checker;
+    std::size_t i = 0;
+    for (auto _ : state)
+    {
+        const std::size_t k = i++ & kMask;
+        if constexpr (Kind == CheckKind::IsSafe)
+        {
+            bool r = base.isSafe(beliefs[k]);
+            benchmark::DoNotOptimize(r);
+        }
+        else
+        {
+            double r = base.collisionBound(beliefs[k]);
+            benchmark::DoNotOptimize(r);
+        }
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+    state.counters["safe_fraction"] = static_cast<double>(safe) / static_cast<double>(kInputs);
+}
+BENCHMARK_TEMPLATE(BM_Check, risk::SumOfBoundsChecker, CheckKind::IsSafe)->Name("BM_SumOfBounds_IsSafe");
+BENCHMARK_TEMPLATE(BM_Check, risk::SumOfBoundsChecker, CheckKind::CollisionBound)
+    ->Name("BM_SumOfBounds_CollisionBound");
+BENCHMARK_TEMPLATE(BM_Check, risk::BlackmoreChecker, CheckKind::IsSafe)->Name("BM_Blackmore_IsSafe");
+BENCHMARK_TEMPLATE(BM_Check, risk::BlackmoreChecker, CheckKind::CollisionBound)->Name("BM_Blackmore_CollisionBound");
+
+/// Random full beliefs of the narrow-passage problem (means in [lo, hi]).
+std::vector<ompl::base::State *> sceneStates(const planning::BeliefProblem &problem, const Eigen::Vector2d &lo,
+                                             const Eigen::Vector2d &hi, std::uint64_t seed)
+{
+    std::mt19937_64 rng(seed);
+    const auto &si = problem.spaceInformation();
+    std::vector<ompl::base::State *> states(kInputs);
+    for (auto &s : states)
+    {
+        s = si->allocState();
+        auto *b = s->as<belief::BeliefStateSpace::StateType>();
+        Eigen::Map<Eigen::Vector2d>(b->mean()) = bench::randomInBox(rng, lo, hi);
+        Eigen::Map<Eigen::Matrix2d>(b->sigma(2)) = bench::randomSpd(rng, 2, 0.03, 3.0);
+        Eigen::Map<Eigen::Matrix2d>(b->lambda(2)) = bench::randomSpd(rng, 2, 0.001, 1.0);
+    }
+    return states;
+}
+
+/// BeliefValidityChecker::isValid on the narrow-passage problem: bounds, position marginal and
+/// the scene's checker (sum_of_bounds), i.e. the check the planner makes after every step.
+void BM_ValidityChecker_IsValid2D(benchmark::State &state)
+{
+    auto &problem = bench::narrowPassageProblem();
+    const auto states = sceneStates(problem, Eigen::Vector2d(40, 45), Eigen::Vector2d(53, 85), 43);
+    const ompl::base::StateValidityChecker &checker = *problem.validityChecker();
+    std::size_t valid = 0;
+    for (auto *s : states)
+        valid += checker.isValid(s) ? 1 : 0;
+    std::size_t i = 0;
+    for (auto _ : state)
+    {
+        bool r = checker.isValid(states[i++ & kMask]);
+        benchmark::DoNotOptimize(r);
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+    state.counters["valid_fraction"] = static_cast<double>(valid) / static_cast<double>(kInputs);
+    for (auto *s : states)
+        problem.spaceInformation()->freeState(s);
+}
+BENCHMARK(BM_ValidityChecker_IsValid2D);
+
+/// One step of the planner's inner loop on the narrow-passage problem: propagate() for one dt
+/// and si->isValid() of the result, with beliefs anywhere in the workspace.
+void BM_PropagateAndCheck2D(benchmark::State &state)
+{
+    auto &problem = bench::narrowPassageProblem();
+    const auto &si = problem.spaceInformation();
+    const auto states = sceneStates(problem, Eigen::Vector2d(1, 1), Eigen::Vector2d(99, 99), 47);
+    std::mt19937_64 rng(53);
+    std::vector<ompl::control::Control *> controls(kInputs);
+    for (auto &c : controls)
+    {
+        c = si->allocControl();
+        Eigen::Map<Eigen::Vector2d> u(c->as<ompl::control::RealVectorControlSpace::ControlType>()->values);
+        u = bench::randomInBox(rng, Eigen::Vector2d(-10, -10), Eigen::Vector2d(10, 10));
+    }
+    ompl::base::State *next = si->allocState();
+    const auto propagator = si->getStatePropagator();
+    const double dt = si->getPropagationStepSize();
+    std::size_t i = 0, valid = 0;
+    for (auto _ : state)
+    {
+        const std::size_t k = i++ & kMask;
+        propagator->propagate(states[k], controls[k], dt, next);
+        valid += si->isValid(next) ? 1 : 0;
+    }
+    benchmark::DoNotOptimize(valid);
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+    state.counters["valid_fraction"] = static_cast<double>(valid) / static_cast<double>(state.iterations());
+    si->freeState(next);
+    for (auto *c : controls)
+        si->freeControl(c);
+    for (auto *s : states)
+        si->freeState(s);
+}
+BENCHMARK(BM_PropagateAndCheck2D);
+
+// ---------------------------------------------------------------------------------------------
+// 4. One covariance sample
+// ---------------------------------------------------------------------------------------------
+
+void BM_CovarianceSample(benchmark::State &state)
+{
+    const auto n = static_cast<unsigned>(state.range(0));
+    belief::CovarianceSamplingOptions options;
+    options.lambdaMax = Eigen::VectorXd::Constant(n, 10.0);
+    options.lambdaLow = Eigen::VectorXd::Constant(n, 0.5);
+    options.pBias = 0.2;
+    const belief::CovarianceSampler sampler(options);
+    ompl::RNG rng(61);
+    std::vector<double> P(n * n);
+    for (auto _ : state)
+    {
+        sampler.sample(rng, P.data());
+        benchmark::DoNotOptimize(P.data());
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK(BM_CovarianceSample)->ArgName("n")->Arg(2)->Arg(6);
+
+/// BeliefStateSampler::sampleUniform of the narrow-passage problem (mean + covariance), what
+/// the planner draws every iteration that is not goal-biased.
+void BM_BeliefSampleUniform2D(benchmark::State &state)
+{
+    auto &problem = bench::narrowPassageProblem();
+    const auto &si = problem.spaceInformation();
+    auto sampler = si->allocStateSampler();
+    ompl::base::State *s = si->allocState();
+    for (auto _ : state)
+    {
+        sampler->sampleUniform(s);
+        benchmark::DoNotOptimize(s->as<belief::BeliefStateSpace::StateType>()->values);
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+    si->freeState(s);
+}
+BENCHMARK(BM_BeliefSampleUniform2D);
+} // namespace

@@ -1,0 +1,235 @@
+// Planner-level benchmarks: belief-SST iterations per second, tree size and memory per tree node
+// on the narrow-passage scene, and a deterministic OMPL oc::SST baseline on a plain 2D space.
+#include "common.h"
+
+#include "gbt/belief/BeliefMetric.h"
+#include "gbt/planning/BeliefSST.h"
+
+#include <benchmark/benchmark.h>
+#include <chrono>
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/control/planners/sst/SST.h>
+#include <ompl/control/spaces/RealVectorControlSpace.h>
+
+namespace
+{
+using namespace gbt;
+
+/// W2 that counts its calls (diagnostics only: adds one virtual call per distance).
+class CountingMetric : public belief::BeliefMetric
+{
+public:
+    std::string name() const override { return inner_->name(); }
+    double distance(const double *mu1, const double *P1, const double *mu2, const double *P2, unsigned n) const override
+    {
+        ++calls_;
+        return inner_->distance(mu1, P1, mu2, P2, n);
+    }
+    unsigned long long calls() const { return calls_; }
+
+private:
+    belief::BeliefMetricPtr inner_{belief::makeMetric("wasserstein")};
+    mutable unsigned long long calls_{0};
+};
+
+/// Plans the narrow-passage scene with planner \a name for state.range(0) seconds and reports
+/// iterations per second, tree size and the memory growth per tree node. The memory is measured
+/// after solve() has returned (the planner keeps its tree until the next solve()), with free
+/// heap pages returned to the OS first, as (a) RSS from /proc/self/statm and (b) heap bytes in
+/// use from mallinfo2; both include the witnesses and the nearest-neighbour structures, which
+/// is the real cost of a node.
+/// With \a countDistances the space's metric is wrapped to report distance calls per iteration.
+void runBeliefPlanner(benchmark::State &state, const std::string &name, bool countDistances = false)
+{
+    const double seconds = static_cast<double>(state.range(0));
+    for (auto _ : state)
+    {
+        planning::BeliefProblem problem(bench::narrowPassageScene());
+        if (name != problem.scene().planner.name)
+            problem.setPlanner(name);
+        std::shared_ptr<CountingMetric> counting;
+        if (countDistances)
+        {
+            counting = std::make_shared<CountingMetric>();
+            problem.beliefSpace()->setMetric(counting);
+        }
+        bench::trimHeap();
+        const std::size_t rss0 = bench::residentBytes(), heap0 = bench::heapBytesInUse();
+
+        double planningTime = 0.0, firstSolution = -1.0, cost = 0.0;
+        unsigned long long iterations = 0, treeSize = 0;
+        bool exact = false;
+        const double cpu0 = bench::threadCpuSeconds();
+        {
+            const planning::Plan plan = problem.solve(seconds);
+            planningTime = plan.planningTime;
+            iterations = plan.iterations;
+            treeSize = plan.treeSize;
+            firstSolution = plan.timeToFirstSolution;
+            exact = plan.exact;
+            cost = plan.cost;
+        }
+        const double cpuSeconds = bench::threadCpuSeconds() - cpu0;
+        bench::trimHeap();
+        const std::size_t rss1 = bench::residentBytes(), heap1 = bench::heapBytesInUse();
+        state.SetIterationTime(planningTime);
+
+        const auto *sst = dynamic_cast<const planning::BeliefSST *>(problem.planner().get());
+        const double nodes = static_cast<double>(std::max<unsigned long long>(1, treeSize));
+        state.counters["iterations"] = static_cast<double>(iterations);
+        state.counters["iterations_per_s"] = static_cast<double>(iterations) / planningTime;
+        state.counters["iterations_per_cpu_s"] = static_cast<double>(iterations) / cpuSeconds;
+        state.counters["tree_size"] = static_cast<double>(treeSize);
+        if (sst != nullptr)
+            state.counters["active_nodes"] = static_cast<double>(sst->activeSize());
+        state.counters["bytes_per_node"] = (static_cast<double>(rss1) - static_cast<double>(rss0)) / nodes;
+        state.counters["heap_bytes_per_node"] = (static_cast<double>(heap1) - static_cast<double>(heap0)) / nodes;
+        state.counters["exact"] = exact ? 1.0 : 0.0;
+        state.counters["time_to_first_s"] = firstSolution;
+        state.counters["cost"] = cost;
+        if (counting)
+            state.counters["distances_per_iteration"] =
+                static_cast<double>(counting->calls()) / static_cast<double>(std::max(1ULL, iterations));
+    }
+}
+
+/// gbt's belief-SST (with working pruning) on env2_narrow_passage.yaml.
+void BM_BeliefSST_NarrowPassage(benchmark::State &state)
+{
+    runBeliefPlanner(state, "sst");
+}
+BENCHMARK(BM_BeliefSST_NarrowPassage)
+    ->ArgName("seconds")
+    ->Arg(5)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+
+/// Diagnostics for BM_BeliefSST_NarrowPassage: the same run with W2 calls counted
+/// (distances_per_iteration). Slower than the real run: the wrapper is not a WassersteinMetric,
+/// so BeliefStateSpace::distance also leaves its inline 2x2 path.
+void BM_BeliefSST_NarrowPassage_CountDistances(benchmark::State &state)
+{
+    runBeliefPlanner(state, "sst", true);
+}
+BENCHMARK(BM_BeliefSST_NarrowPassage_CountDistances)
+    ->ArgName("seconds")
+    ->Arg(2)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+
+/// OMPL 1.5.2's own control SST on the same belief problem. It never prunes (DESIGN.md
+/// section 8), so its tree only grows: compare iteration rates with that in mind.
+void BM_OmplSST_BeliefNarrowPassage(benchmark::State &state)
+{
+    runBeliefPlanner(state, "ompl_sst");
+}
+BENCHMARK(BM_OmplSST_BeliefNarrowPassage)
+    ->ArgName("seconds")
+    ->Arg(5)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+
+/// x+ = x + duration u on a plain RealVectorStateSpace (the deterministic single integrator).
+class PointPropagator : public ompl::control::StatePropagator
+{
+public:
+    using ompl::control::StatePropagator::StatePropagator;
+    void propagate(const ompl::base::State *state, const ompl::control::Control *control, double duration,
+                   ompl::base::State *result) const override
+    {
+        const double *x = state->as<ompl::base::RealVectorStateSpace::StateType>()->values;
+        const double *u = control->as<ompl::control::RealVectorControlSpace::ControlType>()->values;
+        double *y = result->as<ompl::base::RealVectorStateSpace::StateType>()->values;
+        y[0] = x[0] + duration * u[0];
+        y[1] = x[1] + duration * u[1];
+    }
+};
+
+/// Deterministic baseline: OMPL's oc::SST on the narrow passage as a plain 2D point problem
+/// (RealVectorStateSpace, Euclidean distance, point-in-box validity, goal ball (90, 90) r 10).
+/// oc::SST never prunes in OMPL 1.5.2, so its tree grows without bound; iterations are counted
+/// as calls of the termination condition (once per iteration in oc::SST::solve).
+void BM_OmplSST_Deterministic2D(benchmark::State &state)
+{
+    const double seconds = static_cast<double>(state.range(0));
+    for (auto _ : state)
+    {
+        auto space = std::make_shared<ompl::base::RealVectorStateSpace>(2);
+        space->setBounds(0.0, 100.0);
+        auto cspace = std::make_shared<ompl::control::RealVectorControlSpace>(space, 2);
+        ompl::base::RealVectorBounds cbounds(2);
+        cbounds.setLow(-10.0);
+        cbounds.setHigh(10.0);
+        cspace->setBounds(cbounds);
+        auto si = std::make_shared<ompl::control::SpaceInformation>(space, cspace);
+        si->setStatePropagator(std::make_shared<PointPropagator>(si));
+        si->setStateValidityChecker(
+            [&si](const ompl::base::State *s)
+            {
+                const double *x = s->as<ompl::base::RealVectorStateSpace::StateType>()->values;
+                const bool inBand = x[1] >= 50.0 && x[1] <= 80.0;
+                const bool inObstacle = inBand && ((x[0] >= 0.0 && x[0] <= 43.0) || (x[0] >= 50.0 && x[0] <= 100.0));
+                return si->satisfiesBounds(s) && !inObstacle;
+            });
+        si->setPropagationStepSize(0.1);
+        si->setMinMaxControlDuration(1, 20);
+        si->setup();
+
+        auto pdef = std::make_shared<ompl::base::ProblemDefinition>(si);
+        ompl::base::ScopedState<ompl::base::RealVectorStateSpace> start(space), goal(space);
+        start[0] = 10.0;
+        start[1] = 10.0;
+        goal[0] = 90.0;
+        goal[1] = 90.0;
+        pdef->setStartAndGoalStates(start, goal, 10.0);
+
+        auto planner = std::make_shared<ompl::control::SST>(si);
+        planner->setGoalBias(0.05);
+        planner->setSelectionRadius(5.0);
+        planner->setPruningRadius(1.0);
+        planner->setProblemDefinition(pdef);
+        planner->setup();
+
+        bench::trimHeap();
+        const std::size_t rss0 = bench::residentBytes(), heap0 = bench::heapBytesInUse();
+        unsigned long long calls = 0;
+        const double cpu0 = bench::threadCpuSeconds();
+        const auto t0 = std::chrono::steady_clock::now();
+        const auto end = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                  std::chrono::duration<double>(seconds));
+        const ompl::base::PlannerTerminationCondition ptc(
+            [&]
+            {
+                ++calls;
+                return std::chrono::steady_clock::now() >= end;
+            });
+        const ompl::base::PlannerStatus status = planner->solve(ptc);
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double cpuSeconds = bench::threadCpuSeconds() - cpu0;
+        bench::trimHeap();
+        const std::size_t rss1 = bench::residentBytes(), heap1 = bench::heapBytesInUse();
+        state.SetIterationTime(elapsed);
+
+        ompl::base::PlannerData data(si);
+        planner->getPlannerData(data);
+        const double nodes = static_cast<double>(std::max(1u, data.numVertices()));
+        state.counters["iterations"] = static_cast<double>(calls);
+        state.counters["iterations_per_s"] = static_cast<double>(calls) / elapsed;
+        state.counters["iterations_per_cpu_s"] = static_cast<double>(calls) / cpuSeconds;
+        state.counters["tree_size"] = static_cast<double>(data.numVertices());
+        state.counters["bytes_per_node"] = (static_cast<double>(rss1) - static_cast<double>(rss0)) / nodes;
+        state.counters["heap_bytes_per_node"] = (static_cast<double>(heap1) - static_cast<double>(heap0)) / nodes;
+        state.counters["exact"] = status == ompl::base::PlannerStatus::EXACT_SOLUTION ? 1.0 : 0.0;
+    }
+}
+BENCHMARK(BM_OmplSST_Deterministic2D)
+    ->ArgName("seconds")
+    ->Arg(5)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+} // namespace

@@ -1,0 +1,60 @@
+/// \file BeliefMetric.h
+/// \brief Distances between Gaussian beliefs: the 2-Wasserstein metric and Euclidean on means.
+#pragma once
+
+#include <memory>
+#include <string>
+
+namespace gbt::belief
+{
+/// \brief A distance between Gaussian beliefs N(mu1, P1) and N(mu2, P2) in R^n, with P the
+/// total covariance Sigma + Lambda (state frame, column-major n x n). Implementations are
+/// stateless and thread-safe.
+class BeliefMetric
+{
+public:
+    virtual ~BeliefMetric() = default;
+    /// \brief Name used in scene files and on the command line.
+    virtual std::string name() const = 0;
+    /// \brief The distance; every implementation is a metric on beliefs (or a pseudometric
+    /// that ignores covariances), as OMPL's GNAT nearest-neighbour structure requires.
+    virtual double distance(const double *mu1, const double *P1, const double *mu2, const double *P2,
+                            unsigned n) const = 0;
+};
+using BeliefMetricPtr = std::shared_ptr<const BeliefMetric>;
+
+/// \brief The true 2-Wasserstein distance
+/// W2 = sqrt(|mu1 - mu2|^2 + tr P1 + tr P2 - 2 tr((P1^1/2 P2 P1^1/2)^1/2)), a metric on
+/// Gaussians (Givens and Shortt 1984), unlike the squared form printed in the paper.
+/// tr((P1^1/2 P2 P1^1/2)^1/2) = sum_i sqrt(eig_i(P1 P2)) is computed in closed form for n = 2,
+/// with Eigen's direct 3x3 eigen solver on L^T P2 L (P1 = L L^T) for n = 3, and with a general
+/// self-adjoint eigen solver otherwise.
+class WassersteinMetric : public BeliefMetric
+{
+public:
+    /// \brief "wasserstein".
+    std::string name() const override { return "wasserstein"; }
+    /// \brief W2 between the two beliefs.
+    double distance(const double *mu1, const double *P1, const double *mu2, const double *P2,
+                    unsigned n) const override;
+    /// \brief tr((P1^1/2 P2 P1^1/2)^1/2) by the fastest path for n.
+    static double traceSqrtProduct(const double *P1, const double *P2, unsigned n);
+    /// \brief tr((P1^1/2 P2 P1^1/2)^1/2) by the general eigen-solver path (any n).
+    static double traceSqrtProductGeneral(const double *P1, const double *P2, unsigned n);
+};
+
+/// \brief Euclidean distance of the means (covariances ignored: a pseudometric).
+class EuclideanMetric : public BeliefMetric
+{
+public:
+    /// \brief "euclidean".
+    std::string name() const override { return "euclidean"; }
+    /// \brief |mu1 - mu2|.
+    double distance(const double *mu1, const double *P1, const double *mu2, const double *P2,
+                    unsigned n) const override;
+};
+
+/// \brief The metric of that name: "wasserstein" (or "w2") or "euclidean" (or "l2").
+/// \throws std::invalid_argument for other names.
+BeliefMetricPtr makeMetric(const std::string &name);
+}  // namespace gbt::belief

@@ -1,0 +1,19 @@
+/// \file PlanFile.h
+/// \brief Reading and writing plan files (JSON, DESIGN.md section 6).
+#pragma once
+
+#include "gbt/planning/Plan.h"
+
+#include <string>
+
+namespace gbt::io
+{
+/// \brief The plan as JSON text (every propagation step, controls, summary).
+std::string planToJson(const planning::Plan &plan);
+/// \brief Parses a plan from JSON text. \throws std::runtime_error naming the missing/bad key.
+planning::Plan planFromJson(const std::string &json);
+/// \brief Writes the plan file. \throws std::runtime_error if the file cannot be written.
+void writePlan(const planning::Plan &plan, const std::string &path);
+/// \brief Reads a plan file. \throws std::runtime_error naming the file and the problem.
+planning::Plan readPlan(const std::string &path);
+}  // namespace gbt::io

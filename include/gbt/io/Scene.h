@@ -1,0 +1,113 @@
+/// \file Scene.h
+/// \brief The scene file (DESIGN.md section 5): workspace, robot, system, regions, start, goal, planner.
+#pragma once
+
+#include "gbt/geometry/Region.h"
+#include "gbt/model/LinearSystem.h"
+#include "gbt/model/MeasurementModel.h"
+
+#include <Eigen/Core>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace gbt::io
+{
+/// \brief A scene file error: names the offending key (a YAML path such as
+/// "obstacles[2].box.min") and the reason.
+class SceneError : public std::runtime_error
+{
+public:
+    /// \brief An error at \a key of \a file.
+    SceneError(const std::string &file, const std::string &key, const std::string &reason);
+    /// \brief The YAML path of the offending key ("" for the whole file).
+    const std::string &key() const { return key_; }
+    /// \brief The reason, without file and key.
+    const std::string &reason() const { return reason_; }
+
+private:
+    std::string key_;
+    std::string reason_;
+};
+
+/// \brief Planner settings of a scene (all overridable on the command line).
+struct PlannerSettings
+{
+    /// \brief Planner name: "sst" (gbt's belief-SST), "rrt", "est", "kpiece1", "pdst".
+    std::string name{"sst"};
+    /// \brief Belief metric: "wasserstein" or "euclidean".
+    std::string metric{"wasserstein"};
+    /// \brief Planning time limit in seconds.
+    double time{10.0};
+    /// \brief Random seed.
+    std::uint32_t seed{1};
+    /// \brief Probability of sampling inside the goal.
+    double goalBias{0.05};
+    /// \brief Probability p_bias of sampling the low-uncertainty covariance.
+    double samplingBias{0.0};
+    /// \brief lambda_low: the eigenvalue sampled with probability p_bias.
+    double lambdaLow{0.5};
+    /// \brief lambda_max per state dimension; empty means "auto" (derived from the scene).
+    Eigen::VectorXd lambdaMax;
+    /// \brief SST selection radius (belief metric units).
+    double selectionRadius{5.0};
+    /// \brief SST pruning radius (belief metric units).
+    double pruningRadius{1.0};
+};
+
+/// \brief An obstacle of the scene file: a box or polygon region (meshes come with the mesh issue).
+struct ObstacleSpec
+{
+    /// \brief The region (W frame), before robot-radius inflation.
+    geometry::Region region;
+};
+
+/// \brief A parsed and validated scene.
+struct Scene
+{
+    /// \brief Scene name.
+    std::string name;
+    /// \brief Path of the scene file ("" if built in memory).
+    std::string sourcePath;
+    /// \brief Workspace bounds in W (d = 2 or 3 axes).
+    Eigen::VectorXd workspaceLower, workspaceUpper;
+    /// \brief Robot radius (m); obstacles are inflated by it.
+    double robotRadius{0.0};
+    /// \brief The system (model preset resolved to matrices; validated).
+    model::LinearSystem system;
+    /// \brief Control bounds per control axis.
+    Eigen::VectorXd controlLower, controlUpper;
+    /// \brief Min and max propagation steps per control.
+    unsigned minSteps{1}, maxSteps{20};
+    /// \brief Bounds of the velocity part of the state for second-order models (empty otherwise).
+    Eigen::VectorXd velocityLower, velocityUpper;
+    /// \brief Measurement regions with their noise.
+    std::vector<model::MeasurementRegion> measurementRegions;
+    /// \brief Obstacles.
+    std::vector<ObstacleSpec> obstacles;
+    /// \brief Start mean (n, state frame).
+    Eigen::VectorXd startMean;
+    /// \brief Start covariance Sigma_0 (n x n, SPD); Lambda_0 = 0.
+    Eigen::MatrixXd startCovariance;
+    /// \brief Goal region (box, polygon or ball) in W.
+    geometry::Region goal;
+    /// \brief Safety probability p_safe in (0, 1); Delta = 1 - p_safe.
+    double pSafe{0.95};
+    /// \brief Checker name: "sum_of_bounds", "blackmore" or "monte_carlo".
+    std::string checker{"sum_of_bounds"};
+    /// \brief Planner settings.
+    PlannerSettings planner;
+
+    /// \brief Workspace dimension d.
+    unsigned workspaceDim() const { return static_cast<unsigned>(workspaceLower.size()); }
+};
+
+/// \brief Loads and validates a scene file. Paths inside are relative to the file.
+/// \throws SceneError naming the key and reason on any problem (unknown keys, wrong shapes,
+/// non-SPD matrices, NaN, empty bounds, goal outside the workspace, start outside the bounds).
+/// Whether the start satisfies the chance constraint is checked by the planning setup.
+Scene loadScene(const std::string &path);
+/// \brief Parses a scene from YAML text; \a origin names it in errors and resolves relative paths.
+Scene parseScene(const std::string &yamlText, const std::string &origin = "<string>");
+}  // namespace gbt::io

@@ -1,0 +1,80 @@
+/// \file BeliefProblem.h
+/// \brief Builds the belief-space planning problem of a scene (like oc::SimpleSetup) and solves it.
+#pragma once
+
+#include "gbt/belief/BeliefStateSpace.h"
+#include "gbt/io/Scene.h"
+#include "gbt/model/BeliefPropagator.h"
+#include "gbt/planning/Plan.h"
+#include "gbt/risk/BeliefValidityChecker.h"
+#include "gbt/risk/ChanceGoal.h"
+
+#include <functional>
+#include <ompl/base/Planner.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/control/PathControl.h>
+#include <ompl/control/SpaceInformation.h>
+
+namespace gbt::planning
+{
+/// \brief lambda_max by the paper's definition (section IV-A): for each state axis i, the smallest
+/// lambda such that the belief with variance lambda on axis i and a tiny epsilon on the others
+/// violates the chance constraint at every mean. Leaving the workspace counts as a collision
+/// (each bound face is a halfspace obstacle), the means tried are a grid over the bounds
+/// (\a gridPerAxis points per position axis) and lambda is found by bisection with the
+/// sum_of_bounds checker. Velocity axes (no collision) use the same rule against their bounds.
+Eigen::VectorXd autoLambdaMax(const io::Scene &scene, unsigned gridPerAxis = 41);
+
+/// \brief The belief-A planning problem of a scene: belief state space with its metric and
+/// covariance sampling, control space and bounds, propagator (step size dt, steps per control
+/// from the scene), validity checker with the scene's chance checker on the inflated convex
+/// obstacle parts, chance goal, path-length objective and the planner.
+class BeliefProblem
+{
+public:
+    /// \brief Builds everything from \a scene. \throws io::SceneError (key "start") if the start
+    /// belief violates the chance constraint or lies outside the bounds, and on bad settings.
+    explicit BeliefProblem(const io::Scene &scene);
+
+    /// \brief Replaces the planner (by name, see makePlanner()) and its metric.
+    void setPlanner(const std::string &name);
+    /// \brief Plans for up to \a seconds and, if \a maxIterations > 0, at most that many planner
+    /// iterations (repeatable runs: with a seed set by ompl::RNG::setSeed() before the problem is
+    /// built, an iteration-limited run gives the same plan every time). Progress lines go to
+    /// \a progress once a second if set.
+    Plan solve(double seconds, const std::function<void(const std::string &)> &progress = {},
+               unsigned long long maxIterations = 0);
+    /// \brief Converts an OMPL control path (from this problem) into a Plan with every step.
+    Plan makePlan(const ompl::control::PathControl &path) const;
+
+    /// \brief The space information.
+    const ompl::control::SpaceInformationPtr &spaceInformation() const { return si_; }
+    /// \brief The problem definition.
+    const ompl::base::ProblemDefinitionPtr &problemDefinition() const { return pdef_; }
+    /// \brief The planner.
+    const ompl::base::PlannerPtr &planner() const { return planner_; }
+    /// \brief The belief state space.
+    const std::shared_ptr<belief::BeliefStateSpace> &beliefSpace() const { return space_; }
+    /// \brief The validity checker.
+    const std::shared_ptr<risk::BeliefValidityChecker> &validityChecker() const { return checker_; }
+    /// \brief The goal.
+    const std::shared_ptr<risk::ChanceGoal> &goal() const { return goal_; }
+    /// \brief The propagator.
+    const std::shared_ptr<model::BeliefPropagator> &propagator() const { return propagator_; }
+    /// \brief The obstacle parts (inflated by the robot radius).
+    const risk::ObstacleSetPtr &obstacles() const { return obstacles_; }
+    /// \brief The scene.
+    const io::Scene &scene() const { return scene_; }
+
+private:
+    io::Scene scene_;
+    std::shared_ptr<belief::BeliefStateSpace> space_;
+    ompl::control::SpaceInformationPtr si_;
+    std::shared_ptr<model::BeliefPropagator> propagator_;
+    risk::ObstacleSetPtr obstacles_;
+    std::shared_ptr<risk::BeliefValidityChecker> checker_;
+    std::shared_ptr<risk::ChanceGoal> goal_;
+    ompl::base::ProblemDefinitionPtr pdef_;
+    ompl::base::PlannerPtr planner_;
+};
+}  // namespace gbt::planning

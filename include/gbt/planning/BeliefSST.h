@@ -1,0 +1,111 @@
+/// \file BeliefSST.h
+/// \brief Belief-SST: Stable Sparse RRT in Gaussian belief space, with working witness pruning.
+#pragma once
+
+#include <ompl/base/OptimizationObjective.h>
+#include <ompl/base/Planner.h>
+#include <ompl/control/PathControl.h>
+#include <ompl/control/SpaceInformation.h>
+#include <ompl/datastructures/NearestNeighbors.h>
+
+#include <chrono>
+#include <utility>
+#include <vector>
+
+namespace gbt::planning
+{
+/// \brief Stable Sparse RRT (Li, Littlefield and Bekris, "Asymptotically optimal sampling-based
+/// kinodynamic planning", IJRR 35(5), 2016) lifted to belief space as belief-SST (Ho, Sunberg and
+/// Lahijanian, "Gaussian Belief Trees for Chance Constrained Asymptotically Optimal Motion
+/// Planning", ICRA 2022).
+///
+/// Differs from OMPL 1.5.2's control SST, whose pruning never removes a node (it never marks the
+/// replaced representative inactive before its pruning loop): here a node that loses its witness
+/// is marked inactive, leaves the nearest-neighbour structure, and inactive leaves are deleted up
+/// the tree. The motion cost is the workspace mean path length summed over every propagation
+/// step, and the chance constraint is checked after every step. Progress properties: "best cost",
+/// "time to first solution", "iterations", "tree size".
+class BeliefSST : public ompl::base::Planner
+{
+public:
+    /// \brief A planner on the control space information \a si.
+    explicit BeliefSST(const ompl::control::SpaceInformationPtr &si);
+    ~BeliefSST() override;
+
+    /// \brief Grows the tree until \a ptc; returns EXACT_SOLUTION once a goal-satisfying path exists.
+    ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition &ptc) override;
+    /// \brief Frees the tree and witnesses.
+    void clear() override;
+    /// \brief Allocates the nearest-neighbour structures and the objective.
+    void setup() override;
+    /// \brief Vertices and edges of the active and inactive tree (edges carry the controls).
+    void getPlannerData(ompl::base::PlannerData &data) const override;
+
+    /// \brief Probability of sampling inside the goal, in [0, 1]; default 0.05.
+    void setGoalBias(double b) { goalBias_ = b; }
+    /// \brief Probability of sampling inside the goal.
+    double getGoalBias() const { return goalBias_; }
+    /// \brief Selection radius delta_BN (metric units); default 5.0.
+    void setSelectionRadius(double r) { selectionRadius_ = r; }
+    /// \brief Selection radius delta_BN.
+    double getSelectionRadius() const { return selectionRadius_; }
+    /// \brief Pruning (witness) radius delta_s (metric units); default 1.0.
+    void setPruningRadius(double r) { pruningRadius_ = r; }
+    /// \brief Pruning radius delta_s.
+    double getPruningRadius() const { return pruningRadius_; }
+    /// \brief Covariance sampling bias p_bias in [0, 1], forwarded to the belief state space's
+    /// covariance sampling; default: the space's current value.
+    void setSamplingBias(double p);
+    /// \brief Covariance sampling bias p_bias.
+    double getSamplingBias() const;
+
+    /// \brief Number of nodes in the tree (active and inactive).
+    std::size_t treeSize() const { return treeSize_; }
+    /// \brief Number of active nodes.
+    std::size_t activeSize() const;
+    /// \brief Iterations done so far.
+    unsigned long long iterations() const { return iterations_; }
+    /// \brief Seconds from the start of solve() to the first exact solution (< 0 if none).
+    double timeToFirstSolution() const { return timeToFirst_; }
+    /// \brief Best cost found so far (infinite if none).
+    double bestCost() const { return bestCost_; }
+    /// \brief (seconds since solve() began, best cost) after each improvement.
+    const std::vector<std::pair<double, double>> &costHistory() const { return costHistory_; }
+
+private:
+    struct Motion;
+    struct Witness;
+
+    Motion *selectNode(Motion *sample);
+    Witness *findWitness(Motion *node);
+    void removeInactiveLeaves(Motion *node);
+    void rebuildIfStale();
+    void freeMotion(Motion *m);
+    double distance(const Motion *a, const Motion *b) const;
+
+    const ompl::control::SpaceInformation *siC_;
+    std::shared_ptr<ompl::NearestNeighbors<Motion *>> nn_;
+    std::shared_ptr<ompl::NearestNeighbors<Witness *>> witnesses_;
+    std::vector<Motion *> allMotions_;  // owned: the tree's nodes, active and inactive
+    std::vector<Motion *> graveyard_;   // owned: pruned nodes still referenced by nn_
+    std::size_t activeCount_{0};        // active nodes
+    std::size_t staleInNN_{0};          // inactive or pruned nodes still in nn_
+    ompl::control::DirectedControlSamplerPtr controlSampler_;
+    ompl::base::StateSamplerPtr sampler_;
+    ompl::base::OptimizationObjectivePtr opt_;
+    ompl::RNG rng_;
+
+    double goalBias_{0.05};
+    double selectionRadius_{5.0};
+    double pruningRadius_{1.0};
+
+    Motion *bestGoal_{nullptr};
+    Motion *bestApprox_{nullptr};
+    double bestApproxDistance_{0.0};
+    double bestCost_;
+    double timeToFirst_{-1.0};
+    unsigned long long iterations_{0};
+    std::size_t treeSize_{0};
+    std::vector<std::pair<double, double>> costHistory_;
+};
+}  // namespace gbt::planning

@@ -1,0 +1,88 @@
+/// \file Plan.h
+/// \brief A planning result with every propagation step (DESIGN.md section 6).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace gbt::planning
+{
+/// \brief One propagation step of the plan.
+struct PlanState
+{
+    /// \brief Step index from the start (0 = start).
+    unsigned step{0};
+    /// \brief Nominal mean (n, state frame).
+    Eigen::VectorXd mean;
+    /// \brief Sigma, the estimation-error covariance (n x n, state frame).
+    Eigen::MatrixXd sigma;
+    /// \brief Lambda, the spread of the estimate around the nominal (n x n, state frame).
+    Eigen::MatrixXd lambda;
+    /// \brief The checker's bound on P(collision) at this step.
+    double collisionBound{0.0};
+};
+
+/// \brief One nominal control applied for a number of steps.
+struct PlanControl
+{
+    /// \brief Nominal control u (m).
+    Eigen::VectorXd u;
+    /// \brief Number of propagation steps it is applied for.
+    unsigned steps{0};
+};
+
+/// \brief An edge of the planner's tree (for drawing): workspace means of parent and child.
+struct TreeEdge
+{
+    /// \brief Parent mean position (d).
+    Eigen::VectorXd from;
+    /// \brief Child mean position (d).
+    Eigen::VectorXd to;
+};
+
+/// \brief The result of a planning run.
+struct Plan
+{
+    /// \brief Scene name.
+    std::string scene;
+    /// \brief Planner name.
+    std::string planner;
+    /// \brief Metric name.
+    std::string metric;
+    /// \brief Seed used.
+    std::uint32_t seed{0};
+    /// \brief A path was found (exact or approximate).
+    bool solved{false};
+    /// \brief The path reaches the goal with its chance constraint.
+    bool exact{false};
+    /// \brief Safety probability.
+    double pSafe{0.95};
+    /// \brief Checker used.
+    std::string checker;
+    /// \brief Seconds until the first exact solution (negative if none).
+    double timeToFirstSolution{-1.0};
+    /// \brief Seconds spent planning.
+    double planningTime{0.0};
+    /// \brief Nominal mean path length in the workspace over every step.
+    double cost{0.0};
+    /// \brief Planner iterations.
+    unsigned long long iterations{0};
+    /// \brief Tree vertices at the end.
+    unsigned long long treeSize{0};
+    /// \brief Every propagation step from the start to the end of the path.
+    std::vector<PlanState> states;
+    /// \brief The controls with their step counts (sum of steps = states.size() - 1).
+    std::vector<PlanControl> controls;
+    /// \brief Bound on P(x_T not in goal) at the last state.
+    double goalMissBound{1.0};
+    /// \brief Largest collision bound over the steps.
+    double maxCollisionBound{0.0};
+    /// \brief Best cost over time: (seconds, cost) pairs, one per improvement.
+    std::vector<std::pair<double, double>> costHistory;
+    /// \brief The tree's edges (for pictures; not written to the plan file).
+    std::vector<TreeEdge> tree;
+};
+}  // namespace gbt::planning

@@ -1,0 +1,104 @@
+/// \file ChanceChecker.h
+/// \brief Collision-probability checkers for Gaussian beliefs against convex obstacle parts.
+#pragma once
+
+#include "gbt/geometry/ConvexPolytope.h"
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace gbt::risk
+{
+/// \brief Position vector in W (d = 2 or 3), stored on the stack.
+using WorkspaceVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
+/// \brief Position covariance in W (d x d), stored on the stack.
+using WorkspaceMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
+
+/// \brief The position marginal of a belief: mean mu_W and covariance P_W (world frame W).
+struct WorkspaceBelief
+{
+    /// \brief Mean position in W.
+    WorkspaceVector mean;
+    /// \brief Position covariance in W (SPD).
+    WorkspaceMatrix P;
+};
+
+/// \brief Obstacles as convex parts (already inflated by the robot radius), W frame, with their
+/// faces stored flat for the hot loops.
+class ObstacleSet
+{
+public:
+    /// \brief Parts in W, each bounded; all of one dimension.
+    explicit ObstacleSet(std::vector<geometry::ConvexPolytope> parts, unsigned dimension);
+    /// \brief Number of convex parts N.
+    std::size_t size() const { return parts_.size(); }
+    /// \brief Workspace dimension d.
+    unsigned dimension() const { return d_; }
+    /// \brief The parts.
+    const std::vector<geometry::ConvexPolytope> &parts() const { return parts_; }
+    /// \brief Index of the first face of part j in the flat arrays (faceBegin(N) = total faces).
+    std::size_t faceBegin(std::size_t j) const { return faceBegin_[j]; }
+    /// \brief Unit normal of face f (d values).
+    const double *normal(std::size_t f) const { return normals_.data() + f * d_; }
+    /// \brief Offset of face f.
+    double offset(std::size_t f) const { return offsets_[f]; }
+    /// \brief True if the point lies in some part.
+    bool containsPoint(const double *x_W) const;
+
+private:
+    std::vector<geometry::ConvexPolytope> parts_;
+    unsigned d_;
+    std::vector<std::size_t> faceBegin_;
+    std::vector<double> normals_;
+    std::vector<double> offsets_;
+};
+using ObstacleSetPtr = std::shared_ptr<const ObstacleSet>;
+
+/// \brief An upper bound on P(collision) of a Gaussian position belief with the obstacle set,
+/// compared against the risk budget Delta = 1 - p_safe. Implementations are thread-safe.
+/// Every bound must over-approximate the true probability.
+class ChanceChecker
+{
+public:
+    /// \brief A checker for \a obstacles with budget \a delta in (0, 1).
+    ChanceChecker(ObstacleSetPtr obstacles, double delta);
+    virtual ~ChanceChecker() = default;
+    /// \brief Name used in scene files ("sum_of_bounds", "blackmore", "monte_carlo").
+    virtual std::string name() const = 0;
+    /// \brief An upper bound on P(x in some obstacle) for x ~ N(mean, P).
+    virtual double collisionBound(const WorkspaceBelief &belief) const = 0;
+    /// \brief True if the belief satisfies the chance constraint (default: bound <= Delta).
+    virtual bool isSafe(const WorkspaceBelief &belief) const;
+    /// \brief The risk budget Delta.
+    double delta() const { return delta_; }
+    /// \brief The obstacles.
+    const ObstacleSetPtr &obstacles() const { return obstacles_; }
+
+protected:
+    /// \brief For part j: min over faces of t_i = (b_i - a_i^T mu) / sigma_i, so that
+    /// P(x in part j) <= Phi(t_min) (each face's halfspace contains the part).
+    double minStandardisedMargin(std::size_t j, const WorkspaceBelief &belief) const;
+
+    ObstacleSetPtr obstacles_;
+    double delta_;
+};
+using ChanceCheckerPtr = std::shared_ptr<const ChanceChecker>;
+
+/// \brief Options of makeChecker().
+struct CheckerOptions
+{
+    /// \brief Monte Carlo samples per check (monte_carlo only).
+    std::size_t monteCarloSamples{10000};
+    /// \brief Confidence level of the Monte Carlo interval (monte_carlo only).
+    double monteCarloConfidence{0.99};
+    /// \brief Seed of the Monte Carlo estimator (monte_carlo only).
+    std::uint64_t seed{1};
+};
+
+/// \brief The checker of that name: "sum_of_bounds", "blackmore" or "monte_carlo".
+/// \throws std::invalid_argument for other names or a Delta outside (0, 1).
+ChanceCheckerPtr makeChecker(const std::string &name, ObstacleSetPtr obstacles, double delta,
+                             const CheckerOptions &options = {});
+}  // namespace gbt::risk

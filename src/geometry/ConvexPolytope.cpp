@@ -1,0 +1,302 @@
+#include "gbt/geometry/ConvexPolytope.h"
+
+#include "gbt/geometry/PolygonPartition.h"
+#include "gbt/geometry/Region.h"
+
+#include <Eigen/QR>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace gbt::geometry
+{
+ConvexPolytope::ConvexPolytope(Eigen::MatrixXd normals, Eigen::VectorXd offsets, std::vector<Eigen::VectorXd> vertices)
+  : normals_(std::move(normals)), offsets_(std::move(offsets)), vertices_(std::move(vertices))
+{
+    if (normals_.rows() != offsets_.size())
+        throw std::invalid_argument("ConvexPolytope: normals and offsets differ in count");
+    if (vertices_.empty())
+        throw std::invalid_argument("ConvexPolytope: no vertices");
+    if (!normals_.allFinite() || !offsets_.allFinite())
+        throw std::invalid_argument("ConvexPolytope: non-finite face");
+    for (Eigen::Index i = 0; i < normals_.rows(); ++i)
+    {
+        const double len = normals_.row(i).norm();
+        if (!(len > 0.0))
+            throw std::invalid_argument("ConvexPolytope: zero face normal");
+        normals_.row(i) /= len;
+        offsets_[i] /= len;
+    }
+    lower_ = upper_ = vertices_.front();
+    for (const auto &v : vertices_)
+    {
+        if (v.size() != normals_.cols() || !v.allFinite())
+            throw std::invalid_argument("ConvexPolytope: bad vertex");
+        lower_ = lower_.cwiseMin(v);
+        upper_ = upper_.cwiseMax(v);
+    }
+}
+
+ConvexPolytope ConvexPolytope::box(const Eigen::VectorXd &lo, const Eigen::VectorXd &hi)
+{
+    const auto d = lo.size();
+    if (hi.size() != d || (d != 2 && d != 3) || !((hi - lo).array() > 0.0).all())
+        throw std::invalid_argument("ConvexPolytope::box: need lo < hi in 2 or 3 dimensions");
+    Eigen::MatrixXd normals = Eigen::MatrixXd::Zero(2 * d, d);
+    Eigen::VectorXd offsets(2 * d);
+    for (Eigen::Index i = 0; i < d; ++i)
+    {
+        normals(2 * i, i) = 1.0;
+        offsets[2 * i] = hi[i];
+        normals(2 * i + 1, i) = -1.0;
+        offsets[2 * i + 1] = -lo[i];
+    }
+    std::vector<Eigen::VectorXd> vertices;
+    if (d == 2)
+    {
+        // Counter-clockwise, so that drawing code can use the order.
+        vertices = {Eigen::Vector2d(lo[0], lo[1]), Eigen::Vector2d(hi[0], lo[1]), Eigen::Vector2d(hi[0], hi[1]),
+                    Eigen::Vector2d(lo[0], hi[1])};
+    }
+    else
+    {
+        for (int k = 0; k < 8; ++k)
+            vertices.push_back(Eigen::Vector3d(k & 1 ? hi[0] : lo[0], k & 2 ? hi[1] : lo[1], k & 4 ? hi[2] : lo[2]));
+    }
+    return ConvexPolytope(std::move(normals), std::move(offsets), std::move(vertices));
+}
+
+ConvexPolytope ConvexPolytope::convexPolygon(const std::vector<Eigen::Vector2d> &input)
+{
+    std::vector<Eigen::Vector2d> poly = input;
+    const double area = signedArea(poly);
+    if (!(std::abs(area) > 0.0))
+        throw std::invalid_argument("convex polygon has zero area");
+    if (area < 0.0)
+        std::reverse(poly.begin(), poly.end());
+    // Drop collinear vertices: they would give duplicate faces.
+    std::vector<Eigen::Vector2d> v;
+    const std::size_t n = poly.size();
+    for (std::size_t i = 0; i < n; ++i)
+    {
+        const Eigen::Vector2d &a = poly[(i + n - 1) % n], &b = poly[i], &c = poly[(i + 1) % n];
+        const double cr = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+        if (cr < 0.0)
+            throw std::invalid_argument("polygon is not convex");
+        const double scale = (b - a).norm() * (c - a).norm();
+        if (cr > 1e-12 * scale)
+            v.push_back(b);
+    }
+    if (v.size() < 3)
+        throw std::invalid_argument("convex polygon has fewer than three corners");
+    Eigen::MatrixXd normals(v.size(), 2);
+    Eigen::VectorXd offsets(v.size());
+    std::vector<Eigen::VectorXd> vertices;
+    for (std::size_t i = 0; i < v.size(); ++i)
+    {
+        const Eigen::Vector2d e = v[(i + 1) % v.size()] - v[i];
+        normals.row(i) << e.y(), -e.x();  // outward for a counter-clockwise polygon
+        offsets[i] = normals.row(i).dot(v[i]);
+        vertices.emplace_back(v[i]);
+    }
+    return ConvexPolytope(std::move(normals), std::move(offsets), std::move(vertices));
+}
+
+namespace
+{
+constexpr int kBallSides = 16;
+
+ConvexPolytope regularPolygon(const Eigen::VectorXd &c, double circumradius)
+{
+    std::vector<Eigen::Vector2d> v;
+    for (int k = 0; k < kBallSides; ++k)
+    {
+        const double th = 2.0 * M_PI * k / kBallSides;
+        v.emplace_back(c[0] + circumradius * std::cos(th), c[1] + circumradius * std::sin(th));
+    }
+    return ConvexPolytope::convexPolygon(v);
+}
+}  // namespace
+
+ConvexPolytope ConvexPolytope::inscribedInBall(const Eigen::VectorXd &c, double r)
+{
+    if (!(r > 0.0))
+        throw std::invalid_argument("ball radius must be positive");
+    if (c.size() == 2)
+        return regularPolygon(c, r);
+    if (c.size() != 3)
+        throw std::invalid_argument("ball must be 2D or 3D");
+    // Cube |x_i| <= s cut by the octahedron |x|+|y|+|z| <= t; its vertices are the permutations
+    // of (+-s, +-s, +-(t - 2s)), at distance sqrt(2 s^2 + (t - 2s)^2) = r from the centre.
+    // s = 0.7 r maximises the volume 8 s^3 - (4/3) (s - u)^3 (about 60 % of the ball's).
+    const double s = 0.7 * r;
+    const double u = std::sqrt(r * r - 2.0 * s * s);
+    const double t = 2.0 * s + u;
+    Eigen::MatrixXd normals(14, 3);
+    Eigen::VectorXd offsets(14);
+    int f = 0;
+    for (int i = 0; i < 3; ++i)
+        for (int sg : {1, -1})
+        {
+            Eigen::Vector3d a = Eigen::Vector3d::Zero();
+            a[i] = sg;
+            normals.row(f) = a.transpose();
+            offsets[f++] = s + a.dot(c);
+        }
+    for (int k = 0; k < 8; ++k)
+    {
+        const Eigen::Vector3d a(k & 1 ? -1 : 1, k & 2 ? -1 : 1, k & 4 ? -1 : 1);
+        normals.row(f) = a.transpose();
+        offsets[f++] = t + a.dot(c);
+    }
+    std::vector<Eigen::VectorXd> vertices;
+    for (int small = 0; small < 3; ++small)
+        for (int k = 0; k < 8; ++k)
+        {
+            Eigen::Vector3d v;
+            int bit = 0;
+            for (int i = 0; i < 3; ++i)
+            {
+                const double mag = i == small ? u : s;
+                v[i] = ((k >> bit++) & 1 ? -mag : mag);
+            }
+            vertices.emplace_back(c + v);
+        }
+    return ConvexPolytope(std::move(normals), std::move(offsets), std::move(vertices));
+}
+
+bool ConvexPolytope::contains(const Eigen::Ref<const Eigen::VectorXd> &x) const
+{
+    return signedDistanceBound(x) <= 0.0;
+}
+
+double ConvexPolytope::signedDistanceBound(const Eigen::Ref<const Eigen::VectorXd> &x) const
+{
+    return (normals_ * x - offsets_).maxCoeff();
+}
+
+namespace
+{
+// Clips a counter-clockwise convex polygon by the halfplane n^T x <= c (Sutherland-Hodgman).
+std::vector<Eigen::VectorXd> clipPolygon(const std::vector<Eigen::VectorXd> &poly, const Eigen::Vector2d &n, double c)
+{
+    std::vector<Eigen::VectorXd> out;
+    for (std::size_t i = 0; i < poly.size(); ++i)
+    {
+        const Eigen::VectorXd &a = poly[i], &b = poly[(i + 1) % poly.size()];
+        const double da = n.dot(a) - c, db = n.dot(b) - c;
+        if (da <= 0.0)
+            out.push_back(a);
+        if ((da < 0.0 && db > 0.0) || (da > 0.0 && db < 0.0))
+            out.push_back(a + (b - a) * (da / (da - db)));
+    }
+    return out;
+}
+}  // namespace
+
+ConvexPolytope ConvexPolytope::inflated(double r) const
+{
+    if (r == 0.0)
+        return *this;
+    if (!(r > 0.0))
+        throw std::invalid_argument("inflation radius must be non-negative");
+    const unsigned d = dimension();
+    // The faces grow by r (normals are unit). Alone they would turn sharp corners into long
+    // spikes, so the result is also cut by the bounding box grown by r: both contain every point
+    // within r of the polytope, hence so does their intersection (still an over-approximation).
+    std::vector<Eigen::VectorXd> grown;
+    grown.reserve(vertices_.size());
+    for (const auto &v : vertices_)
+    {
+        // The new corner is where the shifted faces active at v meet (exact for simple vertices).
+        std::vector<Eigen::Index> active;
+        for (Eigen::Index i = 0; i < normals_.rows(); ++i)
+            if (std::abs(normals_.row(i).dot(v) - offsets_[i]) <= 1e-9 * (1.0 + std::abs(offsets_[i])))
+                active.push_back(i);
+        Eigen::MatrixXd A(active.size(), d);
+        Eigen::VectorXd b(active.size());
+        for (std::size_t k = 0; k < active.size(); ++k)
+        {
+            A.row(k) = normals_.row(active[k]);
+            b[k] = offsets_[active[k]] + r;
+        }
+        grown.emplace_back(active.size() >= d ? Eigen::VectorXd(A.colPivHouseholderQr().solve(b)) : v);
+    }
+    const Eigen::VectorXd lo = lower_.array() - r, hi = upper_.array() + r;
+
+    std::vector<Eigen::RowVectorXd> normals;
+    std::vector<double> offsets;
+    for (Eigen::Index i = 0; i < normals_.rows(); ++i)
+    {
+        normals.push_back(normals_.row(i));
+        offsets.push_back(offsets_[i] + r);
+    }
+    for (unsigned i = 0; i < d; ++i)
+        for (int sg : {1, -1})
+        {
+            Eigen::RowVectorXd a = Eigen::RowVectorXd::Zero(d);
+            a[i] = sg;
+            const double off = sg > 0 ? hi[i] : -lo[i];
+            bool duplicate = false;
+            for (std::size_t k = 0; k < normals.size() && !duplicate; ++k)
+                duplicate = (normals[k] - a).norm() < 1e-12 && offsets[k] <= off + 1e-12;
+            if (!duplicate)
+            {
+                normals.push_back(a);
+                offsets.push_back(off);
+            }
+        }
+    Eigen::MatrixXd N(normals.size(), d);
+    Eigen::VectorXd c(offsets.size());
+    for (std::size_t k = 0; k < normals.size(); ++k)
+    {
+        N.row(k) = normals[k];
+        c[k] = offsets[k];
+    }
+
+    if (d == 2)
+    {
+        // Exact vertices: clip the grown polygon (counter-clockwise) by the grown box.
+        for (unsigned i = 0; i < 2; ++i)
+        {
+            Eigen::Vector2d e = Eigen::Vector2d::Zero();
+            e[i] = 1.0;
+            grown = clipPolygon(grown, e, hi[i]);
+            grown = clipPolygon(grown, -e, -lo[i]);
+        }
+    }
+    else
+    {
+        // Vertices clamped into the box: their bounding box is that of the grown polytope cut by
+        // the box (clamping is monotone per axis), which is what culling and drawing use.
+        for (auto &v : grown)
+            v = v.cwiseMax(lo).cwiseMin(hi);
+    }
+    return ConvexPolytope(std::move(N), std::move(c), std::move(grown));
+}
+
+std::vector<ConvexPolytope> convexParts(const Region &region, bool overApproximate)
+{
+    switch (region.kind)
+    {
+        case Region::Kind::Box:
+            return {ConvexPolytope::box(region.min, region.max)};
+        case Region::Kind::Polygon:
+        {
+            if (isConvexPolygon(region.vertices))
+                return {ConvexPolytope::convexPolygon(region.vertices)};
+            std::vector<ConvexPolytope> parts;
+            for (const auto &p : partitionConvex(region.vertices))
+                parts.push_back(ConvexPolytope::convexPolygon(p));
+            return parts;
+        }
+        case Region::Kind::Ball:
+            if (!overApproximate)
+                return {ConvexPolytope::inscribedInBall(region.center, region.radius)};
+            if (region.center.size() == 2)
+                return {regularPolygon(region.center, region.radius / std::cos(M_PI / kBallSides))};
+            return {ConvexPolytope::box(region.center.array() - region.radius, region.center.array() + region.radius)};
+    }
+    return {};
+}
+}  // namespace gbt::geometry

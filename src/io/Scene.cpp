@@ -1,0 +1,789 @@
+/// \file Scene.cpp
+/// \brief The scene file parser (DESIGN.md section 5): yaml-cpp in, a validated Scene out.
+#include "gbt/io/Scene.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+
+namespace gbt::io
+{
+namespace
+{
+std::string composeMessage(const std::string &file, const std::string &key, const std::string &reason)
+{
+    if (key.empty())
+        return file + ": " + reason;
+    return file + ": " + key + ": " + reason;
+}
+}  // namespace
+
+SceneError::SceneError(const std::string &file, const std::string &key, const std::string &reason)
+  : std::runtime_error(composeMessage(file, key, reason)), key_(key), reason_(reason)
+{
+}
+
+namespace
+{
+/// \brief "a.b" from "a" and "b"; "b" at the top level.
+std::string join(const std::string &path, const std::string &key)
+{
+    return path.empty() ? key : path + "." + key;
+}
+
+/// \brief "a[i]".
+std::string at(const std::string &path, std::size_t i)
+{
+    return path + "[" + std::to_string(i) + "]";
+}
+
+std::string formatNumber(double v)
+{
+    std::ostringstream out;
+    out << v;
+    return out.str();
+}
+
+std::string listOf(const std::vector<std::string> &names, const std::string &conjunction = "or")
+{
+    std::string s;
+    for (std::size_t i = 0; i < names.size(); ++i)
+    {
+        if (i > 0)
+            s += i + 1 == names.size() ? " " + conjunction + " " : ", ";
+        s += names[i];
+    }
+    return s;
+}
+
+const std::vector<std::string> kModels{"single_integrator", "double_integrator", "linearized_unicycle", "linear"};
+const std::vector<std::string> kCheckers{"sum_of_bounds", "blackmore", "monte_carlo"};
+const std::vector<std::string> kPlanners{"sst", "rrt", "est", "kpiece1", "pdst"};
+
+/// \brief Reads the scene document into a Scene, naming the offending key on every error.
+class SceneParser
+{
+public:
+    SceneParser(std::string file, std::string sourcePath) : file_(std::move(file)), sourcePath_(std::move(sourcePath))
+    {
+    }
+
+    Scene parse(const YAML::Node &root)
+    {
+        if (root.IsNull())
+            fail("", "the scene is empty (expected a map with workspace, system, start and goal)");
+        if (!root.IsMap())
+            fail("", "expected a map of scene keys at the top level");
+        checkKeys(root, "",
+                  {"name", "workspace", "robot", "system", "measurement_regions", "obstacles", "start", "goal",
+                   "chance", "planner"});
+
+        Scene scene;
+        scene.sourcePath = sourcePath_;
+        scene.name = parseName(root["name"]);
+        parseWorkspace(require(root, "", "workspace"), scene);
+        parseRobot(root["robot"], scene);
+        parseSystem(require(root, "", "system"), scene);
+        parseMeasurementRegions(root["measurement_regions"], scene);
+        parseObstacles(root["obstacles"], scene);
+        parseStart(require(root, "", "start"), scene);
+        parseGoal(require(root, "", "goal"), scene);
+        parseChance(root["chance"], scene);
+        parsePlanner(root["planner"], scene);
+        return scene;
+    }
+
+    [[noreturn]] void fail(const std::string &key, const std::string &reason) const
+    {
+        throw SceneError(file_, key, reason);
+    }
+
+private:
+    // ---------------------------------------------------------------- structure helpers
+
+    /// \brief Rejects unknown and duplicate keys of the map \a node at \a path.
+    void checkKeys(const YAML::Node &node, const std::string &path, const std::set<std::string> &allowed) const
+    {
+        std::set<std::string> seen;
+        for (auto it = node.begin(); it != node.end(); ++it)
+        {
+            if (!it->first.IsScalar())
+                fail(path, "map keys must be plain names");
+            const std::string key = it->first.Scalar();
+            if (allowed.count(key) == 0)
+                fail(join(path, key), "unknown key");
+            if (!seen.insert(key).second)
+                fail(join(path, key), "duplicate key");
+        }
+    }
+
+    /// \brief The value of the required \a key of the map \a node.
+    YAML::Node require(const YAML::Node &node, const std::string &path, const std::string &key) const
+    {
+        YAML::Node value = node[key];
+        if (!value.IsDefined())
+            fail(join(path, key), "missing (required)");
+        return value;
+    }
+
+    void requireMap(const YAML::Node &node, const std::string &path) const
+    {
+        if (!node.IsMap())
+            fail(path, "expected a map");
+    }
+
+    std::string string(const YAML::Node &node, const std::string &path) const
+    {
+        if (!node.IsScalar())
+            fail(path, "expected a string");
+        return node.Scalar();
+    }
+
+    double number(const YAML::Node &node, const std::string &path) const
+    {
+        if (!node.IsScalar() || node.Tag() == "!")
+            fail(path, "expected a number");
+        double v = 0.0;
+        if (!YAML::convert<double>::decode(node, v))
+            fail(path, "expected a number");
+        if (!std::isfinite(v))
+            fail(path, "not a finite number");
+        return v;
+    }
+
+    double positive(const YAML::Node &node, const std::string &path) const
+    {
+        const double v = number(node, path);
+        if (!(v > 0.0))
+            fail(path, "must be positive (got " + formatNumber(v) + ")");
+        return v;
+    }
+
+    double nonNegative(const YAML::Node &node, const std::string &path) const
+    {
+        const double v = number(node, path);
+        if (v < 0.0)
+            fail(path, "must not be negative (got " + formatNumber(v) + ")");
+        return v;
+    }
+
+    double probability(const YAML::Node &node, const std::string &path) const
+    {
+        const double v = number(node, path);
+        if (v < 0.0 || v > 1.0)
+            fail(path, "must lie in [0, 1] (got " + formatNumber(v) + ")");
+        return v;
+    }
+
+    long long integer(const YAML::Node &node, const std::string &path) const
+    {
+        if (!node.IsScalar() || node.Tag() == "!")
+            fail(path, "expected an integer");
+        long long v = 0;
+        if (!YAML::convert<long long>::decode(node, v))
+            fail(path, "expected an integer");
+        return v;
+    }
+
+    /// \brief A list of \a n numbers.
+    Eigen::VectorXd vector(const YAML::Node &node, const std::string &path, unsigned n) const
+    {
+        if (!node.IsSequence() || node.size() != n)
+            fail(path, "expected a list of " + std::to_string(n) + " numbers");
+        Eigen::VectorXd v(n);
+        for (unsigned i = 0; i < n; ++i)
+            v[i] = number(node[i], at(path, i));
+        return v;
+    }
+
+    /// \brief A list of numbers of any length (at least one).
+    Eigen::VectorXd anyVector(const YAML::Node &node, const std::string &path) const
+    {
+        if (!node.IsSequence() || node.size() == 0)
+            fail(path, "expected a list of numbers");
+        return vector(node, path, static_cast<unsigned>(node.size()));
+    }
+
+    static std::string shape(Eigen::Index rows, Eigen::Index cols)
+    {
+        return std::to_string(rows) + "x" + std::to_string(cols);
+    }
+
+    /// \brief A matrix given as a list of rows; rows/cols < 0 mean "any".
+    Eigen::MatrixXd matrix(const YAML::Node &node, const std::string &path, Eigen::Index rows, Eigen::Index cols) const
+    {
+        const std::string expected =
+            rows >= 0 && cols >= 0 ? "expected a " + shape(rows, cols) + " matrix (a list of rows)"
+                                   : "expected a matrix (a list of rows of equal length)";
+        if (!node.IsSequence() || node.size() == 0 || (rows >= 0 && static_cast<Eigen::Index>(node.size()) != rows))
+            fail(path, expected);
+        const Eigen::Index r = static_cast<Eigen::Index>(node.size());
+        if (!node[0].IsSequence() || node[0].size() == 0)
+            fail(path, expected);
+        const Eigen::Index c = cols >= 0 ? cols : static_cast<Eigen::Index>(node[0].size());
+        Eigen::MatrixXd M(r, c);
+        for (Eigen::Index i = 0; i < r; ++i)
+        {
+            const YAML::Node row = node[static_cast<std::size_t>(i)];
+            if (!row.IsSequence() || static_cast<Eigen::Index>(row.size()) != c)
+                fail(path, expected);
+            for (Eigen::Index j = 0; j < c; ++j)
+                M(i, j) = number(row[static_cast<std::size_t>(j)], at(at(path, i), j));
+        }
+        return M;
+    }
+
+    /// \brief A positive scalar c (meaning c I) or an n x n symmetric positive definite matrix.
+    Eigen::MatrixXd spdScalarOrMatrix(const YAML::Node &node, const std::string &path, unsigned n) const
+    {
+        if (node.IsScalar())
+            return positive(node, path) * Eigen::MatrixXd::Identity(n, n);
+        if (!node.IsSequence())
+            fail(path, "expected a positive number or a " + shape(n, n) + " matrix");
+        Eigen::MatrixXd M = matrix(node, path, n, n);
+        if (!model::isSymmetricPositiveDefinite(M))
+            fail(path, "not symmetric positive definite");
+        return M;
+    }
+
+    /// \brief A non-negative scalar c (c I) or an n x n symmetric positive semidefinite matrix.
+    Eigen::MatrixXd psdScalarOrMatrix(const YAML::Node &node, const std::string &path, unsigned n) const
+    {
+        if (node.IsScalar())
+            return nonNegative(node, path) * Eigen::MatrixXd::Identity(n, n);
+        if (!node.IsSequence())
+            fail(path, "expected a non-negative number or a " + shape(n, n) + " matrix");
+        Eigen::MatrixXd M = matrix(node, path, n, n);
+        const double scale = std::max(1.0, M.cwiseAbs().maxCoeff());
+        if ((M - M.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale)
+            fail(path, "not symmetric");
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(M, Eigen::EigenvaluesOnly);
+        if (eig.eigenvalues().minCoeff() < -1e-12 * scale)
+            fail(path, "not positive semidefinite");
+        return M;
+    }
+
+    /// \brief A pair [lo, hi] with lo < hi.
+    std::pair<double, double> interval(const YAML::Node &node, const std::string &path) const
+    {
+        if (!node.IsSequence() || node.size() != 2)
+            fail(path, "expected a list of 2 numbers [lo, hi]");
+        const double lo = number(node[0], at(path, 0));
+        const double hi = number(node[1], at(path, 1));
+        if (!(lo < hi))
+            fail(path, "empty interval: lo = " + formatNumber(lo) + " is not below hi = " + formatNumber(hi));
+        return {lo, hi};
+    }
+
+    /// \brief [lo, hi] for every axis, or one [lo, hi] pair per axis (\a axes of them).
+    void perAxisBounds(const YAML::Node &node, const std::string &path, unsigned axes, const std::string &what,
+                       Eigen::VectorXd &lo, Eigen::VectorXd &hi) const
+    {
+        if (!node.IsSequence() || node.size() == 0)
+            fail(path, "expected [lo, hi] or one [lo, hi] pair per " + what + " (" + std::to_string(axes) + ")");
+        lo.resize(axes);
+        hi.resize(axes);
+        if (!node[0].IsSequence())
+        {
+            const auto [l, h] = interval(node, path);
+            lo.setConstant(l);
+            hi.setConstant(h);
+            return;
+        }
+        if (node.size() != axes)
+            fail(path, "expected " + std::to_string(axes) + " pairs [lo, hi] (one per " + what + "), got " +
+                           std::to_string(node.size()));
+        for (unsigned i = 0; i < axes; ++i)
+        {
+            const auto [l, h] = interval(node[i], at(path, i));
+            lo[i] = l;
+            hi[i] = h;
+        }
+    }
+
+    // ---------------------------------------------------------------- regions
+
+    geometry::Region box(const YAML::Node &node, const std::string &path) const
+    {
+        requireMap(node, path);
+        checkKeys(node, path, {"min", "max"});
+        const Eigen::VectorXd lo = vector(require(node, path, "min"), join(path, "min"), d_);
+        const Eigen::VectorXd hi = vector(require(node, path, "max"), join(path, "max"), d_);
+        for (unsigned i = 0; i < d_; ++i)
+            if (!(lo[i] < hi[i]))
+                fail(path, "empty box: min[" + std::to_string(i) + "] = " + formatNumber(lo[i]) +
+                               " is not below max[" + std::to_string(i) + "] = " + formatNumber(hi[i]));
+        return geometry::Region::box(lo, hi);
+    }
+
+    geometry::Region polygon(const YAML::Node &node, const std::string &path) const
+    {
+        if (d_ != 2)
+            fail(path, "polygons need a 2D workspace (this one is " + std::to_string(d_) + "D)");
+        if (!node.IsSequence())
+            fail(path, "expected a list of [x, y] vertices");
+        std::vector<Eigen::Vector2d> vertices;
+        for (std::size_t i = 0; i < node.size(); ++i)
+            vertices.emplace_back(vector(node[i], at(path, i), 2));
+        if (vertices.size() > 1 && vertices.front() == vertices.back())
+            vertices.pop_back();
+        if (vertices.size() < 3)
+            fail(path, "a polygon needs at least 3 distinct vertices");
+        if (!geometry::isSimplePolygon(vertices))
+            fail(path, "not a simple polygon (edges intersect or a vertex repeats)");
+        if (!(std::abs(geometry::signedArea(vertices)) > 0.0))
+            fail(path, "the polygon has zero area");
+        return geometry::Region::polygon(std::move(vertices));
+    }
+
+    geometry::Region ball(const YAML::Node &node, const std::string &path) const
+    {
+        requireMap(node, path);
+        checkKeys(node, path, {"center", "radius"});
+        const Eigen::VectorXd c = vector(require(node, path, "center"), join(path, "center"), d_);
+        const double r = positive(require(node, path, "radius"), join(path, "radius"));
+        return geometry::Region::ball(c, r);
+    }
+
+    /// \brief The one shape key (box, polygon, ball or mesh, as far as \a shapes allows) of the map
+    /// \a node; \a extra lists the other keys allowed beside it.
+    geometry::Region region(const YAML::Node &node, const std::string &path, const std::set<std::string> &shapes,
+                            const std::set<std::string> &extra) const
+    {
+        requireMap(node, path);
+        std::set<std::string> allowed = shapes;
+        allowed.insert(extra.begin(), extra.end());
+        checkKeys(node, path, allowed);
+        std::vector<std::string> given;
+        for (const std::string &s : shapes)
+            if (node[s].IsDefined())
+                given.push_back(s);
+        const std::vector<std::string> names(shapes.begin(), shapes.end());
+        if (given.empty())
+            fail(path, "expected one shape: " + listOf(names));
+        if (given.size() > 1)
+            fail(path, "more than one shape given (" + listOf(given, "and") + ")");
+        const std::string &s = given.front();
+        const std::string shapePath = join(path, s);
+        if (s == "box")
+            return box(node[s], shapePath);
+        if (s == "polygon")
+            return polygon(node[s], shapePath);
+        if (s == "ball")
+            return ball(node[s], shapePath);
+        fail(shapePath, "mesh obstacles are not supported yet (issue 3)");
+    }
+
+    // ---------------------------------------------------------------- sections
+
+    std::string parseName(const YAML::Node &node) const
+    {
+        if (node.IsDefined())
+        {
+            const std::string name = string(node, "name");
+            if (name.empty())
+                fail("name", "must not be empty");
+            return name;
+        }
+        const std::string stem = std::filesystem::path(sourcePath_).stem().string();
+        return stem.empty() ? "scene" : stem;
+    }
+
+    void parseWorkspace(const YAML::Node &node, Scene &scene)
+    {
+        requireMap(node, "workspace");
+        checkKeys(node, "workspace", {"bounds"});
+        const YAML::Node bounds = require(node, "workspace", "bounds");
+        if (!bounds.IsSequence() || bounds.size() == 0 || !bounds[0].IsSequence())
+            fail("workspace.bounds", "expected one [lo, hi] pair per axis (2 or 3 axes)");
+        if (bounds.size() != 2 && bounds.size() != 3)
+            fail("workspace.bounds",
+                 "expected 2 or 3 axes (a 2D or 3D workspace), got " + std::to_string(bounds.size()));
+        d_ = static_cast<unsigned>(bounds.size());
+        perAxisBounds(bounds, "workspace.bounds", d_, "axis", scene.workspaceLower, scene.workspaceUpper);
+    }
+
+    void parseRobot(const YAML::Node &node, Scene &scene) const
+    {
+        if (!node.IsDefined())
+            return;
+        requireMap(node, "robot");
+        checkKeys(node, "robot", {"radius"});
+        if (node["radius"].IsDefined())
+            scene.robotRadius = nonNegative(node["radius"], "robot.radius");
+    }
+
+    void parseSystem(const YAML::Node &node, Scene &scene)
+    {
+        const std::string path = "system";
+        requireMap(node, path);
+        checkKeys(node, path,
+                  {"model", "dt", "process_noise", "feedback_gain", "control_bounds", "steps", "velocity_bounds", "A",
+                   "B", "C", "Q", "K"});
+        const std::string modelName = string(require(node, path, "model"), "system.model");
+        if (modelName == "linearized_unicycle")
+            fail("system.model", "linearized_unicycle is not supported yet (issue 4)");
+        if (std::find(kModels.begin(), kModels.end(), modelName) == kModels.end())
+            fail("system.model", "unknown model '" + modelName + "' (expected " + listOf(kModels) + ")");
+
+        std::set<std::string> used{"model", "dt", "control_bounds", "steps"};
+        if (modelName == "linear")
+            used.insert({"A", "B", "C", "Q", "K"});
+        else
+            used.insert({"process_noise", "feedback_gain"});
+        if (modelName == "double_integrator")
+            used.insert("velocity_bounds");
+        for (auto it = node.begin(); it != node.end(); ++it)
+        {
+            const std::string key = it->first.Scalar();
+            if (used.count(key) == 0)
+            {
+                std::string hint;
+                if (key == "velocity_bounds")
+                    hint = " (only double_integrator has a velocity state)";
+                else if (modelName == "linear")
+                    hint = " (model linear takes the matrices A, B, C, Q and K)";
+                else if (key.size() == 1)
+                    hint = " (matrices A, B, C, Q and K are for model linear)";
+                fail(join(path, key), "not used by model " + modelName + hint);
+            }
+        }
+
+        const double dt = positive(require(node, path, "dt"), "system.dt");
+        const unsigned d = d_;
+        model::LinearSystem system;
+        try
+        {
+            if (modelName == "single_integrator")
+            {
+                const Eigen::MatrixXd Q =
+                    spdScalarOrMatrix(require(node, path, "process_noise"), "system.process_noise", d);
+                const YAML::Node gain = require(node, path, "feedback_gain");
+                Eigen::MatrixXd K;
+                if (gain.IsScalar())
+                    K = number(gain, "system.feedback_gain") * Eigen::MatrixXd::Identity(d, d);
+                else if (gain.IsSequence())
+                    K = matrix(gain, "system.feedback_gain", d, d);
+                else
+                    fail("system.feedback_gain", "expected a number (1/s) or a " + shape(d, d) + " matrix");
+                system = model::singleIntegrator(d, dt, Q, K);
+            }
+            else if (modelName == "double_integrator")
+            {
+                const Eigen::MatrixXd Q =
+                    spdScalarOrMatrix(require(node, path, "process_noise"), "system.process_noise", 2 * d);
+                const std::string gainPath = "system.feedback_gain";
+                const YAML::Node gain = require(node, path, "feedback_gain");
+                if (!gain.IsMap())
+                    fail(gainPath, "double_integrator takes LQR weights: {state_weight: ..., control_weight: ...}");
+                checkKeys(gain, gainPath, {"state_weight", "control_weight"});
+                const Eigen::MatrixXd Wx = psdScalarOrMatrix(require(gain, gainPath, "state_weight"),
+                                                             join(gainPath, "state_weight"), 2 * d);
+                const Eigen::MatrixXd Wu = spdScalarOrMatrix(require(gain, gainPath, "control_weight"),
+                                                             join(gainPath, "control_weight"), d);
+                try
+                {
+                    system = model::doubleIntegrator(d, dt, Q, Wx, Wu);
+                }
+                catch (const std::runtime_error &e)
+                {
+                    fail(gainPath, std::string("LQR design failed: ") + e.what());
+                }
+            }
+            else
+            {
+                const Eigen::MatrixXd A = matrix(require(node, path, "A"), "system.A", -1, -1);
+                if (A.rows() != A.cols())
+                    fail("system.A", "expected a square matrix, got " + shape(A.rows(), A.cols()));
+                const Eigen::Index n = A.rows();
+                if (n < static_cast<Eigen::Index>(d))
+                    fail("system.A", "the state must hold the " + std::to_string(d) +
+                                         " workspace coordinates first, but A is " + shape(n, n));
+                const YAML::Node bNode = require(node, path, "B");
+                if (!bNode.IsSequence() || bNode.size() == 0 || !bNode[0].IsSequence() || bNode[0].size() == 0)
+                    fail("system.B", "expected a " + std::to_string(n) + "xm matrix (a list of rows)");
+                const Eigen::MatrixXd B = matrix(bNode, "system.B", n, static_cast<Eigen::Index>(bNode[0].size()));
+                const Eigen::Index m = B.cols();
+                const YAML::Node cNode = require(node, path, "C");
+                if (!cNode.IsSequence() || cNode.size() == 0)
+                    fail("system.C", "expected a px" + std::to_string(n) + " matrix (a list of rows)");
+                const Eigen::MatrixXd C = matrix(cNode, "system.C", static_cast<Eigen::Index>(cNode.size()), n);
+                const Eigen::MatrixXd Q =
+                    spdScalarOrMatrix(require(node, path, "Q"), "system.Q", static_cast<unsigned>(n));
+                const Eigen::MatrixXd K = matrix(require(node, path, "K"), "system.K", m, n);
+                system.model = "linear";
+                system.A = A;
+                system.B = B;
+                system.C = C;
+                system.Q = Q;
+                system.K = K;
+                system.dt = dt;
+                system.workspaceDim = d;
+            }
+            system.validate();
+        }
+        catch (const std::invalid_argument &e)
+        {
+            fail(path, e.what());
+        }
+        scene.system = system;
+
+        const unsigned m = system.controlDim();
+        perAxisBounds(require(node, path, "control_bounds"), "system.control_bounds", m, "control axis",
+                      scene.controlLower, scene.controlUpper);
+
+        if (node["steps"].IsDefined())
+        {
+            const YAML::Node steps = node["steps"];
+            if (!steps.IsSequence() || steps.size() != 2)
+                fail("system.steps", "expected a list of 2 integers [min, max]");
+            const long long lo = integer(steps[0], "system.steps[0]");
+            const long long hi = integer(steps[1], "system.steps[1]");
+            const long long limit = std::numeric_limits<unsigned>::max();
+            if (lo < 1 || lo > limit)
+                fail("system.steps", "min must be at least 1 (got " + std::to_string(lo) + ")");
+            if (hi > limit)
+                fail("system.steps", "max is too large (got " + std::to_string(hi) + ")");
+            if (lo > hi)
+                fail("system.steps",
+                     "min = " + std::to_string(lo) + " is larger than max = " + std::to_string(hi));
+            scene.minSteps = static_cast<unsigned>(lo);
+            scene.maxSteps = static_cast<unsigned>(hi);
+        }
+
+        if (modelName == "double_integrator")
+            perAxisBounds(require(node, path, "velocity_bounds"), "system.velocity_bounds", d, "axis",
+                          scene.velocityLower, scene.velocityUpper);
+    }
+
+    void parseMeasurementRegions(const YAML::Node &node, Scene &scene) const
+    {
+        if (!node.IsDefined() || node.IsNull())
+            return;
+        if (!node.IsSequence())
+            fail("measurement_regions", "expected a list of regions");
+        const unsigned p = scene.system.measurementDim();
+        for (std::size_t i = 0; i < node.size(); ++i)
+        {
+            const std::string path = at("measurement_regions", i);
+            model::MeasurementRegion mr;
+            mr.region = region(node[i], path, {"box", "polygon", "ball"}, {"noise"});
+            mr.R = spdScalarOrMatrix(require(node[i], path, "noise"), join(path, "noise"), p);
+            scene.measurementRegions.push_back(std::move(mr));
+        }
+    }
+
+    void parseObstacles(const YAML::Node &node, Scene &scene) const
+    {
+        if (!node.IsDefined() || node.IsNull())
+            return;
+        if (!node.IsSequence())
+            fail("obstacles", "expected a list of obstacles");
+        for (std::size_t i = 0; i < node.size(); ++i)
+            scene.obstacles.push_back({region(node[i], at("obstacles", i), {"box", "polygon", "mesh"}, {})});
+    }
+
+    void parseStart(const YAML::Node &node, Scene &scene) const
+    {
+        requireMap(node, "start");
+        checkKeys(node, "start", {"mean", "covariance"});
+        const unsigned n = scene.system.stateDim();
+        const bool secondOrder = scene.system.model == "double_integrator";
+        const YAML::Node mean = require(node, "start", "mean");
+        if (secondOrder && mean.IsSequence() && mean.size() == d_)
+        {
+            scene.startMean = Eigen::VectorXd::Zero(n);
+            scene.startMean.head(d_) = vector(mean, "start.mean", d_);
+        }
+        else if (secondOrder && !(mean.IsSequence() && mean.size() == n))
+            fail("start.mean", "expected a list of " + std::to_string(n) + " numbers (or " + std::to_string(d_) +
+                                   ": the position, with zero velocity)");
+        else
+            scene.startMean = vector(mean, "start.mean", n);
+
+        for (unsigned i = 0; i < d_; ++i)
+            if (scene.startMean[i] < scene.workspaceLower[i] || scene.startMean[i] > scene.workspaceUpper[i])
+                fail("start.mean", "the start position lies outside the workspace bounds (axis " + std::to_string(i) +
+                                       ": " + formatNumber(scene.startMean[i]) + ")");
+        if (scene.velocityLower.size() == static_cast<Eigen::Index>(d_))
+            for (unsigned i = 0; i < d_; ++i)
+            {
+                const double v = scene.startMean[d_ + i];
+                if (v < scene.velocityLower[i] || v > scene.velocityUpper[i])
+                    fail("start.mean", "the start velocity lies outside system.velocity_bounds (axis " +
+                                           std::to_string(i) + ": " + formatNumber(v) + ")");
+            }
+        scene.startCovariance = spdScalarOrMatrix(require(node, "start", "covariance"), "start.covariance", n);
+    }
+
+    void parseGoal(const YAML::Node &node, Scene &scene) const
+    {
+        scene.goal = region(node, "goal", {"box", "polygon", "ball"}, {});
+        Eigen::VectorXd lo, hi;
+        scene.goal.bounds(lo, hi);
+        for (unsigned i = 0; i < d_; ++i)
+            if (lo[i] < scene.workspaceLower[i] || hi[i] > scene.workspaceUpper[i])
+                fail("goal", "the goal region is not inside the workspace (axis " + std::to_string(i) + ": [" +
+                                 formatNumber(lo[i]) + ", " + formatNumber(hi[i]) + "] is not inside [" +
+                                 formatNumber(scene.workspaceLower[i]) + ", " +
+                                 formatNumber(scene.workspaceUpper[i]) + "])");
+    }
+
+    void parseChance(const YAML::Node &node, Scene &scene) const
+    {
+        if (!node.IsDefined())
+            return;
+        requireMap(node, "chance");
+        checkKeys(node, "chance", {"p_safe", "checker"});
+        if (node["p_safe"].IsDefined())
+        {
+            const double p = number(node["p_safe"], "chance.p_safe");
+            if (!(p > 0.0 && p < 1.0))
+                fail("chance.p_safe", "must lie strictly between 0 and 1 (got " + formatNumber(p) + ")");
+            scene.pSafe = p;
+        }
+        if (node["checker"].IsDefined())
+        {
+            const std::string c = string(node["checker"], "chance.checker");
+            if (c == "ellipsoid")
+                fail("chance.checker", "the ellipsoid checker is not supported yet (it needs mesh worlds)");
+            if (std::find(kCheckers.begin(), kCheckers.end(), c) == kCheckers.end())
+                fail("chance.checker", "unknown checker '" + c + "' (expected " + listOf(kCheckers) + ")");
+            scene.checker = c;
+        }
+    }
+
+    void parsePlanner(const YAML::Node &node, Scene &scene) const
+    {
+        if (!node.IsDefined())
+            return;
+        const std::string path = "planner";
+        requireMap(node, path);
+        checkKeys(node, path,
+                  {"name", "metric", "time", "seed", "goal_bias", "sampling_bias", "lambda_low", "lambda_max",
+                   "selection_radius", "pruning_radius"});
+        PlannerSettings &ps = scene.planner;
+        if (node["name"].IsDefined())
+        {
+            const std::string name = string(node["name"], "planner.name");
+            if (std::find(kPlanners.begin(), kPlanners.end(), name) == kPlanners.end())
+                fail("planner.name", "unknown planner '" + name + "' (expected " + listOf(kPlanners) + ")");
+            ps.name = name;
+        }
+        if (node["metric"].IsDefined())
+        {
+            const std::string metric = string(node["metric"], "planner.metric");
+            if (metric == "wasserstein" || metric == "w2")
+                ps.metric = "wasserstein";
+            else if (metric == "euclidean" || metric == "l2")
+                ps.metric = "euclidean";
+            else
+                fail("planner.metric", "unknown metric '" + metric + "' (expected wasserstein, w2, euclidean or l2)");
+        }
+        if (node["time"].IsDefined())
+            ps.time = positive(node["time"], "planner.time");
+        if (node["seed"].IsDefined())
+        {
+            const long long seed = integer(node["seed"], "planner.seed");
+            if (seed < 0 || seed > static_cast<long long>(std::numeric_limits<std::uint32_t>::max()))
+                fail("planner.seed", "expected an integer in [0, 4294967295] (got " + std::to_string(seed) + ")");
+            ps.seed = static_cast<std::uint32_t>(seed);
+        }
+        if (node["goal_bias"].IsDefined())
+            ps.goalBias = probability(node["goal_bias"], "planner.goal_bias");
+        if (node["sampling_bias"].IsDefined())
+            ps.samplingBias = probability(node["sampling_bias"], "planner.sampling_bias");
+        if (node["lambda_low"].IsDefined())
+            ps.lambdaLow = positive(node["lambda_low"], "planner.lambda_low");
+        if (node["lambda_max"].IsDefined())
+        {
+            const YAML::Node lm = node["lambda_max"];
+            const unsigned n = scene.system.stateDim();
+            if (lm.IsScalar() && lm.Scalar() == "auto")
+                ps.lambdaMax.resize(0);
+            else if (lm.IsScalar())
+                ps.lambdaMax = Eigen::VectorXd::Constant(n, positive(lm, "planner.lambda_max"));
+            else if (lm.IsSequence())
+            {
+                if (lm.size() != n)
+                    fail("planner.lambda_max", "expected auto, a positive number or a list of " + std::to_string(n) +
+                                                   " positive numbers");
+                ps.lambdaMax.resize(n);
+                for (unsigned i = 0; i < n; ++i)
+                    ps.lambdaMax[i] = positive(lm[i], at("planner.lambda_max", i));
+            }
+            else
+                fail("planner.lambda_max", "expected auto, a positive number or a list of " + std::to_string(n) +
+                                               " positive numbers");
+        }
+        if (node["selection_radius"].IsDefined())
+            ps.selectionRadius = positive(node["selection_radius"], "planner.selection_radius");
+        if (node["pruning_radius"].IsDefined())
+            ps.pruningRadius = positive(node["pruning_radius"], "planner.pruning_radius");
+    }
+
+    std::string file_;
+    std::string sourcePath_;
+    unsigned d_{2};
+};
+
+Scene parseDocument(const std::string &yamlText, const std::string &file, const std::string &sourcePath)
+{
+    SceneParser parser(file, sourcePath);
+    YAML::Node root;
+    try
+    {
+        root = YAML::Load(yamlText);
+    }
+    catch (const YAML::ParserException &e)
+    {
+        parser.fail("", "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ", column " +
+                            std::to_string(e.mark.column + 1) + ": " + e.msg);
+    }
+    catch (const YAML::Exception &e)
+    {
+        parser.fail("", std::string("YAML error: ") + e.what());
+    }
+    try
+    {
+        return parser.parse(root);
+    }
+    catch (const YAML::Exception &e)
+    {
+        parser.fail("", std::string("YAML error: ") + e.what());
+    }
+}
+}  // namespace
+
+Scene loadScene(const std::string &path)
+{
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec))
+        throw SceneError(path, "", "no such file");
+    if (std::filesystem::is_directory(path, ec))
+        throw SceneError(path, "", "is a directory, not a scene file");
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        throw SceneError(path, "", "cannot open the file for reading");
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad())
+        throw SceneError(path, "", "cannot read the file");
+    return parseDocument(text.str(), path, path);
+}
+
+Scene parseScene(const std::string &yamlText, const std::string &origin)
+{
+    const bool inMemory = origin.empty() || origin.front() == '<';
+    return parseDocument(yamlText, origin, inMemory ? std::string() : origin);
+}
+}  // namespace gbt::io

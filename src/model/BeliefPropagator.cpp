@@ -1,0 +1,110 @@
+#include "gbt/model/BeliefPropagator.h"
+
+#include "gbt/belief/BeliefStateSpace.h"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <ompl/control/spaces/RealVectorControlSpace.h>
+#include <stdexcept>
+
+namespace gbt::model
+{
+BeliefPropagator::BeliefPropagator(const ompl::control::SpaceInformationPtr &si, LinearSystem system,
+                                   MeasurementModelPtr measurements)
+  : ompl::control::StatePropagator(si), system_(std::move(system)), measurements_(std::move(measurements))
+{
+    system_.validate();
+    if (!measurements_)
+        measurements_ = std::make_shared<MeasurementModel>();
+    n_ = system_.stateDim();
+    m_ = system_.controlDim();
+    p_ = system_.measurementDim();
+    d_ = system_.workspaceDim;
+    if (n_ > belief::kMaxStateDim || p_ > belief::kMaxStateDim || m_ > belief::kMaxStateDim)
+        throw std::invalid_argument("BeliefPropagator: dimensions above " + std::to_string(belief::kMaxStateDim));
+    for (const auto &r : measurements_->regions())
+        if (r.R.rows() != p_ || r.R.cols() != p_)
+            throw std::invalid_argument("BeliefPropagator: measurement noise must be " + std::to_string(p_) + "x" +
+                                        std::to_string(p_));
+    closedLoop_ = system_.A - system_.B * system_.K;
+}
+
+template <int N, int M, int P>
+void BeliefPropagator::stepFixed(const double *in, const double *u, double *out) const
+{
+    constexpr int kMax = static_cast<int>(belief::kMaxStateDim);
+    constexpr int MN = N == Eigen::Dynamic ? kMax : N;
+    constexpr int MM = M == Eigen::Dynamic ? kMax : M;
+    constexpr int MP = P == Eigen::Dynamic ? kMax : P;
+    using VecN = Eigen::Matrix<double, N, 1, 0, MN, 1>;
+    using MatNN = Eigen::Matrix<double, N, N, 0, MN, MN>;
+    using MatPN = Eigen::Matrix<double, P, N, 0, MP, MN>;
+    using MatNP = Eigen::Matrix<double, N, P, 0, MN, MP>;
+    using MatPP = Eigen::Matrix<double, P, P, 0, MP, MP>;
+    using CMap = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic>>;
+    const Eigen::Index n = n_, m = m_, p = p_;
+
+    const Eigen::Map<const Eigen::Matrix<double, N, N>> A(system_.A.data(), n, n);
+    const Eigen::Map<const Eigen::Matrix<double, N, M>> B(system_.B.data(), n, m);
+    const Eigen::Map<const Eigen::Matrix<double, P, N>> C(system_.C.data(), p, n);
+    const Eigen::Map<const Eigen::Matrix<double, N, N>> Q(system_.Q.data(), n, n);
+    const Eigen::Map<const Eigen::Matrix<double, N, N>> F(closedLoop_.data(), n, n);
+    const Eigen::Map<const Eigen::Matrix<double, N, 1>> x(in, n);
+    const Eigen::Map<const Eigen::Matrix<double, M, 1>> uv(u, m);
+    const Eigen::Map<const Eigen::Matrix<double, N, N>> sigma(in + n, n, n);
+    const Eigen::Map<const Eigen::Matrix<double, N, N>> lambda(in + n + n * n, n, n);
+
+    const VecN xNext = A * x + B * uv;
+    MatNN sigmaPrior = A * sigma * A.transpose() + Q;
+    MatNN lambdaNext = F * lambda * F.transpose();
+    MatNN sigmaNext;
+
+    const Eigen::MatrixXd *Rptr = measurements_->noiseAt(xNext.data());
+    if (Rptr == nullptr)
+    {
+        sigmaNext = sigmaPrior;
+    }
+    else
+    {
+        const CMap Rd(Rptr->data(), p, p);
+        const MatPP R = Rd;
+        const MatPN CS = C * sigmaPrior;  // C Sigma-
+        const MatPP S = CS * C.transpose() + R;
+        const Eigen::LLT<MatPP> llt(S);
+        const MatNP L = llt.solve(CS).transpose();  // Sigma- C^T S^-1 (Sigma- symmetric)
+        const MatNN IminusLC = MatNN::Identity(n, n) - L * C;
+        sigmaNext = IminusLC * sigmaPrior * IminusLC.transpose() + L * R * L.transpose();
+        lambdaNext += L * CS;
+    }
+
+    Eigen::Map<Eigen::Matrix<double, N, 1>>(out, n) = xNext;
+    Eigen::Map<Eigen::Matrix<double, N, N>>(out + n, n, n) = 0.5 * (sigmaNext + sigmaNext.transpose());
+    Eigen::Map<Eigen::Matrix<double, N, N>>(out + n + n * n, n, n) = 0.5 * (lambdaNext + lambdaNext.transpose());
+}
+
+void BeliefPropagator::step(const double *in, const double *u, double *out) const
+{
+    if (n_ == 2 && m_ == 2 && p_ == 2)
+        stepFixed<2, 2, 2>(in, u, out);
+    else if (n_ == 3 && m_ == 3 && p_ == 3)
+        stepFixed<3, 3, 3>(in, u, out);
+    else if (n_ == 4 && m_ == 2 && p_ == 2)
+        stepFixed<4, 2, 2>(in, u, out);
+    else if (n_ == 6 && m_ == 3 && p_ == 3)
+        stepFixed<6, 3, 3>(in, u, out);
+    else
+        stepFixed<Eigen::Dynamic, Eigen::Dynamic, Eigen::Dynamic>(in, u, out);
+}
+
+void BeliefPropagator::propagate(const ompl::base::State *state, const ompl::control::Control *control,
+                                 double duration, ompl::base::State *result) const
+{
+    const auto *from = state->as<belief::BeliefStateSpace::StateType>();
+    auto *to = result->as<belief::BeliefStateSpace::StateType>();
+    const double *u = control->as<ompl::control::RealVectorControlSpace::ControlType>()->values;
+    const long steps = std::max(1L, std::lround(duration / system_.dt));
+    step(from->values, u, to->values);
+    for (long k = 1; k < steps; ++k)
+        step(to->values, u, to->values);
+}
+}  // namespace gbt::model

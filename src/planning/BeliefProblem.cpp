@@ -1,0 +1,279 @@
+#include "gbt/planning/BeliefProblem.h"
+
+#include "gbt/planning/BeliefSST.h"
+#include "gbt/planning/PathLengthObjective.h"
+#include "gbt/planning/PlannerFactory.h"
+
+#include <chrono>
+#include <cmath>
+#include <ompl/base/PlannerData.h>
+#include <ompl/control/PathControl.h>
+#include <ompl/control/spaces/RealVectorControlSpace.h>
+#include <ompl/util/RandomNumbers.h>
+#include <sstream>
+
+namespace gbt::planning
+{
+namespace
+{
+using Clock = std::chrono::steady_clock;
+}
+
+BeliefProblem::BeliefProblem(const io::Scene &scene) : scene_(scene)
+{
+    const auto &sys = scene_.system;
+    const unsigned n = sys.stateDim(), d = scene_.workspaceDim(), m = sys.controlDim();
+    const std::string &file = scene_.sourcePath;
+    if (sys.workspaceDim != d)
+        throw io::SceneError(file, "system", "model workspace dimension differs from the workspace");
+
+    space_ = std::make_shared<belief::BeliefStateSpace>(n, d, belief::makeMetric(scene_.planner.metric));
+    ompl::base::RealVectorBounds bounds(n);
+    for (unsigned i = 0; i < d; ++i)
+    {
+        bounds.setLow(i, scene_.workspaceLower[i]);
+        bounds.setHigh(i, scene_.workspaceUpper[i]);
+    }
+    if (n > d)
+    {
+        if (scene_.velocityLower.size() != static_cast<Eigen::Index>(n - d))
+            throw io::SceneError(file, "system.velocity_bounds",
+                                 "required: one pair for each of the " + std::to_string(n - d) + " non-position states");
+        for (unsigned i = d; i < n; ++i)
+        {
+            bounds.setLow(i, scene_.velocityLower[i - d]);
+            bounds.setHigh(i, scene_.velocityUpper[i - d]);
+        }
+    }
+    space_->setBounds(bounds);
+
+    belief::CovarianceSamplingOptions sampling;
+    sampling.lambdaMax = scene_.planner.lambdaMax.size() > 0 ? scene_.planner.lambdaMax : autoLambdaMax(scene_);
+    if (sampling.lambdaMax.size() != static_cast<Eigen::Index>(n))
+        throw io::SceneError(file, "planner.lambda_max", "needs one value per state dimension");
+    sampling.lambdaLow = Eigen::VectorXd::Constant(n, scene_.planner.lambdaLow);
+    sampling.pBias = scene_.planner.samplingBias;
+    space_->setCovarianceSampling(sampling);
+
+    auto cspace = std::make_shared<ompl::control::RealVectorControlSpace>(space_, m);
+    ompl::base::RealVectorBounds cbounds(m);
+    for (unsigned i = 0; i < m; ++i)
+    {
+        cbounds.setLow(i, scene_.controlLower[i]);
+        cbounds.setHigh(i, scene_.controlUpper[i]);
+    }
+    cspace->setBounds(cbounds);
+
+    si_ = std::make_shared<ompl::control::SpaceInformation>(space_, cspace);
+    auto measurements = std::make_shared<model::MeasurementModel>(scene_.measurementRegions);
+    propagator_ = std::make_shared<model::BeliefPropagator>(si_, sys, measurements);
+    si_->setStatePropagator(propagator_);
+    si_->setPropagationStepSize(sys.dt);
+    si_->setMinMaxControlDuration(scene_.minSteps, scene_.maxSteps);
+
+    std::vector<geometry::ConvexPolytope> parts;
+    for (std::size_t k = 0; k < scene_.obstacles.size(); ++k)
+    {
+        try
+        {
+            for (const auto &p : geometry::convexParts(scene_.obstacles[k].region, true))
+                parts.push_back(p.inflated(scene_.robotRadius));
+        }
+        catch (const std::invalid_argument &e)
+        {
+            throw io::SceneError(file, "obstacles[" + std::to_string(k) + "]", e.what());
+        }
+    }
+    obstacles_ = std::make_shared<risk::ObstacleSet>(std::move(parts), d);
+    risk::ChanceCheckerPtr chance;
+    try
+    {
+        risk::CheckerOptions options;
+        options.seed = scene_.planner.seed;
+        chance = risk::makeChecker(scene_.checker, obstacles_, 1.0 - scene_.pSafe, options);
+    }
+    catch (const std::invalid_argument &e)
+    {
+        throw io::SceneError(file, "chance", e.what());
+    }
+    checker_ = std::make_shared<risk::BeliefValidityChecker>(si_, chance);
+    si_->setStateValidityChecker(checker_);
+    si_->setup();
+
+    const auto goalParts = geometry::convexParts(scene_.goal, false);
+    if (goalParts.size() != 1)
+        throw io::SceneError(file, "goal", "the goal must be convex (a box, convex polygon or ball)");
+    goal_ = std::make_shared<risk::ChanceGoal>(si_, goalParts.front(), 1.0 - scene_.pSafe);
+
+    ompl::base::ScopedState<> start(space_);
+    auto *s = start->as<belief::BeliefStateSpace::StateType>();
+    Eigen::Map<Eigen::VectorXd>(s->mean(), n) = scene_.startMean;
+    Eigen::Map<Eigen::MatrixXd>(s->sigma(n), n, n) = scene_.startCovariance;
+    Eigen::Map<Eigen::MatrixXd>(s->lambda(n), n, n).setZero();
+    if (!space_->satisfiesBounds(start.get()))
+        throw io::SceneError(file, "start.mean", "outside the state bounds");
+    if (!checker_->isValid(start.get()))
+    {
+        std::ostringstream reason;
+        reason << "the start belief violates the chance constraint (collision bound "
+               << checker_->collisionBound(start.get()) << " > Delta " << 1.0 - scene_.pSafe << ")";
+        throw io::SceneError(file, "start", reason.str());
+    }
+
+    pdef_ = std::make_shared<ompl::base::ProblemDefinition>(si_);
+    pdef_->addStartState(start);
+    pdef_->setGoal(goal_);
+    pdef_->setOptimizationObjective(std::make_shared<PathLengthObjective>(si_));
+    setPlanner(scene_.planner.name);
+}
+
+void BeliefProblem::setPlanner(const std::string &name)
+{
+    PlannerConfig config;
+    config.goalBias = scene_.planner.goalBias;
+    config.selectionRadius = scene_.planner.selectionRadius;
+    config.pruningRadius = scene_.planner.pruningRadius;
+    try
+    {
+        planner_ = makePlanner(name, si_, config);
+    }
+    catch (const std::invalid_argument &e)
+    {
+        throw io::SceneError(scene_.sourcePath, "planner.name", e.what());
+    }
+    planner_->setProblemDefinition(pdef_);
+    scene_.planner.name = name;
+}
+
+Plan BeliefProblem::solve(double seconds, const std::function<void(const std::string &)> &progress,
+                          unsigned long long maxIterations)
+{
+    pdef_->clearSolutionPaths();
+    // OMPL's PDST crashes in clear() before setup(): clear only a planner that has run.
+    if (planner_->isSetup())
+        planner_->clear();
+    else
+        planner_->setup();
+    const auto t0 = Clock::now();
+    const auto end = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+    auto nextReport = t0 + std::chrono::seconds(1);
+    unsigned long long calls = 0;
+    auto *sst = dynamic_cast<BeliefSST *>(planner_.get());
+    // OMPL's control planners evaluate the termination condition once per iteration, so counting
+    // its calls counts iterations for planners that do not report them.
+    ompl::base::PlannerTerminationCondition ptc([&]() {
+        if (maxIterations > 0 && calls >= maxIterations)
+            return true;
+        ++calls;
+        const auto now = Clock::now();
+        if (now >= end)
+            return true;
+        if (progress && now >= nextReport)
+        {
+            nextReport += std::chrono::seconds(1);
+            std::ostringstream line;
+            line << std::chrono::duration<double>(now - t0).count() << " s: " << calls << " iterations";
+            if (sst != nullptr)
+                line << ", tree " << sst->treeSize() << ", best cost " << sst->bestCost();
+            progress(line.str());
+        }
+        return false;
+    });
+    const ompl::base::PlannerStatus status = planner_->solve(ptc);
+    const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+
+    Plan plan;
+    if (pdef_->hasSolution())
+    {
+        const auto path = pdef_->getSolutionPath()->as<ompl::control::PathControl>();
+        plan = makePlan(*path);
+        plan.exact = status == ompl::base::PlannerStatus::EXACT_SOLUTION && !pdef_->hasApproximateSolution() &&
+                     goal_->isSatisfied(path->getStates().back(), nullptr);
+    }
+    plan.solved = pdef_->hasSolution();
+    plan.scene = scene_.name;
+    plan.planner = scene_.planner.name;
+    plan.metric = space_->getMetric()->name();
+    plan.seed = scene_.planner.seed;
+    plan.pSafe = scene_.pSafe;
+    plan.checker = checker_->checker()->name();
+    plan.planningTime = elapsed;
+    if (sst != nullptr)
+    {
+        plan.timeToFirstSolution = sst->timeToFirstSolution();
+        plan.iterations = sst->iterations();
+        plan.costHistory = sst->costHistory();
+    }
+    else
+    {
+        plan.timeToFirstSolution = plan.exact ? elapsed : -1.0;
+        plan.iterations = calls;
+        if (plan.exact)
+            plan.costHistory.emplace_back(elapsed, plan.cost);
+    }
+
+    ompl::base::PlannerData data(si_);
+    planner_->getPlannerData(data);
+    plan.treeSize = data.numVertices();
+    const unsigned d = space_->workspaceDim();
+    for (unsigned v = 0; v < data.numVertices(); ++v)
+    {
+        std::vector<unsigned> out;
+        data.getEdges(v, out);
+        const double *a = data.getVertex(v).getState()->as<belief::BeliefStateSpace::StateType>()->mean();
+        for (unsigned w : out)
+        {
+            const double *b = data.getVertex(w).getState()->as<belief::BeliefStateSpace::StateType>()->mean();
+            plan.tree.push_back({Eigen::Map<const Eigen::VectorXd>(a, d), Eigen::Map<const Eigen::VectorXd>(b, d)});
+        }
+    }
+    return plan;
+}
+
+Plan BeliefProblem::makePlan(const ompl::control::PathControl &path) const
+{
+    Plan plan;
+    const unsigned n = space_->stateDim(), d = space_->workspaceDim(), m = si_->getControlSpace()->getDimension();
+    const double dt = scene_.system.dt;
+    std::vector<double> cur(n + 2 * n * n), next(n + 2 * n * n);
+    const double *s0 = path.getState(0)->as<belief::BeliefStateSpace::StateType>()->values;
+    std::copy(s0, s0 + cur.size(), cur.begin());
+
+    ompl::base::State *tmp = si_->allocState();
+    auto record = [&](unsigned step) {
+        auto *ts = tmp->as<belief::BeliefStateSpace::StateType>();
+        std::copy(cur.begin(), cur.end(), ts->values);
+        PlanState ps;
+        ps.step = step;
+        ps.mean = Eigen::Map<const Eigen::VectorXd>(cur.data(), n);
+        ps.sigma = Eigen::Map<const Eigen::MatrixXd>(cur.data() + n, n, n);
+        ps.lambda = Eigen::Map<const Eigen::MatrixXd>(cur.data() + n + n * n, n, n);
+        ps.collisionBound = checker_->collisionBound(tmp);
+        plan.maxCollisionBound = std::max(plan.maxCollisionBound, ps.collisionBound);
+        plan.states.push_back(std::move(ps));
+    };
+    record(0);
+    unsigned step = 0;
+    for (std::size_t k = 0; k < path.getControlCount(); ++k)
+    {
+        const double *u = path.getControl(k)->as<ompl::control::RealVectorControlSpace::ControlType>()->values;
+        const auto steps = static_cast<unsigned>(std::max(1L, std::lround(path.getControlDuration(k) / dt)));
+        plan.controls.push_back({Eigen::Map<const Eigen::VectorXd>(u, m), steps});
+        for (unsigned j = 0; j < steps; ++j)
+        {
+            propagator_->step(cur.data(), u, next.data());
+            double s2 = 0.0;
+            for (unsigned i = 0; i < d; ++i)
+                s2 += (next[i] - cur[i]) * (next[i] - cur[i]);
+            plan.cost += std::sqrt(s2);
+            cur.swap(next);
+            record(++step);
+        }
+    }
+    auto *ts = tmp->as<belief::BeliefStateSpace::StateType>();
+    std::copy(cur.begin(), cur.end(), ts->values);
+    plan.goalMissBound = goal_->missBound(tmp);
+    si_->freeState(tmp);
+    return plan;
+}
+}  // namespace gbt::planning

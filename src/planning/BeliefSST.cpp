@@ -1,0 +1,426 @@
+#include "gbt/planning/BeliefSST.h"
+
+#include "gbt/belief/BeliefStateSpace.h"
+#include "gbt/planning/PathLengthObjective.h"
+
+#include <cmath>
+#include <limits>
+#include <ompl/base/goals/GoalSampleableRegion.h>
+#include <ompl/control/PlannerData.h>
+#include <ompl/datastructures/NearestNeighborsGNATNoThreadSafety.h>
+#include <ompl/tools/config/SelfConfig.h>
+#include <ompl/util/Exception.h>
+
+namespace gbt::planning
+{
+struct BeliefSST::Motion
+{
+    ompl::base::State *state{nullptr};
+    ompl::control::Control *control{nullptr};
+    unsigned steps{0};
+    Motion *parent{nullptr};
+    unsigned numChildren{0};
+    double cost{0.0};
+    bool inactive{false};
+    std::size_t index{0};  // position in allMotions_
+};
+
+struct BeliefSST::Witness
+{
+    ompl::base::State *state{nullptr};
+    Motion *rep{nullptr};
+};
+
+namespace
+{
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t0)
+{
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+}  // namespace
+
+BeliefSST::BeliefSST(const ompl::control::SpaceInformationPtr &si)
+  : ompl::base::Planner(si, "BeliefSST"), siC_(si.get()), bestCost_(std::numeric_limits<double>::infinity())
+{
+    specs_.approximateSolutions = true;
+    specs_.optimizingPaths = true;
+    specs_.directed = true;
+    Planner::declareParam<double>("goal_bias", this, &BeliefSST::setGoalBias, &BeliefSST::getGoalBias, "0.:.05:1.");
+    Planner::declareParam<double>("selection_radius", this, &BeliefSST::setSelectionRadius,
+                                  &BeliefSST::getSelectionRadius, "0.:.1:100.");
+    Planner::declareParam<double>("pruning_radius", this, &BeliefSST::setPruningRadius, &BeliefSST::getPruningRadius,
+                                  "0.:.1:100.");
+    Planner::declareParam<double>("sampling_bias", this, &BeliefSST::setSamplingBias, &BeliefSST::getSamplingBias,
+                                  "0.:.05:1.");
+    addPlannerProgressProperty("best cost REAL", [this] { return std::to_string(bestCost_); });
+    addPlannerProgressProperty("time to first solution REAL", [this] { return std::to_string(timeToFirst_); });
+    addPlannerProgressProperty("iterations INTEGER", [this] { return std::to_string(iterations_); });
+    addPlannerProgressProperty("tree size INTEGER", [this] { return std::to_string(treeSize_); });
+}
+
+BeliefSST::~BeliefSST()
+{
+    clear();
+}
+
+void BeliefSST::setSamplingBias(double p)
+{
+    auto *space = dynamic_cast<belief::BeliefStateSpace *>(si_->getStateSpace().get());
+    if (space == nullptr)
+        throw ompl::Exception(getName(), "sampling_bias needs a BeliefStateSpace");
+    auto options = space->getCovarianceSampling();
+    options.pBias = p;
+    space->setCovarianceSampling(options);
+    sampler_.reset();
+}
+
+double BeliefSST::getSamplingBias() const
+{
+    const auto *space = dynamic_cast<const belief::BeliefStateSpace *>(si_->getStateSpace().get());
+    return space != nullptr ? space->getCovarianceSampling().pBias : 0.0;
+}
+
+void BeliefSST::setup()
+{
+    Planner::setup();
+    if (!nn_)
+        nn_ = std::make_shared<ompl::NearestNeighborsGNATNoThreadSafety<Motion *>>();
+    nn_->setDistanceFunction([this](const Motion *a, const Motion *b) { return distance(a, b); });
+    if (!witnesses_)
+        witnesses_ = std::make_shared<ompl::NearestNeighborsGNATNoThreadSafety<Witness *>>();
+    witnesses_->setDistanceFunction(
+        [this](const Witness *a, const Witness *b) { return si_->distance(a->state, b->state); });
+    if (pdef_ && pdef_->hasOptimizationObjective())
+        opt_ = pdef_->getOptimizationObjective();
+    else
+    {
+        opt_ = std::make_shared<PathLengthObjective>(si_);
+        if (pdef_)
+            pdef_->setOptimizationObjective(opt_);
+    }
+}
+
+double BeliefSST::distance(const Motion *a, const Motion *b) const
+{
+    return si_->distance(a->state, b->state);
+}
+
+void BeliefSST::clear()
+{
+    Planner::clear();
+    sampler_.reset();
+    controlSampler_.reset();
+    for (Motion *m : allMotions_)
+        freeMotion(m);
+    allMotions_.clear();
+    for (Motion *m : graveyard_)
+        freeMotion(m);
+    graveyard_.clear();
+    staleInNN_ = 0;
+    activeCount_ = 0;
+    if (witnesses_)
+    {
+        std::vector<Witness *> ws;
+        witnesses_->list(ws);
+        for (Witness *w : ws)
+        {
+            si_->freeState(w->state);
+            delete w;
+        }
+        witnesses_->clear();
+    }
+    if (nn_)
+        nn_->clear();
+    bestGoal_ = nullptr;
+    bestCost_ = std::numeric_limits<double>::infinity();
+    timeToFirst_ = -1.0;
+    iterations_ = 0;
+    treeSize_ = 0;
+    costHistory_.clear();
+}
+
+std::size_t BeliefSST::activeSize() const
+{
+    return activeCount_;
+}
+
+BeliefSST::Motion *BeliefSST::selectNode(Motion *sample)
+{
+    // The nearest-neighbour structure also holds inactive nodes (see rebuildIfStale()); they are
+    // skipped here, so only active nodes are ever selected, as SST requires.
+    std::vector<Motion *> near;
+    nn_->nearestR(sample, selectionRadius_, near);
+    Motion *best = nullptr;
+    for (Motion *m : near)
+        if (!m->inactive && (best == nullptr || m->cost < best->cost))
+            best = m;
+    if (best != nullptr)
+        return best;
+    for (std::size_t k = 4;; k *= 4)
+    {
+        nn_->nearestK(sample, k, near);
+        for (Motion *m : near)
+            if (!m->inactive)
+                return m;
+        if (k >= nn_->size())
+            return nullptr;
+    }
+}
+
+void BeliefSST::rebuildIfStale()
+{
+    // Removing from GNAT rebuilds the whole structure whenever a pivot goes, which would make
+    // every prune O(n log n). Inactive and pruned nodes therefore stay in the structure until
+    // they outnumber the active ones; then it is rebuilt from the active nodes (amortised
+    // O(log n) per iteration) and the pruned nodes are freed.
+    if (staleInNN_ < 1000 || staleInNN_ < activeCount_)
+        return;
+    nn_->clear();
+    std::vector<Motion *> active;
+    active.reserve(activeCount_);
+    for (Motion *m : allMotions_)
+        if (!m->inactive)
+            active.push_back(m);
+    nn_->add(active);
+    for (Motion *m : graveyard_)
+        freeMotion(m);
+    graveyard_.clear();
+    staleInNN_ = 0;
+}
+
+void BeliefSST::freeMotion(Motion *m)
+{
+    si_->freeState(m->state);
+    if (m->control != nullptr)
+        siC_->freeControl(m->control);
+    delete m;
+}
+
+BeliefSST::Witness *BeliefSST::findWitness(Motion *node)
+{
+    Witness probe;
+    probe.state = node->state;
+    if (witnesses_->size() > 0)
+    {
+        Witness *closest = witnesses_->nearest(&probe);
+        if (si_->distance(closest->state, node->state) <= pruningRadius_)
+            return closest;
+    }
+    auto *w = new Witness();
+    w->state = si_->cloneState(node->state);
+    witnesses_->add(w);
+    return w;
+}
+
+void BeliefSST::removeInactiveLeaves(Motion *node)
+{
+    // The SST prune step: an inactive node without children leaves the tree, and so on up.
+    // It is freed once the nearest-neighbour structure no longer refers to it.
+    while (node != nullptr && node->inactive && node->numChildren == 0)
+    {
+        Motion *parent = node->parent;
+        Motion *last = allMotions_.back();
+        allMotions_[node->index] = last;
+        last->index = node->index;
+        allMotions_.pop_back();
+        graveyard_.push_back(node);
+        --treeSize_;
+        if (parent != nullptr)
+            --parent->numChildren;
+        node = parent;
+    }
+}
+
+ompl::base::PlannerStatus BeliefSST::solve(const ompl::base::PlannerTerminationCondition &ptc)
+{
+    checkValidity();
+    const auto t0 = Clock::now();
+    ompl::base::Goal *goal = pdef_->getGoal().get();
+    auto *goalS = dynamic_cast<ompl::base::GoalSampleableRegion *>(goal);
+
+    while (const ompl::base::State *st = pis_.nextStart())
+    {
+        auto *m = new Motion();
+        m->state = si_->cloneState(st);
+        m->control = siC_->allocControl();
+        siC_->nullControl(m->control);
+        m->index = allMotions_.size();
+        allMotions_.push_back(m);
+        ++treeSize_;
+        ++activeCount_;
+        nn_->add(m);
+        findWitness(m)->rep = m;
+    }
+    if (nn_->size() == 0)
+    {
+        OMPL_ERROR("%s: There are no valid initial states!", getName().c_str());
+        return ompl::base::PlannerStatus::INVALID_START;
+    }
+    if (!sampler_)
+        sampler_ = si_->allocStateSampler();
+    auto csampler = siC_->allocControlSampler();
+    OMPL_INFORM("%s: Starting planning with %u states already in datastructure", getName().c_str(), nn_->size());
+
+    const double stepSize = siC_->getPropagationStepSize();
+    const unsigned minSteps = siC_->getMinControlDuration();
+    const unsigned maxSteps = siC_->getMaxControlDuration();
+    const auto *space = si_->getStateSpace()->as<belief::BeliefStateSpace>();
+    const unsigned d = space->workspaceDim();
+    const auto propagator = siC_->getStatePropagator();
+
+    Motion sample;
+    sample.state = si_->allocState();
+    ompl::control::Control *control = siC_->allocControl();
+    ompl::base::State *cur = si_->allocState();
+    ompl::base::State *next = si_->allocState();
+    std::vector<double> stepLengths;
+    std::unique_ptr<ompl::control::PathControl> solution;
+
+    while (!ptc)
+    {
+        ++iterations_;
+        if (goalS != nullptr && rng_.uniform01() < goalBias_ && goalS->canSample())
+            goalS->sampleGoal(sample.state);
+        else
+            sampler_->sampleUniform(sample.state);
+
+        Motion *selected = selectNode(&sample);
+        if (selected == nullptr)
+            break;
+
+        // Monte-Carlo propagation: a random control for a random number of steps, the chance
+        // constraint checked after every step; the valid prefix is kept if long enough.
+        csampler->sample(control);
+        const unsigned steps = rng_.uniformInt(minSteps, maxSteps);
+        si_->copyState(cur, selected->state);
+        unsigned done = 0;
+        double length = 0.0;
+        for (; done < steps; ++done)
+        {
+            propagator->propagate(cur, control, stepSize, next);
+            if (!si_->isValid(next))
+                break;
+            const double *a = cur->as<belief::BeliefStateSpace::StateType>()->mean();
+            const double *b = next->as<belief::BeliefStateSpace::StateType>()->mean();
+            double s2 = 0.0;
+            for (unsigned i = 0; i < d; ++i)
+                s2 += (a[i] - b[i]) * (a[i] - b[i]);
+            length += std::sqrt(s2);
+            std::swap(cur, next);
+        }
+        if (done < minSteps || done == 0)
+            continue;
+
+        const double cost = selected->cost + length;
+        auto *candidate = new Motion();
+        candidate->state = si_->cloneState(cur);
+        Witness *w = findWitness(candidate);
+        if (w->rep != nullptr && !(cost < w->rep->cost))
+        {
+            si_->freeState(candidate->state);
+            delete candidate;
+            continue;
+        }
+
+        candidate->control = siC_->cloneControl(control);
+        candidate->steps = done;
+        candidate->parent = selected;
+        candidate->cost = cost;
+        candidate->index = allMotions_.size();
+        allMotions_.push_back(candidate);
+        ++treeSize_;
+        ++activeCount_;
+        ++selected->numChildren;
+        nn_->add(candidate);
+
+        Motion *old = w->rep;
+        w->rep = candidate;
+        if (old != nullptr)
+        {
+            old->inactive = true;
+            --activeCount_;
+            ++staleInNN_;
+            removeInactiveLeaves(old);
+            rebuildIfStale();
+        }
+
+        double dist = 0.0;
+        if (goal->isSatisfied(candidate->state, &dist) && cost < bestCost_)
+        {
+            bestCost_ = cost;
+            const double t = secondsSince(t0);
+            if (timeToFirst_ < 0.0)
+                timeToFirst_ = t;
+            costHistory_.emplace_back(t, cost);
+            std::vector<Motion *> chain;
+            for (Motion *m = candidate; m != nullptr; m = m->parent)
+                chain.push_back(m);
+            solution = std::make_unique<ompl::control::PathControl>(si_);
+            solution->append(chain.back()->state);
+            for (auto it = chain.rbegin() + 1; it != chain.rend(); ++it)
+                solution->append((*it)->state, (*it)->control, (*it)->steps * stepSize);
+            OMPL_DEBUG("%s: solution of cost %.3f after %.3f s", getName().c_str(), cost, t);
+        }
+    }
+
+    si_->freeState(sample.state);
+    si_->freeState(cur);
+    si_->freeState(next);
+    siC_->freeControl(control);
+
+    if (solution)
+    {
+        ompl::base::PlannerSolution psol(ompl::base::PathPtr(solution.release()));
+        psol.setPlannerName(getName());
+        psol.setOptimized(opt_, ompl::base::Cost(bestCost_), false);
+        pdef_->addSolutionPath(psol);
+        OMPL_INFORM("%s: %zu nodes (%zu active), %llu iterations, best cost %.3f", getName().c_str(), treeSize_,
+                    activeSize(), iterations_, bestCost_);
+        return {true, false};
+    }
+
+    // No exact solution: the active node closest to the goal, as an approximate solution.
+    Motion *closest = nullptr;
+    double closestDist = std::numeric_limits<double>::infinity();
+    for (Motion *m : allMotions_)
+    {
+        double dist = 0.0;
+        goal->isSatisfied(m->state, &dist);
+        if (dist < closestDist)
+        {
+            closestDist = dist;
+            closest = m;
+        }
+    }
+    if (closest == nullptr)
+        return ompl::base::PlannerStatus::TIMEOUT;
+    std::vector<Motion *> chain;
+    for (Motion *m = closest; m != nullptr; m = m->parent)
+        chain.push_back(m);
+    auto path = std::make_shared<ompl::control::PathControl>(si_);
+    path->append(chain.back()->state);
+    for (auto it = chain.rbegin() + 1; it != chain.rend(); ++it)
+        path->append((*it)->state, (*it)->control, (*it)->steps * stepSize);
+    pdef_->addSolutionPath(path, true, closestDist, getName());
+    OMPL_INFORM("%s: no exact solution; %zu nodes, %llu iterations", getName().c_str(), treeSize_, iterations_);
+    return {false, true};
+}
+
+void BeliefSST::getPlannerData(ompl::base::PlannerData &data) const
+{
+    Planner::getPlannerData(data);
+    const double stepSize = siC_->getPropagationStepSize();
+    for (const Motion *m : allMotions_)
+    {
+        if (m->parent == nullptr)
+            data.addStartVertex(ompl::base::PlannerDataVertex(m->state));
+        else if (auto *cd = dynamic_cast<ompl::control::PlannerData *>(&data))
+            cd->addEdge(ompl::base::PlannerDataVertex(m->parent->state), ompl::base::PlannerDataVertex(m->state),
+                        ompl::control::PlannerDataEdgeControl(m->control, m->steps * stepSize));
+        else
+            data.addEdge(ompl::base::PlannerDataVertex(m->parent->state), ompl::base::PlannerDataVertex(m->state));
+    }
+}
+}  // namespace gbt::planning

@@ -1,0 +1,48 @@
+#include "gbt/risk/BeliefValidityChecker.h"
+
+#include "gbt/belief/BeliefStateSpace.h"
+
+#include <stdexcept>
+
+namespace gbt::risk
+{
+WorkspaceBelief workspaceMarginal(const ompl::base::State *state, unsigned n, unsigned d)
+{
+    const auto *s = state->as<belief::BeliefStateSpace::StateType>();
+    WorkspaceBelief b;
+    b.mean.resize(d);
+    b.P.resize(d, d);
+    const double *S = s->sigma(n), *L = s->lambda(n);
+    for (unsigned c = 0; c < d; ++c)
+    {
+        b.mean[c] = s->mean()[c];
+        for (unsigned r = 0; r < d; ++r)
+            b.P(r, c) = S[r + c * n] + L[r + c * n];
+    }
+    return b;
+}
+
+BeliefValidityChecker::BeliefValidityChecker(const ompl::base::SpaceInformationPtr &si, ChanceCheckerPtr checker)
+  : ompl::base::StateValidityChecker(si), checker_(std::move(checker))
+{
+    const auto *space = dynamic_cast<const belief::BeliefStateSpace *>(si->getStateSpace().get());
+    if (space == nullptr)
+        throw std::invalid_argument("BeliefValidityChecker: the state space is not a BeliefStateSpace");
+    if (!checker_)
+        throw std::invalid_argument("BeliefValidityChecker: no checker");
+    n_ = space->stateDim();
+    d_ = space->workspaceDim();
+    if (checker_->obstacles()->dimension() != d_)
+        throw std::invalid_argument("BeliefValidityChecker: obstacles and state space differ in dimension");
+}
+
+bool BeliefValidityChecker::isValid(const ompl::base::State *state) const
+{
+    return si_->satisfiesBounds(state) && checker_->isSafe(workspaceMarginal(state, n_, d_));
+}
+
+double BeliefValidityChecker::collisionBound(const ompl::base::State *state) const
+{
+    return checker_->collisionBound(workspaceMarginal(state, n_, d_));
+}
+}  // namespace gbt::risk

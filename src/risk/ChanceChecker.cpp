@@ -1,0 +1,105 @@
+#include "gbt/risk/ChanceChecker.h"
+
+#include "gbt/risk/Checkers.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace gbt::risk
+{
+ObstacleSet::ObstacleSet(std::vector<geometry::ConvexPolytope> parts, unsigned dimension)
+  : parts_(std::move(parts)), d_(dimension)
+{
+    if (d_ != 2 && d_ != 3)
+        throw std::invalid_argument("ObstacleSet: workspace dimension must be 2 or 3");
+    faceBegin_.reserve(parts_.size() + 1);
+    faceBegin_.push_back(0);
+    for (const auto &p : parts_)
+    {
+        if (p.dimension() != d_)
+            throw std::invalid_argument("ObstacleSet: part of the wrong dimension");
+        for (unsigned f = 0; f < p.numFaces(); ++f)
+        {
+            for (unsigned k = 0; k < d_; ++k)
+                normals_.push_back(p.normals()(f, k));
+            offsets_.push_back(p.offsets()[f]);
+        }
+        faceBegin_.push_back(offsets_.size());
+    }
+}
+
+bool ObstacleSet::containsPoint(const double *x) const
+{
+    for (std::size_t j = 0; j < parts_.size(); ++j)
+    {
+        bool inside = true;
+        for (std::size_t f = faceBegin_[j]; f < faceBegin_[j + 1] && inside; ++f)
+        {
+            const double *a = normal(f);
+            double ax = 0.0;
+            for (unsigned k = 0; k < d_; ++k)
+                ax += a[k] * x[k];
+            inside = ax <= offsets_[f];
+        }
+        if (inside)
+            return true;
+    }
+    return false;
+}
+
+ChanceChecker::ChanceChecker(ObstacleSetPtr obstacles, double delta) : obstacles_(std::move(obstacles)), delta_(delta)
+{
+    if (!obstacles_)
+        throw std::invalid_argument("ChanceChecker: no obstacle set");
+    if (!(delta_ > 0.0 && delta_ < 1.0))
+        throw std::invalid_argument("ChanceChecker: risk budget Delta must lie in (0, 1)");
+}
+
+bool ChanceChecker::isSafe(const WorkspaceBelief &belief) const
+{
+    return collisionBound(belief) <= delta_;
+}
+
+double ChanceChecker::minStandardisedMargin(std::size_t j, const WorkspaceBelief &belief) const
+{
+    const ObstacleSet &obs = *obstacles_;
+    const unsigned d = obs.dimension();
+    const double *mu = belief.mean.data();
+    const double *P = belief.P.data();
+    double tmin = std::numeric_limits<double>::infinity();
+    for (std::size_t f = obs.faceBegin(j); f < obs.faceBegin(j + 1); ++f)
+    {
+        const double *a = obs.normal(f);
+        double am = 0.0, var = 0.0;
+        for (unsigned r = 0; r < d; ++r)
+        {
+            am += a[r] * mu[r];
+            double pa = 0.0;
+            for (unsigned c = 0; c < d; ++c)
+                pa += P[r + c * d] * a[c];
+            var += a[r] * pa;
+        }
+        const double margin = obs.offset(f) - am;
+        // A degenerate direction (var = 0) gives t = +-inf, i.e. probability 1 or 0 for the face.
+        const double t = var > 0.0 ? margin / std::sqrt(var)
+                                   : (margin >= 0.0 ? std::numeric_limits<double>::infinity()
+                                                    : -std::numeric_limits<double>::infinity());
+        tmin = std::min(tmin, t);
+    }
+    return tmin;
+}
+
+ChanceCheckerPtr makeChecker(const std::string &name, ObstacleSetPtr obstacles, double delta,
+                             const CheckerOptions &options)
+{
+    if (name == "sum_of_bounds")
+        return std::make_shared<SumOfBoundsChecker>(std::move(obstacles), delta);
+    if (name == "blackmore")
+        return std::make_shared<BlackmoreChecker>(std::move(obstacles), delta);
+    if (name == "monte_carlo")
+        return std::make_shared<MonteCarloChecker>(std::move(obstacles), delta, options.monteCarloSamples,
+                                                   options.monteCarloConfidence, options.seed);
+    throw std::invalid_argument("unknown checker '" + name + "' (expected sum_of_bounds, blackmore or monte_carlo)");
+}
+}  // namespace gbt::risk

@@ -1,0 +1,132 @@
+#include "gbt/risk/Checkers.h"
+
+#include "gbt/risk/Gaussian.h"
+
+#include <Eigen/Cholesky>
+#include <boost/math/special_functions/beta.hpp>
+#include <cstring>
+#include <functional>
+#include <random>
+#include <stdexcept>
+
+namespace gbt::risk
+{
+BlackmoreChecker::BlackmoreChecker(ObstacleSetPtr obstacles, double delta)
+  : ChanceChecker(std::move(obstacles), delta), threshold_(0.0)
+{
+    const std::size_t N = obstacles_->size();
+    if (N > 0)
+    {
+        // sqrt(2) erfinv(1 - 2 Delta / N) = Phi^-1(1 - Delta / N); 1 - 2 Delta / N lies in (-1, 1).
+        threshold_ = sqrt2ErfInv(1.0 - 2.0 * delta_ / static_cast<double>(N));
+    }
+}
+
+double BlackmoreChecker::collisionBound(const WorkspaceBelief &belief) const
+{
+    double worst = 0.0;
+    for (std::size_t j = 0; j < obstacles_->size(); ++j)
+        worst = std::max(worst, normalCdf(minStandardisedMargin(j, belief)));
+    return std::min(1.0, static_cast<double>(obstacles_->size()) * worst);
+}
+
+bool BlackmoreChecker::isSafe(const WorkspaceBelief &belief) const
+{
+    // Safe iff for every part some face has (a^T mu - b) / sigma >= threshold, i.e. the smallest
+    // standardised margin (b - a^T mu) / sigma is at most -threshold.
+    for (std::size_t j = 0; j < obstacles_->size(); ++j)
+        if (!(minStandardisedMargin(j, belief) <= -threshold_))
+            return false;
+    return true;
+}
+
+SumOfBoundsChecker::SumOfBoundsChecker(ObstacleSetPtr obstacles, double delta)
+  : ChanceChecker(std::move(obstacles), delta)
+{
+}
+
+double SumOfBoundsChecker::collisionBound(const WorkspaceBelief &belief) const
+{
+    double sum = 0.0;
+    for (std::size_t j = 0; j < obstacles_->size(); ++j)
+        sum += normalCdf(minStandardisedMargin(j, belief));
+    return std::min(1.0, sum);
+}
+
+bool SumOfBoundsChecker::isSafe(const WorkspaceBelief &belief) const
+{
+    double sum = 0.0;
+    for (std::size_t j = 0; j < obstacles_->size(); ++j)
+    {
+        sum += normalCdf(minStandardisedMargin(j, belief));
+        if (sum > delta_)
+            return false;
+    }
+    return true;
+}
+
+MonteCarloEstimate clopperPearson(std::size_t hits, std::size_t n, double confidence)
+{
+    if (n == 0 || hits > n || !(confidence > 0.0 && confidence < 1.0))
+        throw std::invalid_argument("clopperPearson: need 0 <= hits <= n, n > 0 and confidence in (0, 1)");
+    MonteCarloEstimate e;
+    e.samples = n;
+    e.hits = hits;
+    e.estimate = static_cast<double>(hits) / static_cast<double>(n);
+    const double alpha = 1.0 - confidence;
+    const auto k = static_cast<double>(hits), nn = static_cast<double>(n);
+    e.lower = hits == 0 ? 0.0 : boost::math::ibeta_inv(k, nn - k + 1.0, alpha / 2.0);
+    e.upper = hits == n ? 1.0 : boost::math::ibeta_inv(k + 1.0, nn - k, 1.0 - alpha / 2.0);
+    return e;
+}
+
+MonteCarloChecker::MonteCarloChecker(ObstacleSetPtr obstacles, double delta, std::size_t samples,
+                                     double confidence, std::uint64_t seed)
+  : ChanceChecker(std::move(obstacles), delta), samples_(samples), confidence_(confidence), seed_(seed)
+{
+    if (samples_ == 0)
+        throw std::invalid_argument("MonteCarloChecker: need at least one sample");
+    if (!(confidence_ > 0.0 && confidence_ < 1.0))
+        throw std::invalid_argument("MonteCarloChecker: confidence must lie in (0, 1)");
+}
+
+MonteCarloEstimate MonteCarloChecker::estimate(const WorkspaceBelief &belief, std::size_t samples) const
+{
+    const std::size_t n = samples == 0 ? samples_ : samples;
+    const auto d = belief.mean.size();
+    // Seed from the configured seed and the belief's bytes: repeatable and free of shared state.
+    std::uint64_t h = seed_ * 0x9E3779B97F4A7C15ULL;
+    auto mix = [&h](double v) {
+        std::uint64_t bits;
+        std::memcpy(&bits, &v, sizeof bits);
+        h ^= bits + 0x9E3779B97F4A7C15ULL + (h << 6) + (h >> 2);
+    };
+    for (Eigen::Index i = 0; i < d; ++i)
+        mix(belief.mean[i]);
+    for (Eigen::Index i = 0; i < belief.P.size(); ++i)
+        mix(belief.P.data()[i]);
+    std::mt19937_64 rng(h);
+    std::normal_distribution<double> normal;
+
+    const Eigen::LLT<WorkspaceMatrix> llt(belief.P);
+    if (llt.info() != Eigen::Success)
+        throw std::invalid_argument("MonteCarloChecker: covariance is not positive definite");
+    const WorkspaceMatrix L = llt.matrixL();
+    std::size_t hits = 0;
+    WorkspaceVector z(d), x(d);
+    for (std::size_t s = 0; s < n; ++s)
+    {
+        for (Eigen::Index i = 0; i < d; ++i)
+            z[i] = normal(rng);
+        x.noalias() = belief.mean + L * z;
+        if (obstacles_->containsPoint(x.data()))
+            ++hits;
+    }
+    return clopperPearson(hits, n, confidence_);
+}
+
+double MonteCarloChecker::collisionBound(const WorkspaceBelief &belief) const
+{
+    return estimate(belief).upper;
+}
+}  // namespace gbt::risk

@@ -1,0 +1,114 @@
+// The gbt command line: exit codes, files written, errors naming the key.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <sys/wait.h>
+
+namespace
+{
+namespace fs = std::filesystem;
+
+struct Result
+{
+    int code;
+    std::string output;
+};
+
+Result runCli(const std::string &args)
+{
+    const fs::path log = fs::temp_directory_path() / "gbt_cli_test.log";
+    const std::string cmd = std::string(GBT_CLI) + " " + args + " > " + log.string() + " 2>&1";
+    const int status = std::system(cmd.c_str());
+    std::ifstream in(log);
+    std::stringstream text;
+    text << in.rdbuf();
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+}
+
+std::string scene(const std::string &name)
+{
+    return std::string(GBT_SOURCE_DIR) + "/examples/scenes/" + name + ".yaml";
+}
+
+fs::path tempDir()
+{
+    const fs::path dir = fs::temp_directory_path() / "gbt_cli_test";
+    fs::create_directories(dir);
+    return dir;
+}
+}  // namespace
+
+TEST(CliTest, PlansSceneAndWritesPlanAndPicture)
+{
+    const fs::path dir = tempDir();
+    const fs::path json = dir / "p.json", svg = dir / "p.svg";
+    fs::remove(json);
+    fs::remove(svg);
+    const Result r = runCli("plan " + scene("env3_block") + " --time 1 --seed 3 -q --out " + json.string() +
+                            " --svg " + svg.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    ASSERT_TRUE(fs::exists(json));
+    ASSERT_TRUE(fs::exists(svg));
+    std::ifstream in(json);
+    const auto j = nlohmann::json::parse(in);
+    EXPECT_TRUE(j.at("solved").get<bool>());
+    EXPECT_TRUE(j.at("exact").get<bool>());
+    EXPECT_EQ(j.at("seed").get<int>(), 3);
+    EXPECT_LE(j.at("max_collision_bound").get<double>(), 0.05);
+    EXPECT_GT(j.at("states").size(), 1u);
+}
+
+TEST(CliTest, DefaultSceneIsPlannedWithoutArguments)
+{
+    const fs::path dir = tempDir();
+    const Result r = runCli("plan --time 0.5 -q --out " + (dir / "d.json").string() + " --svg " +
+                            (dir / "d.svg").string());
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("'default'"), std::string::npos) << r.output;
+}
+
+TEST(CliTest, BadSceneExitsTwoNamingTheKey)
+{
+    const fs::path bad = tempDir() / "bad.yaml";
+    {
+        std::ofstream out(bad);
+        out << "workspace: {bounds: [[0, 100], [0, 100]]}\nrobot: {radius: -1}\n";
+    }
+    const Result r = runCli("plan " + bad.string() + " --out '' --svg ''");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("robot.radius"), std::string::npos) << r.output;
+}
+
+TEST(CliTest, MissingSceneExitsTwo)
+{
+    const Result r = runCli("plan /nonexistent/scene.yaml --out '' --svg ''");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("/nonexistent/scene.yaml"), std::string::npos) << r.output;
+}
+
+TEST(CliTest, UnknownPlannerExitsTwo)
+{
+    const Result r = runCli("plan " + scene("env3_block") + " --planner nope --out '' --svg ''");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("planner"), std::string::npos) << r.output;
+}
+
+TEST(CliTest, NoSolutionInTimeExitsThree)
+{
+    // 20 ms on the narrow passage: far too short to get through the gap.
+    const fs::path json = tempDir() / "none.json";
+    const Result r = runCli("plan " + scene("env2_narrow_passage") + " --time 0.02 -q --svg '' --out " + json.string());
+    EXPECT_EQ(r.code, 3) << r.output;
+    std::ifstream in(json);
+    const auto j = nlohmann::json::parse(in);
+    EXPECT_FALSE(j.at("exact").get<bool>());
+}
+
+TEST(CliTest, BadOptionExitsTwo)
+{
+    EXPECT_EQ(runCli("plan --time notanumber").code, 2);
+}

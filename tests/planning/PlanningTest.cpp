@@ -1,0 +1,293 @@
+// End-to-end planning on the paper's three 2D environments and the 3D UAV scene, with fixed
+// seeds: the planners solve them, every step of every returned plan satisfies the chance
+// constraint when re-checked independently, and SST's pruning keeps its tree small.
+#include "gbt/io/PlanFile.h"
+#include "gbt/io/Scene.h"
+#include "gbt/planning/BeliefProblem.h"
+#include "gbt/planning/BeliefSST.h"
+#include "gbt/risk/Checkers.h"
+
+#include <filesystem>
+#include <gtest/gtest.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+namespace gbt::planning
+{
+namespace
+{
+std::string scenePath(const std::string &name)
+{
+    return std::string(GBT_SOURCE_DIR) + "/examples/scenes/" + name + ".yaml";
+}
+
+io::Scene loadQuiet(const std::string &name)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    return io::loadScene(scenePath(name));
+}
+
+/// Re-checks a plan independently of the planner: re-propagates the controls from the start,
+/// compares with the recorded steps, and bounds every step's collision probability and the goal
+/// miss probability with a freshly built sum_of_bounds checker on the scene's obstacles.
+void expectPlanSatisfiesChanceConstraints(const BeliefProblem &problem, const Plan &plan)
+{
+    const io::Scene &scene = problem.scene();
+    const double delta = 1.0 - scene.pSafe;
+    const unsigned n = scene.system.stateDim(), d = scene.workspaceDim();
+    ASSERT_FALSE(plan.states.empty());
+    unsigned steps = 0;
+    for (const auto &c : plan.controls)
+        steps += c.steps;
+    ASSERT_EQ(steps + 1, plan.states.size());
+    EXPECT_TRUE(plan.states.front().mean.isApprox(scene.startMean, 1e-12));
+    EXPECT_TRUE(plan.states.front().sigma.isApprox(scene.startCovariance, 1e-12));
+
+    std::vector<geometry::ConvexPolytope> parts;
+    for (const auto &o : scene.obstacles)
+        for (const auto &p : geometry::convexParts(o.region, true))
+            parts.push_back(p.inflated(scene.robotRadius));
+    const risk::SumOfBoundsChecker fresh(std::make_shared<risk::ObstacleSet>(parts, d), delta);
+
+    std::vector<double> x(n + 2 * n * n);
+    Eigen::Map<Eigen::VectorXd>(x.data(), n) = scene.startMean;
+    Eigen::Map<Eigen::MatrixXd>(x.data() + n, n, n) = scene.startCovariance;
+    Eigen::Map<Eigen::MatrixXd>(x.data() + n + n * n, n, n).setZero();
+    std::size_t k = 0;
+    double length = 0.0;
+    auto checkStep = [&](const PlanState &s) {
+        EXPECT_TRUE(s.mean.isApprox(Eigen::Map<const Eigen::VectorXd>(x.data(), n), 1e-9)) << "step " << k;
+        for (unsigned i = 0; i < n; ++i)
+        {
+            const double lo = i < d ? scene.workspaceLower[i] : scene.velocityLower[i - d];
+            const double hi = i < d ? scene.workspaceUpper[i] : scene.velocityUpper[i - d];
+            EXPECT_GE(s.mean[i], lo);
+            EXPECT_LE(s.mean[i], hi);
+        }
+        risk::WorkspaceBelief b;
+        b.mean = s.mean.head(d);
+        b.P = (s.sigma + s.lambda).topLeftCorner(d, d);
+        EXPECT_LE(fresh.collisionBound(b), delta) << "step " << s.step;
+        EXPECT_NEAR(fresh.collisionBound(b), s.collisionBound, 1e-12);
+    };
+    checkStep(plan.states[0]);
+    for (const auto &c : plan.controls)
+        for (unsigned j = 0; j < c.steps; ++j)
+        {
+            std::vector<double> next(x.size());
+            problem.propagator()->step(x.data(), c.u.data(), next.data());
+            length += (Eigen::Map<const Eigen::VectorXd>(next.data(), d) - Eigen::Map<const Eigen::VectorXd>(x.data(), d)).norm();
+            x.swap(next);
+            checkStep(plan.states[++k]);
+        }
+    EXPECT_NEAR(length, plan.cost, 1e-9 * std::max(1.0, length));
+
+    // Goal: P(x_T not in G) <= sum over the goal polytope's faces <= Delta.
+    const auto goal = geometry::convexParts(scene.goal, false).front();
+    const PlanState &last = plan.states.back();
+    const Eigen::VectorXd mu = last.mean.head(d);
+    const Eigen::MatrixXd P = (last.sigma + last.lambda).topLeftCorner(d, d);
+    double miss = 0.0;
+    for (unsigned f = 0; f < goal.numFaces(); ++f)
+    {
+        const Eigen::VectorXd a = goal.normals().row(f).transpose();
+        miss += 0.5 * std::erfc(-(a.dot(mu) - goal.offsets()[f]) / std::sqrt(a.dot(P * a)) / std::sqrt(2.0));
+    }
+    EXPECT_LE(miss, delta);
+    EXPECT_NEAR(miss, plan.goalMissBound, 1e-12);
+}
+
+/// Seeds OMPL's generator for the next problem. OMPL logs an error when a seed is set after
+/// random numbers were drawn in the process, but the new seed does take effect for generators
+/// created afterwards (IterationLimitedRunsAreRepeatable checks that), so the message is muted.
+void reseed(std::uint32_t seed)
+{
+    const auto level = ompl::msg::getLogLevel();
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    ompl::RNG::setSeed(seed);
+    ompl::msg::setLogLevel(level);
+}
+
+struct PlanRun
+{
+    std::string scene;
+    std::string planner;
+    unsigned long long iterations;
+};
+
+class SolvesEnvironment : public ::testing::TestWithParam<PlanRun>
+{
+};
+}  // namespace
+
+TEST_P(SolvesEnvironment, WithFixedSeedAndEveryStepSafe)
+{
+    const PlanRun run = GetParam();
+    io::Scene scene = loadQuiet(run.scene);
+    scene.planner.name = run.planner;
+    reseed(scene.planner.seed);
+    BeliefProblem problem(scene);
+    // Iteration-limited (not timed) so that the outcome does not depend on the machine's load.
+    const Plan plan = problem.solve(600.0, {}, run.iterations);
+    ASSERT_TRUE(plan.exact) << run.scene << " with " << run.planner << " after " << plan.iterations << " iterations";
+    EXPECT_GT(plan.timeToFirstSolution, 0.0);
+    EXPECT_LE(plan.maxCollisionBound, 1.0 - scene.pSafe);
+    expectPlanSatisfiesChanceConstraints(problem, plan);
+}
+
+// SST runs for its whole budget (it is anytime); RRT stops at its first solution.
+INSTANTIATE_TEST_SUITE_P(PaperEnvironments, SolvesEnvironment,
+                         ::testing::Values(PlanRun{"env1_open", "sst", 60000}, PlanRun{"env2_narrow_passage", "sst", 150000},
+                                           PlanRun{"env3_block", "sst", 30000}, PlanRun{"env1_open", "rrt", 2000000},
+                                           PlanRun{"env2_narrow_passage", "rrt", 2000000},
+                                           PlanRun{"env3_block", "rrt", 2000000},
+                                           PlanRun{"uav3d_double_integrator", "sst", 8000}),
+                         [](const auto &info) { return info.param.scene + "_" + info.param.planner; });
+
+TEST(BeliefSSTTest, PruningKeepsTreeSmallerThanRRT)
+{
+    // The same number of iterations on the narrow passage, with a goal that cannot be reached
+    // (a 0.5 m ball is below the start's own 2.2 m standard deviation), so neither planner
+    // stops early. RRT keeps every valid extension; SST keeps one node per witness.
+    io::Scene scene = loadQuiet("env2_narrow_passage");
+    scene.goal = geometry::Region::ball(Eigen::Vector2d(90, 90), 0.5);
+    std::size_t sizes[2];
+    for (int i = 0; i < 2; ++i)
+    {
+        scene.planner.name = i == 0 ? "sst" : "rrt";
+        reseed(3);
+        BeliefProblem problem(scene);
+        const Plan plan = problem.solve(60.0, {}, 20000);
+        EXPECT_FALSE(plan.exact);
+        sizes[i] = plan.treeSize;
+        if (i == 0)
+        {
+            const auto *sst = dynamic_cast<const BeliefSST *>(problem.planner().get());
+            ASSERT_NE(sst, nullptr);
+            EXPECT_LE(sst->activeSize(), sst->treeSize());
+            EXPECT_EQ(sst->treeSize(), plan.treeSize);
+        }
+    }
+    EXPECT_LT(sizes[0], sizes[1]) << "SST " << sizes[0] << " nodes, RRT " << sizes[1];
+}
+
+TEST(BeliefSSTTest, IterationLimitedRunsAreRepeatable)
+{
+    io::Scene scene = loadQuiet("env3_block");
+    double cost[2];
+    std::size_t tree[2];
+    for (int i = 0; i < 2; ++i)
+    {
+        reseed(42);
+        BeliefProblem problem(scene);
+        const Plan plan = problem.solve(60.0, {}, 3000);
+        cost[i] = plan.cost;
+        tree[i] = plan.treeSize;
+    }
+    EXPECT_EQ(cost[0], cost[1]);
+    EXPECT_EQ(tree[0], tree[1]);
+}
+
+TEST(BeliefSSTTest, CostImprovesMonotonically)
+{
+    io::Scene scene = loadQuiet("env3_block");
+    reseed(5);
+    BeliefProblem problem(scene);
+    const Plan plan = problem.solve(600.0, {}, 40000);
+    ASSERT_TRUE(plan.exact);
+    ASSERT_FALSE(plan.costHistory.empty());
+    for (std::size_t i = 1; i < plan.costHistory.size(); ++i)
+    {
+        EXPECT_GE(plan.costHistory[i].first, plan.costHistory[i - 1].first);
+        EXPECT_LT(plan.costHistory[i].second, plan.costHistory[i - 1].second);
+    }
+    EXPECT_NEAR(plan.costHistory.back().second, plan.cost, 1e-9 * plan.cost);
+    EXPECT_NEAR(plan.costHistory.front().first, plan.timeToFirstSolution, 1e-12);
+}
+
+TEST(BeliefProblemTest, OtherOmplControlPlannersRun)
+{
+    // EST, KPIECE1 and PDST need the default projection on the workspace position.
+    io::Scene scene = loadQuiet("env3_block");
+    for (const std::string name : {"est", "kpiece1", "pdst", "ompl_sst"})
+    {
+        scene.planner.name = name;
+        reseed(1);
+        BeliefProblem problem(scene);
+        const Plan plan = problem.solve(600.0, {}, 5000);
+        EXPECT_GT(plan.iterations, 0u) << name;
+        EXPECT_GT(plan.treeSize, 1u) << name;
+        if (plan.exact)
+            expectPlanSatisfiesChanceConstraints(problem, plan);
+    }
+}
+
+TEST(BeliefProblemTest, StartViolatingChanceConstraintIsRejected)
+{
+    io::Scene scene = loadQuiet("env2_narrow_passage");
+    scene.startMean = Eigen::Vector2d(46.5, 65);  // in the gap, 3.5 m from both walls
+    scene.startCovariance = Eigen::Matrix2d::Identity() * 25.0;
+    try
+    {
+        BeliefProblem problem(scene);
+        FAIL() << "expected a SceneError";
+    }
+    catch (const io::SceneError &e)
+    {
+        EXPECT_EQ(e.key(), "start");
+        EXPECT_NE(e.reason().find("chance constraint"), std::string::npos) << e.reason();
+    }
+}
+
+TEST(BeliefProblemTest, NonConvexGoalIsRejected)
+{
+    io::Scene scene = loadQuiet("env1_open");
+    scene.goal = geometry::Region::polygon({{80, 80}, {95, 80}, {95, 95}, {90, 95}, {90, 85}, {80, 85}});
+    EXPECT_THROW(BeliefProblem{scene}, io::SceneError);
+}
+
+TEST(BeliefProblemTest, AutoLambdaMaxFollowsTheDefinition)
+{
+    // Environment 1 (no obstacles): the best mean is the centre, where leaving [0, 100] has
+    // probability 2 Phi(-50 / sigma) = Delta, so lambda = (50 / Phi^-1(1 - Delta / 2))^2.
+    const io::Scene open = loadQuiet("env1_open");
+    const Eigen::VectorXd lm = autoLambdaMax(open);
+    const double z = 1.959963984540054;
+    for (int i = 0; i < 2; ++i)
+        EXPECT_NEAR(lm[i], (50.0 / z) * (50.0 / z), 0.02 * (50.0 / z) * (50.0 / z));
+    // A wall across the workspace, y in [40, 60]: the widest free band in y is 40 m, so
+    // lambda_y = (20 / z)^2, while x still spans the whole 100 m.
+    io::Scene walled = open;
+    walled.obstacles.push_back({geometry::Region::box(Eigen::Vector2d(0, 40), Eigen::Vector2d(100, 60))});
+    // The means tried are the centres of a 41 x 41 grid, at most h / 2 = 100 / 82 m from the
+    // best mean y = 20, so the margin found is at least 20 - h / 2 (and never above 20).
+    const Eigen::VectorXd w = autoLambdaMax(walled, 41);
+    const double h = 100.0 / 41.0;
+    EXPECT_GE(w[1], ((20.0 - h / 2) / z) * ((20.0 - h / 2) / z));
+    EXPECT_LE(w[1], 1.001 * (20.0 / z) * (20.0 / z));
+    EXPECT_NEAR(w[0], lm[0], 0.02 * lm[0]);
+}
+
+TEST(BeliefProblemTest, PlanFileRoundTripsARealPlan)
+{
+    io::Scene scene = loadQuiet("env3_block");
+    reseed(2);
+    BeliefProblem problem(scene);
+    const Plan plan = problem.solve(600.0, {}, 5000);
+    ASSERT_TRUE(plan.solved);
+    const auto file = std::filesystem::temp_directory_path() / "gbt_real_plan.json";
+    io::writePlan(plan, file.string());
+    const Plan back = io::readPlan(file.string());
+    ASSERT_EQ(back.states.size(), plan.states.size());
+    for (std::size_t i = 0; i < plan.states.size(); ++i)
+    {
+        EXPECT_EQ(back.states[i].mean, plan.states[i].mean);
+        EXPECT_EQ(back.states[i].sigma, plan.states[i].sigma);
+        EXPECT_EQ(back.states[i].lambda, plan.states[i].lambda);
+        EXPECT_EQ(back.states[i].collisionBound, plan.states[i].collisionBound);
+    }
+    EXPECT_EQ(back.cost, plan.cost);
+    EXPECT_EQ(back.controls.size(), plan.controls.size());
+    std::filesystem::remove(file);
+}
+}  // namespace gbt::planning

@@ -1,0 +1,265 @@
+// The shared suite every chance checker must pass: soundness against a Monte Carlo reference
+// on random beliefs (correlated covariances included) and random convex worlds in 2D and 3D.
+#include "gbt/risk/Checkers.h"
+#include "support/Random.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <gtest/gtest.h>
+#include <random>
+
+namespace gbt::risk
+{
+namespace
+{
+using geometry::ConvexPolytope;
+
+/// A random convex polygon: a regular k-gon, stretched and rotated, around centre c.
+ConvexPolytope randomConvexPolygon(std::mt19937 &rng, const Eigen::Vector2d &c)
+{
+    std::uniform_int_distribution<int> sides(3, 8);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const int k = sides(rng);
+    const double sx = 1.0 + 6.0 * u(rng), sy = 1.0 + 6.0 * u(rng), th = 2.0 * M_PI * u(rng);
+    const Eigen::Matrix2d R = Eigen::Rotation2Dd(th).toRotationMatrix();
+    std::vector<Eigen::Vector2d> v;
+    for (int i = 0; i < k; ++i)
+    {
+        const double a = 2.0 * M_PI * i / k;
+        v.push_back(c + R * Eigen::Vector2d(sx * std::cos(a), sy * std::sin(a)));
+    }
+    return ConvexPolytope::convexPolygon(v);
+}
+
+struct Case
+{
+    ObstacleSetPtr obstacles;
+    WorkspaceBelief belief;
+};
+
+/// Random worlds of 1-4 parts near a random belief whose covariance is correlated and whose
+/// eigenvalues span [0.05, 20].
+std::vector<Case> randomCases(unsigned d, int count, unsigned seed)
+{
+    std::mt19937 rng(seed);
+    std::uniform_int_distribution<int> parts(1, 4);
+    std::vector<Case> cases;
+    for (int c = 0; c < count; ++c)
+    {
+        Case k;
+        const Eigen::VectorXd mu = test::randomVector(rng, d, -5.0, 5.0);
+        std::vector<ConvexPolytope> polys;
+        const int np = parts(rng);
+        for (int j = 0; j < np; ++j)
+        {
+            const Eigen::VectorXd centre = mu + test::randomVector(rng, d, -8.0, 8.0);
+            if (d == 2 && j % 2 == 1)
+                polys.push_back(randomConvexPolygon(rng, centre));
+            else if (d == 3 && j % 2 == 1)
+                polys.push_back(ConvexPolytope::inscribedInBall(centre, 1.0 + 4.0 * std::abs(centre[0] - mu[0]) / 8.0));
+            else
+            {
+                const Eigen::VectorXd half = test::randomVector(rng, d, 0.5, 4.0);
+                polys.push_back(ConvexPolytope::box(centre - half, centre + half));
+            }
+        }
+        k.obstacles = std::make_shared<ObstacleSet>(std::move(polys), d);
+        k.belief.mean = mu;
+        k.belief.P = test::randomSpd(rng, d, 0.05, 20.0);
+        cases.push_back(std::move(k));
+    }
+    return cases;
+}
+
+// Family-wise error: each reference interval has two-sided confidence 1 - alpha / cases, so the
+// probability that any true probability lies below its reference lower limit is at most alpha
+// (Bonferroni); a sound bound is then below the lower limit only with that probability.
+constexpr double kFamilyAlpha = 1e-3;
+constexpr std::size_t kReferenceSamples = 20000;
+
+/// Counts the cases whose bound lies below the Monte Carlo reference's lower confidence limit.
+int countUnsound(const std::vector<Case> &cases,
+                 const std::function<ChanceCheckerPtr(const ObstacleSetPtr &)> &make)
+{
+    const double confidence = 1.0 - kFamilyAlpha / static_cast<double>(cases.size());
+    int unsound = 0;
+    for (std::size_t i = 0; i < cases.size(); ++i)
+    {
+        const auto &c = cases[i];
+        const auto checker = make(c.obstacles);
+        const MonteCarloChecker reference(c.obstacles, 0.05, kReferenceSamples, confidence, 1000 + i);
+        const MonteCarloEstimate mc = reference.estimate(c.belief);
+        if (checker->collisionBound(c.belief) < mc.lower)
+            ++unsound;
+    }
+    return unsound;
+}
+
+/// Blackmore's bound with the covariance's diagonal only, as in the paper's original code:
+/// unsound for correlated covariances. Used to show that the suite can fail.
+class DiagonalOnlyChecker : public ChanceChecker
+{
+public:
+    using ChanceChecker::ChanceChecker;
+    std::string name() const override { return "diagonal_only"; }
+    double collisionBound(const WorkspaceBelief &b) const override
+    {
+        WorkspaceBelief diag = b;
+        diag.P = b.P.diagonal().asDiagonal();
+        const SumOfBoundsChecker inner(obstacles_, delta_);
+        return inner.collisionBound(diag);
+    }
+};
+
+class CheckerSuite : public ::testing::TestWithParam<std::string>
+{
+protected:
+    ChanceCheckerPtr make(const ObstacleSetPtr &obstacles, double delta = 0.05) const
+    {
+        CheckerOptions options;
+        options.monteCarloSamples = 20000;
+        options.seed = 7;
+        return makeChecker(GetParam(), obstacles, delta, options);
+    }
+};
+}  // namespace
+
+TEST_P(CheckerSuite, BoundIsSoundAgainstMonteCarlo2D)
+{
+    const auto cases = randomCases(2, 150, 11);
+    EXPECT_EQ(countUnsound(cases, [this](const ObstacleSetPtr &o) { return make(o); }), 0);
+}
+
+TEST_P(CheckerSuite, BoundIsSoundAgainstMonteCarlo3D)
+{
+    const auto cases = randomCases(3, 100, 12);
+    EXPECT_EQ(countUnsound(cases, [this](const ObstacleSetPtr &o) { return make(o); }), 0);
+}
+
+TEST_P(CheckerSuite, BoundIsAProbability)
+{
+    for (const auto &c : randomCases(2, 50, 13))
+    {
+        const double b = make(c.obstacles)->collisionBound(c.belief);
+        EXPECT_GE(b, 0.0);
+        EXPECT_LE(b, 1.0);
+    }
+}
+
+TEST_P(CheckerSuite, NoObstaclesIsSafe)
+{
+    const auto empty = std::make_shared<ObstacleSet>(std::vector<ConvexPolytope>{}, 2);
+    WorkspaceBelief b;
+    b.mean = WorkspaceVector::Zero(2);
+    b.P = WorkspaceMatrix::Identity(2, 2);
+    const auto checker = make(empty);
+    // Exact checkers give 0; the Monte Carlo bound is the upper limit for zero hits.
+    EXPECT_LE(checker->collisionBound(b), clopperPearson(0, 20000, 0.99).upper);
+    EXPECT_TRUE(checker->isSafe(b));
+}
+
+TEST_P(CheckerSuite, MeanInsideObstacleIsUnsafe)
+{
+    const auto obs = std::make_shared<ObstacleSet>(
+        std::vector<ConvexPolytope>{ConvexPolytope::box(Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 1))}, 2);
+    WorkspaceBelief b;
+    b.mean = WorkspaceVector::Zero(2);
+    b.P = WorkspaceMatrix::Identity(2, 2) * 0.01;
+    EXPECT_FALSE(make(obs)->isSafe(b));
+}
+
+TEST_P(CheckerSuite, FarFromObstaclesIsSafe)
+{
+    const auto obs = std::make_shared<ObstacleSet>(
+        std::vector<ConvexPolytope>{ConvexPolytope::box(Eigen::Vector2d(10, 10), Eigen::Vector2d(12, 12))}, 2);
+    WorkspaceBelief b;
+    b.mean = WorkspaceVector::Zero(2);
+    b.P = WorkspaceMatrix::Identity(2, 2);
+    EXPECT_TRUE(make(obs)->isSafe(b));
+    EXPECT_LE(make(obs)->collisionBound(b), clopperPearson(0, 20000, 0.99).upper);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllCheckers, CheckerSuite, ::testing::Values("sum_of_bounds", "blackmore", "monte_carlo"),
+                         [](const auto &info) { return info.param; });
+
+TEST(CheckerSuiteControl, DiagonalOnlyBoundIsCaughtAsUnsound)
+{
+    // A 45-degree face 3 m from the mean and a covariance correlated along the face normal:
+    // true sigma along the normal is sqrt(1.95) = 1.40, the diagonal-only sigma is 1.
+    const Eigen::Vector2d n = Eigen::Vector2d(1, 1).normalized(), t = Eigen::Vector2d(1, -1).normalized();
+    const std::vector<Eigen::Vector2d> diamond{3 * n - 10 * t, 3 * n + 10 * t, 23 * n + 10 * t, 23 * n - 10 * t};
+    Case c;
+    c.obstacles =
+        std::make_shared<ObstacleSet>(std::vector<ConvexPolytope>{ConvexPolytope::convexPolygon(diamond)}, 2);
+    c.belief.mean = WorkspaceVector::Zero(2);
+    c.belief.P.resize(2, 2);
+    c.belief.P << 1.0, 0.95, 0.95, 1.0;
+    auto makeDiag = [](const ObstacleSetPtr &o) { return std::make_shared<DiagonalOnlyChecker>(o, 0.05); };
+    EXPECT_EQ(countUnsound({c}, makeDiag), 1);
+    EXPECT_EQ(countUnsound({c}, [](const ObstacleSetPtr &o) { return makeChecker("sum_of_bounds", o, 0.05); }), 0);
+}
+
+TEST(CheckerSuiteControl, DiagonalOnlyIsUnsoundOnRandomCorrelatedCases)
+{
+    auto makeDiag = [](const ObstacleSetPtr &o) { return std::make_shared<DiagonalOnlyChecker>(o, 0.05); };
+    EXPECT_GT(countUnsound(randomCases(2, 150, 11), makeDiag), 0);
+}
+
+TEST(CheckerOrder, SumOfBoundsNeverMoreConservativeThanBlackmore)
+{
+    for (unsigned d : {2u, 3u})
+        for (const auto &c : randomCases(d, 300, 21 + d))
+            for (double delta : {0.01, 0.05, 0.2})
+            {
+                const SumOfBoundsChecker sob(c.obstacles, delta);
+                const BlackmoreChecker bm(c.obstacles, delta);
+                EXPECT_LE(sob.collisionBound(c.belief), bm.collisionBound(c.belief) + 1e-15);
+                if (bm.isSafe(c.belief))
+                    EXPECT_TRUE(sob.isSafe(c.belief));
+                EXPECT_EQ(sob.isSafe(c.belief), sob.collisionBound(c.belief) <= delta);
+                // Blackmore's erfinv test and its bound agree away from the threshold.
+                const double b = bm.collisionBound(c.belief);
+                if (std::abs(b - delta) > 1e-9)
+                    EXPECT_EQ(bm.isSafe(c.belief), b <= delta) << b;
+            }
+}
+
+TEST(MonteCarloChecker, MatchesExactBoxProbability)
+{
+    // Axis-aligned box, diagonal covariance: P = prod_i [Phi((hi - mu) / s) - Phi((lo - mu) / s)].
+    const Eigen::Vector2d lo(0.5, -1.0), hi(2.0, 1.5);
+    const auto obs = std::make_shared<ObstacleSet>(std::vector<ConvexPolytope>{ConvexPolytope::box(lo, hi)}, 2);
+    WorkspaceBelief b;
+    b.mean = WorkspaceVector::Zero(2);
+    b.P = WorkspaceMatrix::Zero(2, 2);
+    b.P(0, 0) = 1.0;
+    b.P(1, 1) = 0.25;
+    const double exact = (std::erfc(-hi[0] / std::sqrt(2.0)) - std::erfc(-lo[0] / std::sqrt(2.0))) / 2.0 *
+                         (std::erfc(-hi[1] / 0.5 / std::sqrt(2.0)) - std::erfc(-lo[1] / 0.5 / std::sqrt(2.0))) / 2.0;
+    const MonteCarloChecker mc(obs, 0.05, 200000, 0.999, 3);
+    const auto e = mc.estimate(b);
+    EXPECT_LE(e.lower, exact);
+    EXPECT_GE(e.upper, exact);
+    EXPECT_EQ(mc.estimate(b).hits, e.hits) << "estimates must be repeatable";
+}
+
+TEST(MonteCarloChecker, ClopperPearsonEdgeCases)
+{
+    const auto none = clopperPearson(0, 100, 0.95);
+    EXPECT_EQ(none.lower, 0.0);
+    EXPECT_NEAR(none.upper, 1.0 - std::pow(0.025, 1.0 / 100.0), 1e-12);
+    const auto all = clopperPearson(100, 100, 0.95);
+    EXPECT_EQ(all.upper, 1.0);
+    EXPECT_NEAR(all.lower, std::pow(0.025, 1.0 / 100.0), 1e-12);
+    EXPECT_THROW(clopperPearson(3, 2, 0.95), std::invalid_argument);
+}
+
+TEST(CheckerFactory, RejectsBadSettings)
+{
+    const auto obs = std::make_shared<ObstacleSet>(std::vector<ConvexPolytope>{}, 2);
+    EXPECT_THROW(makeChecker("nope", obs, 0.05), std::invalid_argument);
+    EXPECT_THROW(makeChecker("sum_of_bounds", obs, 0.0), std::invalid_argument);
+    EXPECT_THROW(makeChecker("sum_of_bounds", obs, 1.0), std::invalid_argument);
+    EXPECT_THROW(makeChecker("sum_of_bounds", nullptr, 0.05), std::invalid_argument);
+}
+}  // namespace gbt::risk
