@@ -56,9 +56,10 @@ int runPlan(const PlanArgs &args)
 
     gbt::planning::BeliefProblem problem(scene);
     std::cerr << "gbt: planning '" << scene.name << "' with " << scene.planner.name << " ("
-              << problem.beliefSpace()->getMetric()->name() << ", p_safe " << scene.pSafe << ", "
-              << scene.checker << ") for " << scene.planner.time << " s\n";
-    auto progress = [&](const std::string &line) {
+              << problem.beliefSpace()->getMetric()->name() << ", p_safe " << scene.pSafe << ", " << scene.checker
+              << ") for " << scene.planner.time << " s\n";
+    auto progress = [&](const std::string &line)
+    {
         if (!args.quiet)
             std::cerr << "gbt: " << line << '\n';
     };
@@ -82,11 +83,11 @@ int runPlan(const PlanArgs &args)
               << ", max collision bound " << plan.maxCollisionBound << ", goal miss bound " << plan.goalMissBound
               << '\n';
     if (!args.out.empty() || wroteSvg)
-        std::cerr << "gbt: wrote " << (args.out.empty() ? "" : args.out) << (!args.out.empty() && wroteSvg ? " and " : "")
-                  << (wroteSvg ? args.svg : "") << '\n';
+        std::cerr << "gbt: wrote " << (args.out.empty() ? "" : args.out)
+                  << (!args.out.empty() && wroteSvg ? " and " : "") << (wroteSvg ? args.svg : "") << '\n';
     return plan.exact ? kSolved : kNoSolution;
 }
-}  // namespace
+} // namespace
 
 int main(int argc, char **argv)
 {

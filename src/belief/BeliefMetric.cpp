@@ -10,18 +10,12 @@ namespace gbt::belief
 {
 double WassersteinMetric::traceSqrtProductGeneral(const double *P1, const double *P2, unsigned n)
 {
-    // eig(P1 P2) = eig(L^T P2 L) with P1 = L L^T, a symmetric PSD matrix. Fixed maximum sizes
-    // keep every temporary on the stack.
-    constexpr int kMax = 12;
-    using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax>;
-    if (n > static_cast<unsigned>(kMax))
-        throw std::invalid_argument("WassersteinMetric: dimension above 12");
-    const Mat A = Eigen::Map<const Eigen::MatrixXd>(P1, n, n), B = Eigen::Map<const Eigen::MatrixXd>(P2, n, n);
-    const Eigen::LLT<Mat> llt(A);
-    const Mat L = llt.matrixL();
-    const Mat M = L.transpose() * B * L;
-    const Eigen::SelfAdjointEigenSolver<Mat> es(M, Eigen::EigenvaluesOnly);
-    const auto &ev = es.eigenvalues();
+    // eig(P1 P2) = eig(L^T P2 L) with P1 = L L^T, a symmetric PSD matrix.
+    const Eigen::Map<const Eigen::MatrixXd> A(P1, n, n), B(P2, n, n);
+    const Eigen::LLT<Eigen::MatrixXd> llt(A);
+    const Eigen::MatrixXd L = llt.matrixL();
+    const Eigen::MatrixXd M = L.transpose() * B * L;
+    const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M, Eigen::EigenvaluesOnly).eigenvalues();
     double s = 0.0;
     for (Eigen::Index i = 0; i < ev.size(); ++i)
         s += std::sqrt(std::max(0.0, ev[i]));
@@ -65,8 +59,7 @@ double WassersteinMetric::distance(const double *mu1, const double *P1, const do
     return std::sqrt(std::max(0.0, d2));
 }
 
-double EuclideanMetric::distance(const double *mu1, const double *, const double *mu2, const double *,
-                                 unsigned n) const
+double EuclideanMetric::distance(const double *mu1, const double *, const double *mu2, const double *, unsigned n) const
 {
     double d2 = 0.0;
     for (unsigned i = 0; i < n; ++i)
@@ -82,4 +75,4 @@ BeliefMetricPtr makeMetric(const std::string &name)
         return std::make_shared<EuclideanMetric>();
     throw std::invalid_argument("unknown metric '" + name + "' (expected wasserstein or euclidean)");
 }
-}  // namespace gbt::belief
+} // namespace gbt::belief

@@ -35,14 +35,14 @@ public:
 private:
     const BeliefStateSpace *space_;
 };
-}  // namespace
+} // namespace
 
 BeliefStateSpace::BeliefStateSpace(unsigned n, unsigned workspaceDim, BeliefMetricPtr metric)
   : n_(n), d_(workspaceDim), metric_(std::move(metric)), bounds_(n)
 {
     if (n == 0 || n > kMaxStateDim)
-        throw std::invalid_argument("BeliefStateSpace: state dimension must be in [1, " +
-                                    std::to_string(kMaxStateDim) + "]");
+        throw std::invalid_argument("BeliefStateSpace: state dimension must be in [1, " + std::to_string(kMaxStateDim) +
+                                    "]");
     if (workspaceDim == 0 || workspaceDim > n)
         throw std::invalid_argument("BeliefStateSpace: workspace dimension must be in [1, n]");
     if (!metric_)
@@ -74,7 +74,7 @@ void BeliefStateSpace::setCovarianceSampling(const CovarianceSamplingOptions &op
 {
     if (options.lambdaMax.size() != n_)
         throw std::invalid_argument("BeliefStateSpace: lambda_max must have one value per state dimension");
-    CovarianceSampler check(options);  // validates
+    CovarianceSampler check(options); // validates
     sampling_ = options;
 }
 
@@ -277,4 +277,4 @@ void BeliefStateSampler::sampleGaussian(ompl::base::State *state, const ompl::ba
         m[i] = std::clamp(rng_.gaussian(c[i], stdDev), b.low[i], b.high[i]);
     sampleCovariance(state);
 }
-}  // namespace gbt::belief
+} // namespace gbt::belief

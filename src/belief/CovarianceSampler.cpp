@@ -53,4 +53,4 @@ void CovarianceSampler::sample(ompl::RNG &rng, double *P) const
     out.noalias() = O * lambda.asDiagonal() * O.transpose();
     out = 0.5 * (out + out.transpose()).eval();
 }
-}  // namespace gbt::belief
+} // namespace gbt::belief

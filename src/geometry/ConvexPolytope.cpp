@@ -95,7 +95,7 @@ ConvexPolytope ConvexPolytope::convexPolygon(const std::vector<Eigen::Vector2d> 
     for (std::size_t i = 0; i < v.size(); ++i)
     {
         const Eigen::Vector2d e = v[(i + 1) % v.size()] - v[i];
-        normals.row(i) << e.y(), -e.x();  // outward for a counter-clockwise polygon
+        normals.row(i) << e.y(), -e.x(); // outward for a counter-clockwise polygon
         offsets[i] = normals.row(i).dot(v[i]);
         vertices.emplace_back(v[i]);
     }
@@ -116,7 +116,7 @@ ConvexPolytope regularPolygon(const Eigen::VectorXd &c, double circumradius)
     }
     return ConvexPolytope::convexPolygon(v);
 }
-}  // namespace
+} // namespace
 
 ConvexPolytope ConvexPolytope::inscribedInBall(const Eigen::VectorXd &c, double r)
 {
@@ -192,7 +192,7 @@ std::vector<Eigen::VectorXd> clipPolygon(const std::vector<Eigen::VectorXd> &pol
     }
     return out;
 }
-}  // namespace
+} // namespace
 
 ConvexPolytope ConvexPolytope::inflated(double r) const
 {
@@ -279,24 +279,24 @@ std::vector<ConvexPolytope> convexParts(const Region &region, bool overApproxima
 {
     switch (region.kind)
     {
-        case Region::Kind::Box:
-            return {ConvexPolytope::box(region.min, region.max)};
-        case Region::Kind::Polygon:
-        {
-            if (isConvexPolygon(region.vertices))
-                return {ConvexPolytope::convexPolygon(region.vertices)};
-            std::vector<ConvexPolytope> parts;
-            for (const auto &p : partitionConvex(region.vertices))
-                parts.push_back(ConvexPolytope::convexPolygon(p));
-            return parts;
-        }
-        case Region::Kind::Ball:
-            if (!overApproximate)
-                return {ConvexPolytope::inscribedInBall(region.center, region.radius)};
-            if (region.center.size() == 2)
-                return {regularPolygon(region.center, region.radius / std::cos(M_PI / kBallSides))};
-            return {ConvexPolytope::box(region.center.array() - region.radius, region.center.array() + region.radius)};
+    case Region::Kind::Box:
+        return {ConvexPolytope::box(region.min, region.max)};
+    case Region::Kind::Polygon:
+    {
+        if (isConvexPolygon(region.vertices))
+            return {ConvexPolytope::convexPolygon(region.vertices)};
+        std::vector<ConvexPolytope> parts;
+        for (const auto &p : partitionConvex(region.vertices))
+            parts.push_back(ConvexPolytope::convexPolygon(p));
+        return parts;
+    }
+    case Region::Kind::Ball:
+        if (!overApproximate)
+            return {ConvexPolytope::inscribedInBall(region.center, region.radius)};
+        if (region.center.size() == 2)
+            return {regularPolygon(region.center, region.radius / std::cos(M_PI / kBallSides))};
+        return {ConvexPolytope::box(region.center.array() - region.radius, region.center.array() + region.radius)};
     }
     return {};
 }
-}  // namespace gbt::geometry
+} // namespace gbt::geometry

@@ -15,4 +15,4 @@ std::vector<std::vector<Eigen::Vector2d>> partitionConvex(const std::vector<Eige
         throw std::invalid_argument("polygon is not simple (self-intersecting, repeated vertex or zero area)");
     return partitionConvexCgal(polygon);
 }
-}  // namespace gbt::geometry
+} // namespace gbt::geometry

@@ -36,12 +36,12 @@ unsigned Region::dimension() const
 {
     switch (kind)
     {
-        case Kind::Box:
-            return static_cast<unsigned>(min.size());
-        case Kind::Polygon:
-            return 2;
-        case Kind::Ball:
-            return static_cast<unsigned>(center.size());
+    case Kind::Box:
+        return static_cast<unsigned>(min.size());
+    case Kind::Polygon:
+        return 2;
+    case Kind::Ball:
+        return static_cast<unsigned>(center.size());
     }
     return 0;
 }
@@ -50,36 +50,36 @@ bool Region::contains(const double *x) const
 {
     switch (kind)
     {
-        case Kind::Box:
-            for (Eigen::Index i = 0; i < min.size(); ++i)
-                if (x[i] < min[i] || x[i] > max[i])
-                    return false;
-            return true;
-        case Kind::Ball:
+    case Kind::Box:
+        for (Eigen::Index i = 0; i < min.size(); ++i)
+            if (x[i] < min[i] || x[i] > max[i])
+                return false;
+        return true;
+    case Kind::Ball:
+    {
+        double s = 0.0;
+        for (Eigen::Index i = 0; i < center.size(); ++i)
+            s += (x[i] - center[i]) * (x[i] - center[i]);
+        return s <= radius * radius;
+    }
+    case Kind::Polygon:
+    {
+        // Crossing-number test on the closed polygon.
+        bool inside = false;
+        const std::size_t n = vertices.size();
+        for (std::size_t i = 0, j = n - 1; i < n; j = i++)
         {
-            double s = 0.0;
-            for (Eigen::Index i = 0; i < center.size(); ++i)
-                s += (x[i] - center[i]) * (x[i] - center[i]);
-            return s <= radius * radius;
-        }
-        case Kind::Polygon:
-        {
-            // Crossing-number test on the closed polygon.
-            bool inside = false;
-            const std::size_t n = vertices.size();
-            for (std::size_t i = 0, j = n - 1; i < n; j = i++)
+            const Eigen::Vector2d &a = vertices[i];
+            const Eigen::Vector2d &b = vertices[j];
+            if ((a.y() > x[1]) != (b.y() > x[1]))
             {
-                const Eigen::Vector2d &a = vertices[i];
-                const Eigen::Vector2d &b = vertices[j];
-                if ((a.y() > x[1]) != (b.y() > x[1]))
-                {
-                    const double xc = a.x() + (x[1] - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
-                    if (x[0] < xc)
-                        inside = !inside;
-                }
+                const double xc = a.x() + (x[1] - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+                if (x[0] < xc)
+                    inside = !inside;
             }
-            return inside;
         }
+        return inside;
+    }
     }
     return false;
 }
@@ -88,23 +88,23 @@ void Region::bounds(Eigen::VectorXd &lo, Eigen::VectorXd &hi) const
 {
     switch (kind)
     {
-        case Kind::Box:
-            lo = min;
-            hi = max;
-            return;
-        case Kind::Ball:
-            lo = center.array() - radius;
-            hi = center.array() + radius;
-            return;
-        case Kind::Polygon:
-            lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
-            hi = -lo;
-            for (const auto &v : vertices)
-            {
-                lo = lo.cwiseMin(v);
-                hi = hi.cwiseMax(v);
-            }
-            return;
+    case Kind::Box:
+        lo = min;
+        hi = max;
+        return;
+    case Kind::Ball:
+        lo = center.array() - radius;
+        hi = center.array() + radius;
+        return;
+    case Kind::Polygon:
+        lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+        hi = -lo;
+        for (const auto &v : vertices)
+        {
+            lo = lo.cwiseMin(v);
+            hi = hi.cwiseMax(v);
+        }
+        return;
     }
 }
 
@@ -113,17 +113,17 @@ std::string Region::describe() const
     std::ostringstream out;
     switch (kind)
     {
-        case Kind::Box:
-            out << "box";
-            for (Eigen::Index i = 0; i < min.size(); ++i)
-                out << (i ? "x" : " ") << '[' << min[i] << ',' << max[i] << ']';
-            break;
-        case Kind::Ball:
-            out << "ball r=" << radius;
-            break;
-        case Kind::Polygon:
-            out << "polygon (" << vertices.size() << " vertices)";
-            break;
+    case Kind::Box:
+        out << "box";
+        for (Eigen::Index i = 0; i < min.size(); ++i)
+            out << (i ? "x" : " ") << '[' << min[i] << ',' << max[i] << ']';
+        break;
+    case Kind::Ball:
+        out << "ball r=" << radius;
+        break;
+    case Kind::Polygon:
+        out << "polygon (" << vertices.size() << " vertices)";
+        break;
     }
     return out.str();
 }
@@ -158,7 +158,7 @@ bool segmentsIntersect(const Eigen::Vector2d &p1, const Eigen::Vector2d &q1, con
     return (d1 == 0 && onSegment(p1, p2, q1)) || (d2 == 0 && onSegment(p1, q2, q1)) ||
            (d3 == 0 && onSegment(p2, p1, q2)) || (d4 == 0 && onSegment(p2, q1, q2));
 }
-}  // namespace
+} // namespace
 
 bool isSimplePolygon(const std::vector<Eigen::Vector2d> &p)
 {
@@ -176,7 +176,7 @@ bool isSimplePolygon(const std::vector<Eigen::Vector2d> &p)
         {
             const std::size_t j2 = (j + 1) % n;
             if (j == i2 || j2 == i)
-                continue;  // adjacent edges share a vertex
+                continue; // adjacent edges share a vertex
             if (segmentsIntersect(p[i], p[i2], p[j], p[j2]))
                 return false;
         }
@@ -202,4 +202,4 @@ bool isConvexPolygon(const std::vector<Eigen::Vector2d> &p)
     }
     return sign != 0 && isSimplePolygon(p);
 }
-}  // namespace gbt::geometry
+} // namespace gbt::geometry

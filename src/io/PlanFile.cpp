@@ -303,13 +303,17 @@ planning::PlanState stateFromJson(const Json &j, const std::string &key)
     const Eigen::Index n = s.mean.size();
     if (s.sigma.rows() != n || s.sigma.cols() != n)
     {
-        bad(join(key, "sigma"), "expected a " + std::to_string(n) + "x" + std::to_string(n) + " matrix (the size of "
-                                    "the mean), got " + shape(s.sigma));
+        bad(join(key, "sigma"), "expected a " + std::to_string(n) + "x" + std::to_string(n) +
+                                    " matrix (the size of "
+                                    "the mean), got " +
+                                    shape(s.sigma));
     }
     if (s.lambda.rows() != n || s.lambda.cols() != n)
     {
-        bad(join(key, "lambda"), "expected a " + std::to_string(n) + "x" + std::to_string(n) + " matrix (the size of "
-                                     "the mean), got " + shape(s.lambda));
+        bad(join(key, "lambda"), "expected a " + std::to_string(n) + "x" + std::to_string(n) +
+                                     " matrix (the size of "
+                                     "the mean), got " +
+                                     shape(s.lambda));
     }
     return s;
 }
@@ -327,7 +331,7 @@ std::string fileError(const std::string &what, const std::string &path)
 {
     return what + " plan file '" + path + "': " + std::strerror(errno);
 }
-}  // namespace
+} // namespace
 
 std::string planToJson(const planning::Plan &plan)
 {
@@ -420,14 +424,13 @@ planning::Plan planFromJson(const std::string &json)
     const double nan = std::numeric_limits<double>::quiet_NaN();
     plan.pSafe = nullableNumber(member(j, "", "p_safe"), "p_safe", nan);
     plan.checker = string(member(j, "", "checker"), "checker");
-    plan.timeToFirstSolution =
-        nullableNumber(member(j, "", "time_to_first_solution"), "time_to_first_solution", -1.0);
+    plan.timeToFirstSolution = nullableNumber(member(j, "", "time_to_first_solution"), "time_to_first_solution", -1.0);
     plan.planningTime = nullableNumber(member(j, "", "planning_time"), "planning_time", nan);
     plan.cost = nullableNumber(member(j, "", "cost"), "cost", std::numeric_limits<double>::infinity());
-    plan.iterations = nonNegativeInteger(member(j, "", "iterations"), "iterations",
-                                         std::numeric_limits<unsigned long long>::max());
-    plan.treeSize = nonNegativeInteger(member(j, "", "tree_size"), "tree_size",
-                                       std::numeric_limits<unsigned long long>::max());
+    plan.iterations =
+        nonNegativeInteger(member(j, "", "iterations"), "iterations", std::numeric_limits<unsigned long long>::max());
+    plan.treeSize =
+        nonNegativeInteger(member(j, "", "tree_size"), "tree_size", std::numeric_limits<unsigned long long>::max());
 
     const Json &states = array(member(j, "", "states"), "states");
     for (std::size_t i = 0; i < states.size(); ++i)
@@ -436,8 +439,8 @@ planning::Plan planFromJson(const std::string &json)
         plan.states.push_back(stateFromJson(states[i], key));
         if (plan.states.back().mean.size() != plan.states.front().mean.size())
         {
-            bad(key + ".mean", "has " + std::to_string(plan.states.back().mean.size()) + " entries, states[0].mean has " +
-                                   std::to_string(plan.states.front().mean.size()));
+            bad(key + ".mean", "has " + std::to_string(plan.states.back().mean.size()) +
+                                   " entries, states[0].mean has " + std::to_string(plan.states.front().mean.size()));
         }
     }
 
@@ -458,8 +461,8 @@ planning::Plan planFromJson(const std::string &json)
     if (totalSteps != expectedSteps)
     {
         bad("controls", "the controls apply " + std::to_string(totalSteps) + " steps in all, but 'states' holds " +
-                            std::to_string(plan.states.size()) + " states (expected " +
-                            std::to_string(expectedSteps) + " steps)");
+                            std::to_string(plan.states.size()) + " states (expected " + std::to_string(expectedSteps) +
+                            " steps)");
     }
 
     plan.goalMissBound = nullableNumber(member(j, "", "goal_miss_bound"), "goal_miss_bound", nan);
@@ -477,8 +480,9 @@ planning::Plan planFromJson(const std::string &json)
             {
                 bad(key, "expected a [seconds, cost] pair");
             }
-            plan.costHistory.emplace_back(nullableNumber(pair[0], indexed(key, 0), nan),
-                                          nullableNumber(pair[1], indexed(key, 1), std::numeric_limits<double>::infinity()));
+            plan.costHistory.emplace_back(
+                nullableNumber(pair[0], indexed(key, 0), nan),
+                nullableNumber(pair[1], indexed(key, 1), std::numeric_limits<double>::infinity()));
         }
     }
     return plan;
@@ -522,4 +526,4 @@ planning::Plan readPlan(const std::string &path)
         throw std::runtime_error(path + ": " + e.what());
     }
 }
-}  // namespace gbt::io
+} // namespace gbt::io

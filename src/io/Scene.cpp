@@ -25,7 +25,7 @@ std::string composeMessage(const std::string &file, const std::string &key, cons
         return file + ": " + reason;
     return file + ": " + key + ": " + reason;
 }
-}  // namespace
+} // namespace
 
 SceneError::SceneError(const std::string &file, const std::string &key, const std::string &reason)
   : std::runtime_error(composeMessage(file, key, reason)), key_(key), reason_(reason)
@@ -221,9 +221,9 @@ private:
     /// \brief A matrix given as a list of rows; rows/cols < 0 mean "any".
     Eigen::MatrixXd matrix(const YAML::Node &node, const std::string &path, Eigen::Index rows, Eigen::Index cols) const
     {
-        const std::string expected =
-            rows >= 0 && cols >= 0 ? "expected a " + shape(rows, cols) + " matrix (a list of rows)"
-                                   : "expected a matrix (a list of rows of equal length)";
+        const std::string expected = rows >= 0 && cols >= 0
+                                         ? "expected a " + shape(rows, cols) + " matrix (a list of rows)"
+                                         : "expected a matrix (a list of rows of equal length)";
         if (!node.IsSequence() || node.size() == 0 || (rows >= 0 && static_cast<Eigen::Index>(node.size()) != rows))
             fail(path, expected);
         const Eigen::Index r = static_cast<Eigen::Index>(node.size());
@@ -320,8 +320,8 @@ private:
         const Eigen::VectorXd hi = vector(require(node, path, "max"), join(path, "max"), d_);
         for (unsigned i = 0; i < d_; ++i)
             if (!(lo[i] < hi[i]))
-                fail(path, "empty box: min[" + std::to_string(i) + "] = " + formatNumber(lo[i]) +
-                               " is not below max[" + std::to_string(i) + "] = " + formatNumber(hi[i]));
+                fail(path, "empty box: min[" + std::to_string(i) + "] = " + formatNumber(lo[i]) + " is not below max[" +
+                               std::to_string(i) + "] = " + formatNumber(hi[i]));
         return geometry::Region::box(lo, hi);
     }
 
@@ -486,10 +486,10 @@ private:
                 if (!gain.IsMap())
                     fail(gainPath, "double_integrator takes LQR weights: {state_weight: ..., control_weight: ...}");
                 checkKeys(gain, gainPath, {"state_weight", "control_weight"});
-                const Eigen::MatrixXd Wx = psdScalarOrMatrix(require(gain, gainPath, "state_weight"),
-                                                             join(gainPath, "state_weight"), 2 * d);
-                const Eigen::MatrixXd Wu = spdScalarOrMatrix(require(gain, gainPath, "control_weight"),
-                                                             join(gainPath, "control_weight"), d);
+                const Eigen::MatrixXd Wx =
+                    psdScalarOrMatrix(require(gain, gainPath, "state_weight"), join(gainPath, "state_weight"), 2 * d);
+                const Eigen::MatrixXd Wu =
+                    spdScalarOrMatrix(require(gain, gainPath, "control_weight"), join(gainPath, "control_weight"), d);
                 try
                 {
                     system = model::doubleIntegrator(d, dt, Q, Wx, Wu);
@@ -554,8 +554,7 @@ private:
             if (hi > limit)
                 fail("system.steps", "max is too large (got " + std::to_string(hi) + ")");
             if (lo > hi)
-                fail("system.steps",
-                     "min = " + std::to_string(lo) + " is larger than max = " + std::to_string(hi));
+                fail("system.steps", "min = " + std::to_string(lo) + " is larger than max = " + std::to_string(hi));
             scene.minSteps = static_cast<unsigned>(lo);
             scene.maxSteps = static_cast<unsigned>(hi);
         }
@@ -634,8 +633,8 @@ private:
             if (lo[i] < scene.workspaceLower[i] || hi[i] > scene.workspaceUpper[i])
                 fail("goal", "the goal region is not inside the workspace (axis " + std::to_string(i) + ": [" +
                                  formatNumber(lo[i]) + ", " + formatNumber(hi[i]) + "] is not inside [" +
-                                 formatNumber(scene.workspaceLower[i]) + ", " +
-                                 formatNumber(scene.workspaceUpper[i]) + "])");
+                                 formatNumber(scene.workspaceLower[i]) + ", " + formatNumber(scene.workspaceUpper[i]) +
+                                 "])");
     }
 
     void parseChance(const YAML::Node &node, Scene &scene) const
@@ -715,15 +714,15 @@ private:
             else if (lm.IsSequence())
             {
                 if (lm.size() != n)
-                    fail("planner.lambda_max", "expected auto, a positive number or a list of " + std::to_string(n) +
-                                                   " positive numbers");
+                    fail("planner.lambda_max",
+                         "expected auto, a positive number or a list of " + std::to_string(n) + " positive numbers");
                 ps.lambdaMax.resize(n);
                 for (unsigned i = 0; i < n; ++i)
                     ps.lambdaMax[i] = positive(lm[i], at("planner.lambda_max", i));
             }
             else
-                fail("planner.lambda_max", "expected auto, a positive number or a list of " + std::to_string(n) +
-                                               " positive numbers");
+                fail("planner.lambda_max",
+                     "expected auto, a positive number or a list of " + std::to_string(n) + " positive numbers");
         }
         if (node["selection_radius"].IsDefined())
             ps.selectionRadius = positive(node["selection_radius"], "planner.selection_radius");
@@ -762,7 +761,7 @@ Scene parseDocument(const std::string &yamlText, const std::string &file, const 
         parser.fail("", std::string("YAML error: ") + e.what());
     }
 }
-}  // namespace
+} // namespace
 
 Scene loadScene(const std::string &path)
 {
@@ -786,4 +785,4 @@ Scene parseScene(const std::string &yamlText, const std::string &origin)
     const bool inMemory = origin.empty() || origin.front() == '<';
     return parseDocument(yamlText, origin, inMemory ? std::string() : origin);
 }
-}  // namespace gbt::io
+} // namespace gbt::io

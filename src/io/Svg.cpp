@@ -81,30 +81,30 @@ std::string escape(const std::string &text)
     {
         switch (c)
         {
-            case '&':
-                out += "&amp;";
-                break;
-            case '<':
-                out += "&lt;";
-                break;
-            case '>':
-                out += "&gt;";
-                break;
-            case '"':
-                out += "&quot;";
-                break;
-            case '\'':
-                out += "&apos;";
-                break;
-            default:
-                if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r')
-                {
-                    out += '?';
-                }
-                else
-                {
-                    out += c;
-                }
+        case '&':
+            out += "&amp;";
+            break;
+        case '<':
+            out += "&lt;";
+            break;
+        case '>':
+            out += "&gt;";
+            break;
+        case '"':
+            out += "&quot;";
+            break;
+        case '\'':
+            out += "&apos;";
+            break;
+        default:
+            if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r')
+            {
+                out += '?';
+            }
+            else
+            {
+                out += c;
+            }
         }
     }
     return out;
@@ -131,25 +131,25 @@ void drawRegion(std::ostream &out, const Frame &f, const geometry::Region &regio
     const std::string attrs = "class=\"" + cls + "\" " + style;
     switch (region.kind)
     {
-        case geometry::Region::Kind::Box:
-            out << "<rect " << attrs << " x=\"" << num(f.x(region.min[0])) << "\" y=\"" << num(f.y(region.max[1]))
-                << "\" width=\"" << num((region.max[0] - region.min[0]) * f.scale) << "\" height=\""
-                << num((region.max[1] - region.min[1]) * f.scale) << "\"/>\n";
-            break;
-        case geometry::Region::Kind::Polygon:
+    case geometry::Region::Kind::Box:
+        out << "<rect " << attrs << " x=\"" << num(f.x(region.min[0])) << "\" y=\"" << num(f.y(region.max[1]))
+            << "\" width=\"" << num((region.max[0] - region.min[0]) * f.scale) << "\" height=\""
+            << num((region.max[1] - region.min[1]) * f.scale) << "\"/>\n";
+        break;
+    case geometry::Region::Kind::Polygon:
+    {
+        out << "<polygon " << attrs << " points=\"";
+        for (std::size_t i = 0; i < region.vertices.size(); ++i)
         {
-            out << "<polygon " << attrs << " points=\"";
-            for (std::size_t i = 0; i < region.vertices.size(); ++i)
-            {
-                out << (i ? " " : "") << f.point(region.vertices[i].x(), region.vertices[i].y());
-            }
-            out << "\"/>\n";
-            break;
+            out << (i ? " " : "") << f.point(region.vertices[i].x(), region.vertices[i].y());
         }
-        case geometry::Region::Kind::Ball:
-            out << "<circle " << attrs << " cx=\"" << num(f.x(region.center[0])) << "\" cy=\""
-                << num(f.y(region.center[1])) << "\" r=\"" << num(region.radius * f.scale) << "\"/>\n";
-            break;
+        out << "\"/>\n";
+        break;
+    }
+    case geometry::Region::Kind::Ball:
+        out << "<circle " << attrs << " cx=\"" << num(f.x(region.center[0])) << "\" cy=\"" << num(f.y(region.center[1]))
+            << "\" r=\"" << num(region.radius * f.scale) << "\"/>\n";
+        break;
     }
 }
 
@@ -171,7 +171,8 @@ void drawConvexOutline(std::ostream &out, const Frame &f, const geometry::Convex
         c += p;
     }
     c /= static_cast<double>(v.size());
-    std::sort(v.begin(), v.end(), [&c](const Eigen::Vector2d &a, const Eigen::Vector2d &b)
+    std::sort(v.begin(), v.end(),
+              [&c](const Eigen::Vector2d &a, const Eigen::Vector2d &b)
               { return std::atan2(a.y() - c.y(), a.x() - c.x()) < std::atan2(b.y() - c.y(), b.x() - c.x()); });
     out << "<polygon class=\"inflated\" fill=\"none\" stroke=\"" << kObstacleStroke
         << "\" stroke-width=\"1\" stroke-dasharray=\"4 3\" points=\"";
@@ -318,7 +319,7 @@ void checkPlan(const planning::Plan &plan)
         }
     }
 }
-}  // namespace
+} // namespace
 
 std::string sceneToSvg(const Scene &scene, const planning::Plan *plan, const SvgOptions &options)
 {
@@ -359,14 +360,14 @@ std::string sceneToSvg(const Scene &scene, const planning::Plan *plan, const Svg
         << "\" height=\"" << num(height) << "\" viewBox=\"0 0 " << num(options.widthPx) << " " << num(height)
         << "\" font-family=\"Helvetica, Arial, sans-serif\">\n";
     out << "<title>" << escape(title(scene, plan)) << "</title>\n";
-    out << "<defs><clipPath id=\"gbt-workspace\"><rect x=\"" << num(f.left) << "\" y=\"" << num(f.top)
-        << "\" width=\"" << num(f.width()) << "\" height=\"" << num(f.height()) << "\"/></clipPath></defs>\n";
+    out << "<defs><clipPath id=\"gbt-workspace\"><rect x=\"" << num(f.left) << "\" y=\"" << num(f.top) << "\" width=\""
+        << num(f.width()) << "\" height=\"" << num(f.height()) << "\"/></clipPath></defs>\n";
     out << "<rect x=\"0\" y=\"0\" width=\"" << num(options.widthPx) << "\" height=\"" << num(height)
         << "\" fill=\"#ffffff\"/>\n";
 
     out << "<g clip-path=\"url(#gbt-workspace)\">\n";
-    out << "<rect class=\"workspace\" x=\"" << num(f.left) << "\" y=\"" << num(f.top) << "\" width=\""
-        << num(f.width()) << "\" height=\"" << num(f.height()) << "\" fill=\"" << kNoMeasurementFill << "\"/>\n";
+    out << "<rect class=\"workspace\" x=\"" << num(f.left) << "\" y=\"" << num(f.top) << "\" width=\"" << num(f.width())
+        << "\" height=\"" << num(f.height()) << "\" fill=\"" << kNoMeasurementFill << "\"/>\n";
 
     for (const auto &m : scene.measurementRegions)
     {
@@ -403,8 +404,7 @@ std::string sceneToSvg(const Scene &scene, const planning::Plan *plan, const Svg
                 {
                     continue;
                 }
-                out << (first ? "" : " ") << "M" << f.point(e.from[0], e.from[1]) << "L"
-                    << f.point(e.to[0], e.to[1]);
+                out << (first ? "" : " ") << "M" << f.point(e.from[0], e.from[1]) << "L" << f.point(e.to[0], e.to[1]);
                 first = false;
             }
             out << "\"/>\n";
@@ -455,9 +455,8 @@ std::string sceneToSvg(const Scene &scene, const planning::Plan *plan, const Svg
         {
             continue;
         }
-        out << "<text class=\"measurement-label\" x=\"" << num(f.x(lo[0]) + 3.0) << "\" y=\""
-            << num(f.y(hi[1]) + 12.0) << "\" font-size=\"10\" fill=\"#555555\">tr R = " << value(m.R.trace())
-            << "</text>\n";
+        out << "<text class=\"measurement-label\" x=\"" << num(f.x(lo[0]) + 3.0) << "\" y=\"" << num(f.y(hi[1]) + 12.0)
+            << "\" font-size=\"10\" fill=\"#555555\">tr R = " << value(m.R.trace()) << "</text>\n";
     }
     out << "</g>\n";
 
@@ -491,4 +490,4 @@ void writeSvg(const Scene &scene, const planning::Plan *plan, const std::string 
         throw std::runtime_error("cannot write SVG file '" + path + "': " + std::strerror(errno));
     }
 }
-}  // namespace gbt::io
+} // namespace gbt::io

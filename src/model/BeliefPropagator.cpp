@@ -3,6 +3,7 @@
 #include "gbt/belief/BeliefStateSpace.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <cmath>
 #include <ompl/control/spaces/RealVectorControlSpace.h>
 #include <stdexcept>
@@ -29,12 +30,10 @@ BeliefPropagator::BeliefPropagator(const ompl::control::SpaceInformationPtr &si,
     closedLoop_ = system_.A - system_.B * system_.K;
 }
 
-template <int N, int M, int P>
-void BeliefPropagator::stepFixed(const double *in, const double *u, double *out) const
+template <int N, int M, int P> void BeliefPropagator::stepFixed(const double *in, const double *u, double *out) const
 {
     constexpr int kMax = static_cast<int>(belief::kMaxStateDim);
     constexpr int MN = N == Eigen::Dynamic ? kMax : N;
-    constexpr int MM = M == Eigen::Dynamic ? kMax : M;
     constexpr int MP = P == Eigen::Dynamic ? kMax : P;
     using VecN = Eigen::Matrix<double, N, 1, 0, MN, 1>;
     using MatNN = Eigen::Matrix<double, N, N, 0, MN, MN>;
@@ -68,10 +67,13 @@ void BeliefPropagator::stepFixed(const double *in, const double *u, double *out)
     {
         const CMap Rd(Rptr->data(), p, p);
         const MatPP R = Rd;
-        const MatPN CS = C * sigmaPrior;  // C Sigma-
+        const MatPN CS = C * sigmaPrior; // C Sigma-
         const MatPP S = CS * C.transpose() + R;
-        const Eigen::LLT<MatPP> llt(S);
-        const MatNP L = llt.solve(CS).transpose();  // Sigma- C^T S^-1 (Sigma- symmetric)
+        MatNP L; // Sigma- C^T S^-1 (Sigma- symmetric); S is SPD since R is
+        if constexpr (P != Eigen::Dynamic && P <= 3)
+            L = (S.inverse() * CS).transpose(); // Eigen's closed-form inverse for fixed p <= 3
+        else
+            L = Eigen::LLT<MatPP>(S).solve(CS).transpose();
         const MatNN IminusLC = MatNN::Identity(n, n) - L * C;
         sigmaNext = IminusLC * sigmaPrior * IminusLC.transpose() + L * R * L.transpose();
         lambdaNext += L * CS;
@@ -96,8 +98,8 @@ void BeliefPropagator::step(const double *in, const double *u, double *out) cons
         stepFixed<Eigen::Dynamic, Eigen::Dynamic, Eigen::Dynamic>(in, u, out);
 }
 
-void BeliefPropagator::propagate(const ompl::base::State *state, const ompl::control::Control *control,
-                                 double duration, ompl::base::State *result) const
+void BeliefPropagator::propagate(const ompl::base::State *state, const ompl::control::Control *control, double duration,
+                                 ompl::base::State *result) const
 {
     const auto *from = state->as<belief::BeliefStateSpace::StateType>();
     auto *to = result->as<belief::BeliefStateSpace::StateType>();
@@ -107,4 +109,4 @@ void BeliefPropagator::propagate(const ompl::base::State *state, const ompl::con
     for (long k = 1; k < steps; ++k)
         step(to->values, u, to->values);
 }
-}  // namespace gbt::model
+} // namespace gbt::model

@@ -18,7 +18,7 @@ void requireShape(const Eigen::MatrixXd &M, Eigen::Index rows, Eigen::Index cols
     if (!M.allFinite())
         throw std::invalid_argument(std::string(name) + " has a non-finite entry");
 }
-}  // namespace
+} // namespace
 
 bool isSymmetricPositiveDefinite(const Eigen::MatrixXd &M)
 {
@@ -130,4 +130,4 @@ Eigen::MatrixXd dlqr(const Eigen::MatrixXd &A, const Eigen::MatrixXd &B, const E
     }
     throw std::runtime_error("discrete Riccati iteration did not converge (is (A, B) stabilisable?)");
 }
-}  // namespace gbt::model
+} // namespace gbt::model

@@ -2,9 +2,7 @@
 
 namespace gbt::model
 {
-MeasurementModel::MeasurementModel(std::vector<MeasurementRegion> regions) : regions_(std::move(regions))
-{
-}
+MeasurementModel::MeasurementModel(std::vector<MeasurementRegion> regions) : regions_(std::move(regions)) {}
 
 const Eigen::MatrixXd *MeasurementModel::noiseAt(const double *x_W) const
 {
@@ -22,4 +20,4 @@ const Eigen::MatrixXd *MeasurementModel::noiseAt(const double *x_W) const
         }
     return best;
 }
-}  // namespace gbt::model
+} // namespace gbt::model

@@ -18,7 +18,7 @@ risk::ObstacleSetPtr sceneObstacles(const io::Scene &scene)
             parts.push_back(p.inflated(scene.robotRadius));
     return std::make_shared<risk::ObstacleSet>(std::move(parts), scene.workspaceDim());
 }
-}  // namespace
+} // namespace
 
 Eigen::VectorXd autoLambdaMax(const io::Scene &scene, unsigned gridPerAxis)
 {
@@ -46,7 +46,8 @@ Eigen::VectorXd autoLambdaMax(const io::Scene &scene, unsigned gridPerAxis)
     }
 
     constexpr double eps = 1e-6;
-    auto safeSomewhere = [&](unsigned axis, double lambda) {
+    auto safeSomewhere = [&](unsigned axis, double lambda)
+    {
         risk::WorkspaceBelief b;
         b.P = risk::WorkspaceMatrix::Identity(d, d) * eps;
         b.P(axis, axis) = lambda;
@@ -70,7 +71,8 @@ Eigen::VectorXd autoLambdaMax(const io::Scene &scene, unsigned gridPerAxis)
     for (unsigned axis = 0; axis < d; ++axis)
     {
         if (!safeSomewhere(axis, eps))
-            throw io::SceneError(scene.sourcePath, "obstacles", "no mean in the workspace satisfies the chance constraint");
+            throw io::SceneError(scene.sourcePath, "obstacles",
+                                 "no mean in the workspace satisfies the chance constraint");
         double a = eps, b = (hi[axis] - lo[axis]) * (hi[axis] - lo[axis]);
         for (int k = 0; k < 60 && safeSomewhere(axis, b); ++k)
             b *= 2.0;
@@ -95,4 +97,4 @@ Eigen::VectorXd autoLambdaMax(const io::Scene &scene, unsigned gridPerAxis)
     }
     return lambdaMax;
 }
-}  // namespace gbt::planning
+} // namespace gbt::planning

@@ -38,7 +38,8 @@ BeliefProblem::BeliefProblem(const io::Scene &scene) : scene_(scene)
     {
         if (scene_.velocityLower.size() != static_cast<Eigen::Index>(n - d))
             throw io::SceneError(file, "system.velocity_bounds",
-                                 "required: one pair for each of the " + std::to_string(n - d) + " non-position states");
+                                 "required: one pair for each of the " + std::to_string(n - d) +
+                                     " non-position states");
         for (unsigned i = d; i < n; ++i)
         {
             bounds.setLow(i, scene_.velocityLower[i - d]);
@@ -161,24 +162,26 @@ Plan BeliefProblem::solve(double seconds, const std::function<void(const std::st
     auto *sst = dynamic_cast<BeliefSST *>(planner_.get());
     // OMPL's control planners evaluate the termination condition once per iteration, so counting
     // its calls counts iterations for planners that do not report them.
-    ompl::base::PlannerTerminationCondition ptc([&]() {
-        if (maxIterations > 0 && calls >= maxIterations)
-            return true;
-        ++calls;
-        const auto now = Clock::now();
-        if (now >= end)
-            return true;
-        if (progress && now >= nextReport)
+    ompl::base::PlannerTerminationCondition ptc(
+        [&]()
         {
-            nextReport += std::chrono::seconds(1);
-            std::ostringstream line;
-            line << std::chrono::duration<double>(now - t0).count() << " s: " << calls << " iterations";
-            if (sst != nullptr)
-                line << ", tree " << sst->treeSize() << ", best cost " << sst->bestCost();
-            progress(line.str());
-        }
-        return false;
-    });
+            if (maxIterations > 0 && calls >= maxIterations)
+                return true;
+            ++calls;
+            const auto now = Clock::now();
+            if (now >= end)
+                return true;
+            if (progress && now >= nextReport)
+            {
+                nextReport += std::chrono::seconds(1);
+                std::ostringstream line;
+                line << std::chrono::duration<double>(now - t0).count() << " s: " << calls << " iterations";
+                if (sst != nullptr)
+                    line << ", tree " << sst->treeSize() << ", best cost " << sst->bestCost();
+                progress(line.str());
+            }
+            return false;
+        });
     const ompl::base::PlannerStatus status = planner_->solve(ptc);
     const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
 
@@ -240,7 +243,8 @@ Plan BeliefProblem::makePlan(const ompl::control::PathControl &path) const
     std::copy(s0, s0 + cur.size(), cur.begin());
 
     ompl::base::State *tmp = si_->allocState();
-    auto record = [&](unsigned step) {
+    auto record = [&](unsigned step)
+    {
         auto *ts = tmp->as<belief::BeliefStateSpace::StateType>();
         std::copy(cur.begin(), cur.end(), ts->values);
         PlanState ps;
@@ -276,4 +280,4 @@ Plan BeliefProblem::makePlan(const ompl::control::PathControl &path) const
     si_->freeState(tmp);
     return plan;
 }
-}  // namespace gbt::planning
+} // namespace gbt::planning

@@ -22,7 +22,7 @@ struct BeliefSST::Motion
     unsigned numChildren{0};
     double cost{0.0};
     bool inactive{false};
-    std::size_t index{0};  // position in allMotions_
+    std::size_t index{0}; // position in allMotions_
 };
 
 struct BeliefSST::Witness
@@ -39,7 +39,7 @@ double secondsSince(Clock::time_point t0)
 {
     return std::chrono::duration<double>(Clock::now() - t0).count();
 }
-}  // namespace
+} // namespace
 
 BeliefSST::BeliefSST(const ompl::control::SpaceInformationPtr &si)
   : ompl::base::Planner(si, "BeliefSST"), siC_(si.get()), bestCost_(std::numeric_limits<double>::infinity())
@@ -90,8 +90,8 @@ void BeliefSST::setup()
     nn_->setDistanceFunction([this](const Motion *a, const Motion *b) { return distance(a, b); });
     if (!witnesses_)
         witnesses_ = std::make_shared<ompl::NearestNeighborsGNATNoThreadSafety<Witness *>>();
-    witnesses_->setDistanceFunction(
-        [this](const Witness *a, const Witness *b) { return si_->distance(a->state, b->state); });
+    witnesses_->setDistanceFunction([this](const Witness *a, const Witness *b)
+                                    { return si_->distance(a->state, b->state); });
     if (pdef_ && pdef_->hasOptimizationObjective())
         opt_ = pdef_->getOptimizationObjective();
     else
@@ -423,4 +423,4 @@ void BeliefSST::getPlannerData(ompl::base::PlannerData &data) const
             data.addEdge(ompl::base::PlannerDataVertex(m->parent->state), ompl::base::PlannerDataVertex(m->state));
     }
 }
-}  // namespace gbt::planning
+} // namespace gbt::planning

@@ -37,4 +37,4 @@ ompl::base::Cost PathLengthObjective::motionCostHeuristic(const ompl::base::Stat
 {
     return motionCost(s1, s2);
 }
-}  // namespace gbt::planning
+} // namespace gbt::planning

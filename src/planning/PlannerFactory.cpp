@@ -62,4 +62,4 @@ ompl::base::PlannerPtr makePlanner(const std::string &name, const ompl::control:
     }
     throw std::invalid_argument("unknown planner '" + name + "' (expected sst, rrt, est, kpiece1, pdst or ompl_sst)");
 }
-}  // namespace gbt::planning
+} // namespace gbt::planning

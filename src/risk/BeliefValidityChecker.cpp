@@ -45,4 +45,4 @@ double BeliefValidityChecker::collisionBound(const ompl::base::State *state) con
 {
     return checker_->collisionBound(workspaceMarginal(state, n_, d_));
 }
-}  // namespace gbt::risk
+} // namespace gbt::risk

@@ -102,4 +102,4 @@ ChanceCheckerPtr makeChecker(const std::string &name, ObstacleSetPtr obstacles, 
                                                    options.monteCarloConfidence, options.seed);
     throw std::invalid_argument("unknown checker '" + name + "' (expected sum_of_bounds, blackmore or monte_carlo)");
 }
-}  // namespace gbt::risk
+} // namespace gbt::risk

@@ -78,4 +78,4 @@ unsigned int ChanceGoal::maxSampleCount() const
 {
     return std::numeric_limits<unsigned int>::max();
 }
-}  // namespace gbt::risk
+} // namespace gbt::risk

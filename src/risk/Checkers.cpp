@@ -80,8 +80,8 @@ MonteCarloEstimate clopperPearson(std::size_t hits, std::size_t n, double confid
     return e;
 }
 
-MonteCarloChecker::MonteCarloChecker(ObstacleSetPtr obstacles, double delta, std::size_t samples,
-                                     double confidence, std::uint64_t seed)
+MonteCarloChecker::MonteCarloChecker(ObstacleSetPtr obstacles, double delta, std::size_t samples, double confidence,
+                                     std::uint64_t seed)
   : ChanceChecker(std::move(obstacles), delta), samples_(samples), confidence_(confidence), seed_(seed)
 {
     if (samples_ == 0)
@@ -96,7 +96,8 @@ MonteCarloEstimate MonteCarloChecker::estimate(const WorkspaceBelief &belief, st
     const auto d = belief.mean.size();
     // Seed from the configured seed and the belief's bytes: repeatable and free of shared state.
     std::uint64_t h = seed_ * 0x9E3779B97F4A7C15ULL;
-    auto mix = [&h](double v) {
+    auto mix = [&h](double v)
+    {
         std::uint64_t bits;
         std::memcpy(&bits, &v, sizeof bits);
         h ^= bits + 0x9E3779B97F4A7C15ULL + (h << 6) + (h >> 2);
@@ -129,4 +130,4 @@ double MonteCarloChecker::collisionBound(const WorkspaceBelief &belief) const
 {
     return estimate(belief).upper;
 }
-}  // namespace gbt::risk
+} // namespace gbt::risk

@@ -40,4 +40,4 @@ double chiSquareQuantile(unsigned dof, double p)
         throw std::domain_error("chi-square quantile returned a non-finite value");
     return v;
 }
-}  // namespace gbt::risk
+} // namespace gbt::risk

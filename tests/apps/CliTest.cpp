@@ -40,7 +40,7 @@ fs::path tempDir()
     fs::create_directories(dir);
     return dir;
 }
-}  // namespace
+} // namespace
 
 TEST(CliTest, PlansSceneAndWritesPlanAndPicture)
 {
@@ -48,8 +48,8 @@ TEST(CliTest, PlansSceneAndWritesPlanAndPicture)
     const fs::path json = dir / "p.json", svg = dir / "p.svg";
     fs::remove(json);
     fs::remove(svg);
-    const Result r = runCli("plan " + scene("env3_block") + " --time 1 --seed 3 -q --out " + json.string() +
-                            " --svg " + svg.string());
+    const Result r = runCli("plan " + scene("env3_block") + " --time 1 --seed 3 -q --out " + json.string() + " --svg " +
+                            svg.string());
     ASSERT_EQ(r.code, 0) << r.output;
     ASSERT_TRUE(fs::exists(json));
     ASSERT_TRUE(fs::exists(svg));
@@ -65,8 +65,8 @@ TEST(CliTest, PlansSceneAndWritesPlanAndPicture)
 TEST(CliTest, DefaultSceneIsPlannedWithoutArguments)
 {
     const fs::path dir = tempDir();
-    const Result r = runCli("plan --time 0.5 -q --out " + (dir / "d.json").string() + " --svg " +
-                            (dir / "d.svg").string());
+    const Result r =
+        runCli("plan --time 0.5 -q --out " + (dir / "d.json").string() + " --svg " + (dir / "d.svg").string());
     EXPECT_EQ(r.code, 0) << r.output;
     EXPECT_NE(r.output.find("'default'"), std::string::npos) << r.output;
 }

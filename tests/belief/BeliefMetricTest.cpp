@@ -21,20 +21,20 @@
 
 namespace
 {
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
 using gbt::belief::EuclideanMetric;
 using gbt::belief::makeMetric;
 using gbt::belief::WassersteinMetric;
-using Eigen::MatrixXd;
-using Eigen::VectorXd;
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 /// \brief Kinds of random covariance matrices.
 enum class SpdKind
 {
-    WellConditioned,  ///< eigenvalues in [0.01 s, s], random rotation
-    IllConditioned,   ///< eigenvalue ratio exactly 1e6, random rotation
-    Correlated        ///< equicorrelation 0.99 with random per-axis scales
+    WellConditioned, ///< eigenvalues in [0.01 s, s], random rotation
+    IllConditioned,  ///< eigenvalue ratio exactly 1e6, random rotation
+    Correlated       ///< equicorrelation 0.99 with random per-axis scales
 };
 
 /// \brief A Haar-random orthogonal matrix (QR of a Gaussian matrix, signs of diag(R) folded in).
@@ -358,8 +358,7 @@ TEST(WassersteinMetricTest, PositiveForDistinctBeliefs)
                 boundCase.add(std::max(0.0, lower - dab * dab), 2.0 * traceRoundOff(a.P, b.P) + 1e-15, where);
                 // Mean shift 1e-3 with equal covariances: W2^2 = 1e-6 + round-off (DistanceToItself).
                 const double d2 = w2(a, c) * w2(a, c);
-                shiftCase.add(std::abs(d2 - 1e-6), 2.0 * traceRoundOff(a.P, a.P) + 4.0 * n * kEps * a.P.trace(),
-                              where);
+                shiftCase.add(std::abs(d2 - 1e-6), 2.0 * traceRoundOff(a.P, a.P) + 4.0 * n * kEps * a.P.trace(), where);
                 if (!(w2(a, c) > 0.0))
                     ++zeroShift;
             }
@@ -390,9 +389,8 @@ TEST(WassersteinMetricTest, TraceSqrtProductMatchesMatrixSquareRootReference)
                     const std::string where = caseName(n, trial, int(k1), int(k2));
                     fastCase.add(std::abs(WassersteinMetric::traceSqrtProduct(P1.data(), P2.data(), n) - ref),
                                  1e-9 * ref, where);
-                    generalCase.add(
-                        std::abs(WassersteinMetric::traceSqrtProductGeneral(P1.data(), P2.data(), n) - ref),
-                        1e-9 * ref, where);
+                    generalCase.add(std::abs(WassersteinMetric::traceSqrtProductGeneral(P1.data(), P2.data(), n) - ref),
+                                    1e-9 * ref, where);
                 }
                 EXPECT_LE(fastCase.ratio(), 1.0) << "traceSqrtProduct: " << fastCase.report();
                 EXPECT_LE(generalCase.ratio(), 1.0) << "traceSqrtProductGeneral: " << generalCase.report();
@@ -571,4 +569,4 @@ TEST(BeliefMetricTest, MakeMetricUnknownNameThrows)
         EXPECT_NE(std::string(e.what()).find("hellinger"), std::string::npos) << e.what();
     }
 }
-}  // namespace
+} // namespace

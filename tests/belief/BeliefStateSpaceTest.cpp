@@ -3,8 +3,8 @@
 /// distance on Sigma + Lambda, projection), the covariance sampler (eigenvalue ranges, bias,
 /// Haar-uniform rotations with negative controls) and exact nearest-neighbour search with
 /// OMPL's GNAT under the belief metrics.
-#include "gbt/belief/BeliefMetric.h"
 #include "gbt/belief/BeliefStateSpace.h"
+#include "gbt/belief/BeliefMetric.h"
 #include "gbt/belief/CovarianceSampler.h"
 
 #include <gtest/gtest.h>
@@ -31,6 +31,8 @@
 namespace
 {
 namespace ob = ompl::base;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
 using gbt::belief::BeliefStateSampler;
 using gbt::belief::BeliefStateSpace;
 using gbt::belief::CovarianceSampler;
@@ -38,8 +40,6 @@ using gbt::belief::CovarianceSamplingOptions;
 using gbt::belief::EuclideanMetric;
 using gbt::belief::makeMetric;
 using gbt::belief::WassersteinMetric;
-using Eigen::MatrixXd;
-using Eigen::VectorXd;
 using StateType = BeliefStateSpace::StateType;
 
 constexpr double kPi = 3.14159265358979323846;
@@ -352,7 +352,7 @@ TEST(BeliefStateSpaceTest, SerializeRoundTrip)
 TEST(BeliefStateSpaceTest, BoundsApplyToTheMeanOnly)
 {
     const unsigned n = 4;
-    auto space = makeSpace(n, 2);  // bounds [-1 - i, 2 + i]
+    auto space = makeSpace(n, 2); // bounds [-1 - i, 2 + i]
     StateHolder h(space);
     EXPECT_TRUE(space->satisfiesBounds(h.state));
     // Huge covariance entries do not matter.
@@ -737,7 +737,7 @@ TEST(BeliefStateSamplerTest, SamplesHaveMeansInBoundsAndZeroLambda)
         bool ok = true;
         for (std::size_t k = 0; k < N; ++k)
         {
-            lambdaOf(s.state, n).setConstant(1.0);  // must be overwritten
+            lambdaOf(s.state, n).setConstant(1.0); // must be overwritten
             sampler.sampleUniform(s.state);
             ok = ok && space->satisfiesBounds(s.state) && lambdaOf(s.state, n).isZero(0.0);
             const VectorXd ev = sortedEigenvalues(sigmaOf(s.state, n));
@@ -805,7 +805,8 @@ TEST_P(NearestNeighborsBeliefTest, GnatMatchesLinearSearch)
     lambdaOptions.lambdaLow = VectorXd::Constant(n, 0.5);
     const CovarianceSampler sigmaSampler(sigmaOptions), lambdaSampler(lambdaOptions);
     ompl::RNG rng(500 + n + (metric == "euclidean" ? 100 : 0));
-    const auto randomState = [&]() {
+    const auto randomState = [&]()
+    {
         ob::State *s = space->allocState();
         for (unsigned i = 0; i < n; ++i)
             meanOf(s, n)[i] = rng.uniformReal(0.0, 10.0);
@@ -882,7 +883,6 @@ TEST_P(NearestNeighborsBeliefTest, GnatMatchesLinearSearch)
 INSTANTIATE_TEST_SUITE_P(NearestNeighbors, NearestNeighborsBeliefTest,
                          ::testing::Combine(::testing::Values(2u, 3u),
                                             ::testing::Values(std::string("wasserstein"), std::string("euclidean"))),
-                         [](const ::testing::TestParamInfo<NearestNeighborsBeliefTest::ParamType> &info) {
-                             return std::get<1>(info.param) + "_n" + std::to_string(std::get<0>(info.param));
-                         });
-}  // namespace
+                         [](const ::testing::TestParamInfo<NearestNeighborsBeliefTest::ParamType> &info)
+                         { return std::get<1>(info.param) + "_n" + std::to_string(std::get<0>(info.param)); });
+} // namespace

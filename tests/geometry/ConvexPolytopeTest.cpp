@@ -15,7 +15,7 @@ double distanceToPolytopeLowerBound(const ConvexPolytope &p, const Eigen::Vector
 {
     return p.signedDistanceBound(x);
 }
-}  // namespace
+} // namespace
 
 TEST(ConvexPolytopeTest, BoxHasUnitFacesAndBounds)
 {
@@ -31,7 +31,7 @@ TEST(ConvexPolytopeTest, BoxHasUnitFacesAndBounds)
 
 TEST(ConvexPolytopeTest, ConvexPolygonEitherOrientation)
 {
-    std::vector<Eigen::Vector2d> sq{{0, 0}, {0, 1}, {1, 1}, {1, 0}};  // clockwise
+    std::vector<Eigen::Vector2d> sq{{0, 0}, {0, 1}, {1, 1}, {1, 0}}; // clockwise
     const auto p = ConvexPolytope::convexPolygon(sq);
     EXPECT_TRUE(p.contains(Eigen::Vector2d(0.5, 0.5)));
     EXPECT_FALSE(p.contains(Eigen::Vector2d(1.5, 0.5)));
@@ -68,8 +68,8 @@ TEST(ConvexPolytopeTest, InscribedPolytopeLiesInBall)
         // 8 sin(pi / 8) r^2; the 3D polytope (s = 0.7 r, u = sqrt(r^2 - 2 s^2)) has volume
         // 8 s^3 - (4/3) (s - u)^3. The count is binomial: allow 5 standard deviations.
         const double s = 0.7, u = std::sqrt(1.0 - 2.0 * s * s);
-        const double share = d == 2 ? 8.0 * std::sin(M_PI / 8.0) / 4.0
-                                    : (8.0 * s * s * s - 4.0 / 3.0 * std::pow(s - u, 3)) / 8.0;
+        const double share =
+            d == 2 ? 8.0 * std::sin(M_PI / 8.0) / 4.0 : (8.0 * s * s * s - 4.0 / 3.0 * std::pow(s - u, 3)) / 8.0;
         const double n = 20000, sd = std::sqrt(n * share * (1 - share));
         EXPECT_NEAR(inside, n * share, 5 * sd);
     }
@@ -157,4 +157,4 @@ TEST(RegionTest, ContainsAndBounds)
                                            Eigen::Vector2d(0.5, 0.5)),
               0.0);
 }
-}  // namespace gbt::geometry
+} // namespace gbt::geometry

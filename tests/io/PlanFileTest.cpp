@@ -133,7 +133,7 @@ std::filesystem::path tempPath(const std::string &name)
 {
     return std::filesystem::temp_directory_path() / (name + "-" + std::to_string(::getpid()));
 }
-}  // namespace
+} // namespace
 
 TEST(PlanFile, RoundTripIsExact)
 {

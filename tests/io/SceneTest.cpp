@@ -249,11 +249,11 @@ TEST(SceneTest, LinearModel)
 
 TEST(SceneTest, PlannerAndChanceSettings)
 {
-    const Scene s = parseScene(sceneWith(
-        {{"chance", "chance: {p_safe: 0.99, checker: blackmore}"},
-         {"planner", "planner: {name: rrt, metric: euclidean, time: 2.5, seed: 42, goal_bias: 0.1,\n"
-                     "          sampling_bias: 0.2, lambda_low: 0.5, lambda_max: auto,\n"
-                     "          selection_radius: 0.5, pruning_radius: 2.0}"}}));
+    const Scene s = parseScene(
+        sceneWith({{"chance", "chance: {p_safe: 0.99, checker: blackmore}"},
+                   {"planner", "planner: {name: rrt, metric: euclidean, time: 2.5, seed: 42, goal_bias: 0.1,\n"
+                               "          sampling_bias: 0.2, lambda_low: 0.5, lambda_max: auto,\n"
+                               "          selection_radius: 0.5, pruning_radius: 2.0}"}}));
     EXPECT_EQ(s.pSafe, 0.99);
     EXPECT_EQ(s.checker, "blackmore");
     EXPECT_EQ(s.planner.name, "rrt");
@@ -361,9 +361,8 @@ std::vector<BrokenScene> brokenScenes()
     const std::string noiseAndGain = "  process_noise: 0.04\n  feedback_gain: 7.0\n";
     return {
         {"unknown top-level key", sceneWith({{"colour", "colour: red"}}), "colour", "unknown key"},
-        {"unknown nested key",
-         sceneWith({{"system", systemWith("  process_noise: 0.04\n  feedbak_gain: 7.0")}}), "system.feedbak_gain",
-         "unknown key"},
+        {"unknown nested key", sceneWith({{"system", systemWith("  process_noise: 0.04\n  feedbak_gain: 7.0")}}),
+         "system.feedbak_gain", "unknown key"},
         {"unknown key in a list item",
          sceneWith({{"obstacles", "obstacles:\n  - {box: {min: [0, 50], max: [43, 80]}}\n"
                                   "  - {box: {min: [0, 50], max: [43, 80], mid: [1, 1]}}"}}),
@@ -379,9 +378,8 @@ std::vector<BrokenScene> brokenScenes()
         {"missing goal", sceneWith({{"goal", ""}}), "goal", "missing"},
         {"empty bounds (lo >= hi)", sceneWith({{"workspace", "workspace: {bounds: [[0, 100], [5, 5]]}"}}),
          "workspace.bounds[1]", "empty interval"},
-        {"4-axis workspace",
-         sceneWith({{"workspace", "workspace: {bounds: [[0, 1], [0, 1], [0, 1], [0, 1]]}"}}), "workspace.bounds",
-         "expected 2 or 3 axes"},
+        {"4-axis workspace", sceneWith({{"workspace", "workspace: {bounds: [[0, 1], [0, 1], [0, 1], [0, 1]]}"}}),
+         "workspace.bounds", "expected 2 or 3 axes"},
         {"NaN in a bound", sceneWith({{"workspace", "workspace: {bounds: [[0, .nan], [0, 100]]}"}}),
          "workspace.bounds[0][1]", "not a finite number"},
         {"infinite bound", sceneWith({{"workspace", "workspace: {bounds: [[-.inf, 100], [0, 100]]}"}}),
@@ -397,21 +395,23 @@ std::vector<BrokenScene> brokenScenes()
         {"ragged gain matrix",
          sceneWith({{"system", systemWith("  process_noise: 0.04\n  feedback_gain: [[7, 0], [0]]")}}),
          "system.feedback_gain", "expected a 2x2 matrix"},
-        {"negative dt", sceneWith({{"system", "system:\n  model: single_integrator\n  dt: -0.1\n" + noiseAndGain +
-                                                  "  control_bounds: [-10, 10]"}}),
+        {"negative dt",
+         sceneWith({{"system", "system:\n  model: single_integrator\n  dt: -0.1\n" + noiseAndGain +
+                                   "  control_bounds: [-10, 10]"}}),
          "system.dt", "must be positive"},
-        {"dt not a number", sceneWith({{"system", "system:\n  model: single_integrator\n  dt: fast\n" +
-                                                      noiseAndGain + "  control_bounds: [-10, 10]"}}),
+        {"dt not a number",
+         sceneWith({{"system", "system:\n  model: single_integrator\n  dt: fast\n" + noiseAndGain +
+                                   "  control_bounds: [-10, 10]"}}),
          "system.dt", "expected a number"},
-        {"quoted number", sceneWith({{"system", "system:\n  model: single_integrator\n  dt: \"0.1\"\n" +
-                                                    noiseAndGain + "  control_bounds: [-10, 10]"}}),
+        {"quoted number",
+         sceneWith({{"system", "system:\n  model: single_integrator\n  dt: \"0.1\"\n" + noiseAndGain +
+                                   "  control_bounds: [-10, 10]"}}),
          "system.dt", "expected a number"},
         {"unknown model", sceneWith({{"system", "system:\n  model: bicycle\n  dt: 0.1"}}), "system.model",
          "unknown model 'bicycle'"},
         {"linearized unicycle", sceneWith({{"system", "system:\n  model: linearized_unicycle\n  dt: 0.1"}}),
          "system.model", "not supported yet (issue 4)"},
-        {"key of another model",
-         sceneWith({{"system", systemWith(noiseAndGain + "  velocity_bounds: [-1, 1]")}}),
+        {"key of another model", sceneWith({{"system", systemWith(noiseAndGain + "  velocity_bounds: [-1, 1]")}}),
          "system.velocity_bounds", "not used by model single_integrator"},
         {"preset key in a linear model",
          sceneWith({{"system", "system:\n  model: linear\n  dt: 0.1\n  A: [[1, 0], [0, 1]]\n"
@@ -453,9 +453,8 @@ std::vector<BrokenScene> brokenScenes()
          "system.feedback_gain.control_weight", "must be positive"},
         {"negative robot radius", sceneWith({{"robot", "robot: {radius: -1}"}}), "robot.radius",
          "must not be negative"},
-        {"box min > max",
-         sceneWith({{"obstacles", "obstacles:\n  - {box: {min: [50, 50], max: [43, 80]}}"}}), "obstacles[0].box",
-         "empty box"},
+        {"box min > max", sceneWith({{"obstacles", "obstacles:\n  - {box: {min: [50, 50], max: [43, 80]}}"}}),
+         "obstacles[0].box", "empty box"},
         {"box with wrong dimension",
          sceneWith({{"obstacles", "obstacles:\n  - {box: {min: [0, 50, 0], max: [43, 80, 1]}}"}}),
          "obstacles[0].box.min", "expected a list of 2 numbers"},
@@ -489,9 +488,8 @@ std::vector<BrokenScene> brokenScenes()
          "start.mean", "expected a list of 2 numbers"},
         {"start outside workspace", sceneWith({{"start", "start: {mean: [-5, 10], covariance: 5.0}"}}), "start.mean",
          "outside the workspace"},
-        {"start covariance not SPD",
-         sceneWith({{"start", "start: {mean: [10, 10], covariance: [[1, 0], [0, 0]]}"}}), "start.covariance",
-         "not symmetric positive definite"},
+        {"start covariance not SPD", sceneWith({{"start", "start: {mean: [10, 10], covariance: [[1, 0], [0, 0]]}"}}),
+         "start.covariance", "not symmetric positive definite"},
         {"start covariance negative scalar", sceneWith({{"start", "start: {mean: [10, 10], covariance: -1}"}}),
          "start.covariance", "must be positive"},
         {"goal outside workspace", sceneWith({{"goal", "goal: {ball: {center: [95, 95], radius: 10}}"}}), "goal",
@@ -499,14 +497,12 @@ std::vector<BrokenScene> brokenScenes()
         {"goal ball radius zero", sceneWith({{"goal", "goal: {ball: {center: [90, 90], radius: 0}}"}}),
          "goal.ball.radius", "must be positive"},
         {"goal with two shapes",
-         sceneWith({{"goal", "goal: {ball: {center: [90, 90], radius: 1}, box: {min: [1, 1], max: [2, 2]}}"}}),
-         "goal", "more than one shape"},
-        {"p_safe = 1.5", sceneWith({{"chance", "chance: {p_safe: 1.5}"}}), "chance.p_safe",
-         "strictly between 0 and 1"},
+         sceneWith({{"goal", "goal: {ball: {center: [90, 90], radius: 1}, box: {min: [1, 1], max: [2, 2]}}"}}), "goal",
+         "more than one shape"},
+        {"p_safe = 1.5", sceneWith({{"chance", "chance: {p_safe: 1.5}"}}), "chance.p_safe", "strictly between 0 and 1"},
         {"unknown checker", sceneWith({{"chance", "chance: {checker: optimistic}"}}), "chance.checker",
          "unknown checker 'optimistic'"},
-        {"unknown planner", sceneWith({{"planner", "planner: {name: prm}"}}), "planner.name",
-         "unknown planner 'prm'"},
+        {"unknown planner", sceneWith({{"planner", "planner: {name: prm}"}}), "planner.name", "unknown planner 'prm'"},
         {"unknown metric", sceneWith({{"planner", "planner: {metric: manhattan}"}}), "planner.metric",
          "unknown metric 'manhattan'"},
         {"lambda_max negative", sceneWith({{"planner", "planner: {lambda_max: -1}"}}), "planner.lambda_max",
@@ -609,4 +605,4 @@ TEST(SceneErrorTest, UnreadableFileAndDirectory)
     }
     std::filesystem::remove_all(dir);
 }
-}  // namespace
+} // namespace

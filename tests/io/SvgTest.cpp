@@ -26,8 +26,8 @@ gbt::io::Scene makeScene()
     scene.robotRadius = 1.0;
     scene.obstacles.push_back({Region::box(Eigen::Vector2d(20.0, 50.0), Eigen::Vector2d(40.0, 80.0))});
     scene.obstacles.push_back({Region::box(Eigen::Vector2d(60.0, 10.0), Eigen::Vector2d(70.0, 40.0))});
-    scene.obstacles.push_back({Region::polygon({{45.0, 85.0}, {75.0, 85.0}, {75.0, 90.0}, {50.0, 90.0}, {50.0, 98.0},
-                                                {45.0, 98.0}})});
+    scene.obstacles.push_back(
+        {Region::polygon({{45.0, 85.0}, {75.0, 85.0}, {75.0, 90.0}, {50.0, 90.0}, {50.0, 98.0}, {45.0, 98.0}})});
     gbt::model::MeasurementRegion m;
     m.region = Region::box(Eigen::Vector2d(50.0, 0.0), Eigen::Vector2d(100.0, 30.0));
     m.R = 0.01 * Eigen::Matrix2d::Identity();
@@ -165,7 +165,7 @@ Layout layout(const std::string &svg)
     }
     return {attribute(ws[0], "x"), attribute(ws[0], "y"), attribute(ws[0], "width") / 100.0};
 }
-}  // namespace
+} // namespace
 
 TEST(Svg, StructureOfScenePicture)
 {
@@ -174,7 +174,7 @@ TEST(Svg, StructureOfScenePicture)
     EXPECT_NE(svg.find("xmlns=\"http://www.w3.org/2000/svg\""), std::string::npos);
     EXPECT_TRUE(wellFormed(svg));
     EXPECT_EQ(count(svg, "<polyline"), 0u);
-    EXPECT_EQ(count(svg, "<ellipse"), 1u);  // the start's 2-sigma ellipse
+    EXPECT_EQ(count(svg, "<ellipse"), 1u); // the start's 2-sigma ellipse
     EXPECT_EQ(count(svg, "class=\"tree\""), 0u);
     EXPECT_EQ(count(svg, "<rect class=\"obstacle\""), 2u);
     EXPECT_EQ(count(svg, "<polygon class=\"obstacle\""), 1u);
@@ -262,7 +262,7 @@ TEST(Svg, EllipseIsTwoSigmaOfThePositionCovariance)
     const std::string svg = gbt::io::sceneToSvg(scene, &plan, options);
     const Layout l = layout(svg);
     const auto ellipses = elements(svg, "<ellipse class=\"belief\"");
-    ASSERT_EQ(ellipses.size(), 2u);  // first and last state
+    ASSERT_EQ(ellipses.size(), 2u); // first and last state
     // First state: Sigma + Lambda = 1.5 I.
     EXPECT_NEAR(attribute(ellipses[0], "rx"), 2.0 * std::sqrt(1.5) * l.scale, 0.01);
     EXPECT_NEAR(attribute(ellipses[0], "ry"), 2.0 * std::sqrt(1.5) * l.scale, 0.01);
@@ -297,6 +297,5 @@ TEST(Svg, WriteSvgWritesTheFile)
     text << in.rdbuf();
     EXPECT_EQ(text.str(), gbt::io::sceneToSvg(makeScene(), &plan));
     std::filesystem::remove(path);
-    EXPECT_THROW(gbt::io::writeSvg(makeScene(), &plan, (path / "no-such-dir" / "x.svg").string()),
-                 std::runtime_error);
+    EXPECT_THROW(gbt::io::writeSvg(makeScene(), &plan, (path / "no-such-dir" / "x.svg").string()), std::runtime_error);
 }

@@ -55,7 +55,8 @@ void expectPlanSatisfiesChanceConstraints(const BeliefProblem &problem, const Pl
     Eigen::Map<Eigen::MatrixXd>(x.data() + n + n * n, n, n).setZero();
     std::size_t k = 0;
     double length = 0.0;
-    auto checkStep = [&](const PlanState &s) {
+    auto checkStep = [&](const PlanState &s)
+    {
         EXPECT_TRUE(s.mean.isApprox(Eigen::Map<const Eigen::VectorXd>(x.data(), n), 1e-9)) << "step " << k;
         for (unsigned i = 0; i < n; ++i)
         {
@@ -76,7 +77,9 @@ void expectPlanSatisfiesChanceConstraints(const BeliefProblem &problem, const Pl
         {
             std::vector<double> next(x.size());
             problem.propagator()->step(x.data(), c.u.data(), next.data());
-            length += (Eigen::Map<const Eigen::VectorXd>(next.data(), d) - Eigen::Map<const Eigen::VectorXd>(x.data(), d)).norm();
+            length +=
+                (Eigen::Map<const Eigen::VectorXd>(next.data(), d) - Eigen::Map<const Eigen::VectorXd>(x.data(), d))
+                    .norm();
             x.swap(next);
             checkStep(plan.states[++k]);
         }
@@ -118,7 +121,7 @@ struct PlanRun
 class SolvesEnvironment : public ::testing::TestWithParam<PlanRun>
 {
 };
-}  // namespace
+} // namespace
 
 TEST_P(SolvesEnvironment, WithFixedSeedAndEveryStepSafe)
 {
@@ -137,7 +140,8 @@ TEST_P(SolvesEnvironment, WithFixedSeedAndEveryStepSafe)
 
 // SST runs for its whole budget (it is anytime); RRT stops at its first solution.
 INSTANTIATE_TEST_SUITE_P(PaperEnvironments, SolvesEnvironment,
-                         ::testing::Values(PlanRun{"env1_open", "sst", 60000}, PlanRun{"env2_narrow_passage", "sst", 150000},
+                         ::testing::Values(PlanRun{"env1_open", "sst", 60000},
+                                           PlanRun{"env2_narrow_passage", "sst", 150000},
                                            PlanRun{"env3_block", "sst", 30000}, PlanRun{"env1_open", "rrt", 2000000},
                                            PlanRun{"env2_narrow_passage", "rrt", 2000000},
                                            PlanRun{"env3_block", "rrt", 2000000},
@@ -225,7 +229,7 @@ TEST(BeliefProblemTest, OtherOmplControlPlannersRun)
 TEST(BeliefProblemTest, StartViolatingChanceConstraintIsRejected)
 {
     io::Scene scene = loadQuiet("env2_narrow_passage");
-    scene.startMean = Eigen::Vector2d(46.5, 65);  // in the gap, 3.5 m from both walls
+    scene.startMean = Eigen::Vector2d(46.5, 65); // in the gap, 3.5 m from both walls
     scene.startCovariance = Eigen::Matrix2d::Identity() * 25.0;
     try
     {
@@ -290,4 +294,4 @@ TEST(BeliefProblemTest, PlanFileRoundTripsARealPlan)
     EXPECT_EQ(back.controls.size(), plan.controls.size());
     std::filesystem::remove(file);
 }
-}  // namespace gbt::planning
+} // namespace gbt::planning

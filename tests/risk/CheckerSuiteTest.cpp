@@ -78,8 +78,7 @@ constexpr double kFamilyAlpha = 1e-3;
 constexpr std::size_t kReferenceSamples = 20000;
 
 /// Counts the cases whose bound lies below the Monte Carlo reference's lower confidence limit.
-int countUnsound(const std::vector<Case> &cases,
-                 const std::function<ChanceCheckerPtr(const ObstacleSetPtr &)> &make)
+int countUnsound(const std::vector<Case> &cases, const std::function<ChanceCheckerPtr(const ObstacleSetPtr &)> &make)
 {
     const double confidence = 1.0 - kFamilyAlpha / static_cast<double>(cases.size());
     int unsound = 0;
@@ -122,7 +121,7 @@ protected:
         return makeChecker(GetParam(), obstacles, delta, options);
     }
 };
-}  // namespace
+} // namespace
 
 TEST_P(CheckerSuite, BoundIsSoundAgainstMonteCarlo2D)
 {
@@ -189,8 +188,7 @@ TEST(CheckerSuiteControl, DiagonalOnlyBoundIsCaughtAsUnsound)
     const Eigen::Vector2d n = Eigen::Vector2d(1, 1).normalized(), t = Eigen::Vector2d(1, -1).normalized();
     const std::vector<Eigen::Vector2d> diamond{3 * n - 10 * t, 3 * n + 10 * t, 23 * n + 10 * t, 23 * n - 10 * t};
     Case c;
-    c.obstacles =
-        std::make_shared<ObstacleSet>(std::vector<ConvexPolytope>{ConvexPolytope::convexPolygon(diamond)}, 2);
+    c.obstacles = std::make_shared<ObstacleSet>(std::vector<ConvexPolytope>{ConvexPolytope::convexPolygon(diamond)}, 2);
     c.belief.mean = WorkspaceVector::Zero(2);
     c.belief.P.resize(2, 2);
     c.belief.P << 1.0, 0.95, 0.95, 1.0;
@@ -262,4 +260,4 @@ TEST(CheckerFactory, RejectsBadSettings)
     EXPECT_THROW(makeChecker("sum_of_bounds", obs, 1.0), std::invalid_argument);
     EXPECT_THROW(makeChecker("sum_of_bounds", nullptr, 0.05), std::invalid_argument);
 }
-}  // namespace gbt::risk
+} // namespace gbt::risk

@@ -57,4 +57,4 @@ TEST(GaussianTest, RejectsOutOfDomain)
     EXPECT_THROW(sqrt2ErfInv(1.0), std::domain_error);
     EXPECT_THROW(chiSquareQuantile(0, 0.5), std::domain_error);
 }
-}  // namespace gbt::risk
+} // namespace gbt::risk

@@ -39,4 +39,4 @@ Eigen::VectorXd randomVector(std::mt19937 &rng, int n, double lo, double hi)
         v[i] = u(rng);
     return v;
 }
-}  // namespace gbt::test
+} // namespace gbt::test

@@ -14,4 +14,4 @@ Eigen::MatrixXd randomSpd(std::mt19937 &rng, int n, double lo, double hi);
 Eigen::MatrixXd randomOrthogonal(std::mt19937 &rng, int n);
 /// \brief Uniform vector in [lo, hi]^n.
 Eigen::VectorXd randomVector(std::mt19937 &rng, int n, double lo, double hi);
-}  // namespace gbt::test
+} // namespace gbt::test

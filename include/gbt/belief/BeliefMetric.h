@@ -57,4 +57,4 @@ public:
 /// \brief The metric of that name: "wasserstein" (or "w2") or "euclidean" (or "l2").
 /// \throws std::invalid_argument for other names.
 BeliefMetricPtr makeMetric(const std::string &name);
-}  // namespace gbt::belief
+} // namespace gbt::belief

@@ -115,7 +115,7 @@ private:
     BeliefMetricPtr metric_;
     ompl::base::RealVectorBounds bounds_;
     CovarianceSamplingOptions sampling_;
-    bool fastW2x2_{false};  // W2 with n = 2: distance() inlines the closed form
+    bool fastW2x2_{false}; // W2 with n = 2: distance() inlines the closed form
 };
 
 /// \brief Samples beliefs: means uniform in the bounds (or near/Gaussian around a mean), covariance
@@ -138,4 +138,4 @@ private:
     const BeliefStateSpace *belief_;
     CovarianceSampler covariance_;
 };
-}  // namespace gbt::belief
+} // namespace gbt::belief

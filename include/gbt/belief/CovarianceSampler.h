@@ -36,4 +36,4 @@ public:
 private:
     CovarianceSamplingOptions options_;
 };
-}  // namespace gbt::belief
+} // namespace gbt::belief

@@ -64,4 +64,4 @@ private:
 /// circumscribing polytope when \a overApproximate is true (obstacles) or its inscribed one when
 /// false (goals).
 std::vector<ConvexPolytope> convexParts(const struct Region &region, bool overApproximate);
-}  // namespace gbt::geometry
+} // namespace gbt::geometry

@@ -11,4 +11,4 @@ namespace gbt::geometry
 /// polygon (CGAL's optimal_convex_partition_2: minimal number of parts). Each returned polygon is
 /// counter-clockwise. \throws std::invalid_argument if the polygon is not simple.
 std::vector<std::vector<Eigen::Vector2d>> partitionConvex(const std::vector<Eigen::Vector2d> &polygon);
-}  // namespace gbt::geometry
+} // namespace gbt::geometry

@@ -53,4 +53,4 @@ double signedArea(const std::vector<Eigen::Vector2d> &polygon);
 bool isSimplePolygon(const std::vector<Eigen::Vector2d> &polygon);
 /// \brief True if the (simple) polygon is convex.
 bool isConvexPolygon(const std::vector<Eigen::Vector2d> &polygon);
-}  // namespace gbt::geometry
+} // namespace gbt::geometry

@@ -16,4 +16,4 @@ planning::Plan planFromJson(const std::string &json);
 void writePlan(const planning::Plan &plan, const std::string &path);
 /// \brief Reads a plan file. \throws std::runtime_error naming the file and the problem.
 planning::Plan readPlan(const std::string &path);
-}  // namespace gbt::io
+} // namespace gbt::io

@@ -110,4 +110,4 @@ struct Scene
 Scene loadScene(const std::string &path);
 /// \brief Parses a scene from YAML text; \a origin names it in errors and resolves relative paths.
 Scene parseScene(const std::string &yamlText, const std::string &origin = "<string>");
-}  // namespace gbt::io
+} // namespace gbt::io

@@ -26,4 +26,4 @@ struct SvgOptions
 std::string sceneToSvg(const Scene &scene, const planning::Plan *plan, const SvgOptions &options = {});
 /// \brief Writes sceneToSvg() to \a path. \throws std::runtime_error if it cannot be written.
 void writeSvg(const Scene &scene, const planning::Plan *plan, const std::string &path, const SvgOptions &options = {});
-}  // namespace gbt::io
+} // namespace gbt::io

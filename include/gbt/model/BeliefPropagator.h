@@ -40,12 +40,11 @@ public:
     const MeasurementModelPtr &measurements() const { return measurements_; }
 
 private:
-    template <int N, int M, int P>
-    void stepFixed(const double *in, const double *u, double *out) const;
+    template <int N, int M, int P> void stepFixed(const double *in, const double *u, double *out) const;
 
     LinearSystem system_;
     MeasurementModelPtr measurements_;
-    Eigen::MatrixXd closedLoop_;  // A - B K
+    Eigen::MatrixXd closedLoop_; // A - B K
     unsigned n_, m_, p_, d_;
 };
-}  // namespace gbt::model
+} // namespace gbt::model

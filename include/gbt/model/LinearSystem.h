@@ -60,4 +60,4 @@ Eigen::MatrixXd dlqr(const Eigen::MatrixXd &A, const Eigen::MatrixXd &B, const E
 
 /// \brief True if M is symmetric (to a relative 1e-9) and positive definite.
 bool isSymmetricPositiveDefinite(const Eigen::MatrixXd &M);
-}  // namespace gbt::model
+} // namespace gbt::model

@@ -38,4 +38,4 @@ private:
     std::vector<MeasurementRegion> regions_;
 };
 using MeasurementModelPtr = std::shared_ptr<const MeasurementModel>;
-}  // namespace gbt::model
+} // namespace gbt::model

@@ -77,4 +77,4 @@ private:
     ompl::base::ProblemDefinitionPtr pdef_;
     ompl::base::PlannerPtr planner_;
 };
-}  // namespace gbt::planning
+} // namespace gbt::planning

@@ -86,10 +86,10 @@ private:
     const ompl::control::SpaceInformation *siC_;
     std::shared_ptr<ompl::NearestNeighbors<Motion *>> nn_;
     std::shared_ptr<ompl::NearestNeighbors<Witness *>> witnesses_;
-    std::vector<Motion *> allMotions_;  // owned: the tree's nodes, active and inactive
-    std::vector<Motion *> graveyard_;   // owned: pruned nodes still referenced by nn_
-    std::size_t activeCount_{0};        // active nodes
-    std::size_t staleInNN_{0};          // inactive or pruned nodes still in nn_
+    std::vector<Motion *> allMotions_; // owned: the tree's nodes, active and inactive
+    std::vector<Motion *> graveyard_;  // owned: pruned nodes still referenced by nn_
+    std::size_t activeCount_{0};       // active nodes
+    std::size_t staleInNN_{0};         // inactive or pruned nodes still in nn_
     ompl::control::DirectedControlSamplerPtr controlSampler_;
     ompl::base::StateSamplerPtr sampler_;
     ompl::base::OptimizationObjectivePtr opt_;
@@ -108,4 +108,4 @@ private:
     std::size_t treeSize_{0};
     std::vector<std::pair<double, double>> costHistory_;
 };
-}  // namespace gbt::planning
+} // namespace gbt::planning

@@ -25,4 +25,4 @@ public:
 private:
     unsigned d_;
 };
-}  // namespace gbt::planning
+} // namespace gbt::planning

@@ -85,4 +85,4 @@ struct Plan
     /// \brief The tree's edges (for pictures; not written to the plan file).
     std::vector<TreeEdge> tree;
 };
-}  // namespace gbt::planning
+} // namespace gbt::planning

@@ -29,4 +29,4 @@ const std::vector<std::string> &plannerNames();
 /// \throws std::invalid_argument for an unknown name.
 ompl::base::PlannerPtr makePlanner(const std::string &name, const ompl::control::SpaceInformationPtr &si,
                                    const PlannerConfig &config = {});
-}  // namespace gbt::planning
+} // namespace gbt::planning

@@ -33,4 +33,4 @@ private:
     ChanceCheckerPtr checker_;
     unsigned n_, d_;
 };
-}  // namespace gbt::risk
+} // namespace gbt::risk

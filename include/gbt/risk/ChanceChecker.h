@@ -101,4 +101,4 @@ struct CheckerOptions
 /// \throws std::invalid_argument for other names or a Delta outside (0, 1).
 ChanceCheckerPtr makeChecker(const std::string &name, ObstacleSetPtr obstacles, double delta,
                              const CheckerOptions &options = {});
-}  // namespace gbt::risk
+} // namespace gbt::risk

@@ -39,4 +39,4 @@ private:
     mutable ompl::RNG rng_;
     mutable ompl::base::StateSamplerPtr sampler_;
 };
-}  // namespace gbt::risk
+} // namespace gbt::risk

@@ -26,7 +26,7 @@ public:
     bool isSafe(const WorkspaceBelief &belief) const override;
 
 private:
-    double threshold_;  // sqrt(2) erfinv(1 - 2 Delta / N)
+    double threshold_; // sqrt(2) erfinv(1 - 2 Delta / N)
 };
 
 /// \brief The union bound sum_j min_i Phi((b_i - a_i^T mu) / sigma_i) <= Delta: sound, and never
@@ -83,4 +83,4 @@ private:
     double confidence_;
     std::uint64_t seed_;
 };
-}  // namespace gbt::risk
+} // namespace gbt::risk

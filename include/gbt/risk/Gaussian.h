@@ -13,4 +13,4 @@ double normalQuantile(double p);
 double sqrt2ErfInv(double x);
 /// \brief Quantile of the chi-square distribution with \a dof degrees of freedom (Boost.Math).
 double chiSquareQuantile(unsigned dof, double p);
-}  // namespace gbt::risk
+} // namespace gbt::risk

@@ -40,4 +40,4 @@ std::vector<std::vector<Eigen::Vector2d>> partitionConvexCgal(const std::vector<
     }
     return result;
 }
-}  // namespace gbt::geometry
+} // namespace gbt::geometry
