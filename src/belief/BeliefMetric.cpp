@@ -37,8 +37,9 @@ double WassersteinMetric::traceSqrtProduct(const double *P1, const double *P2, u
         const Eigen::LLT<Eigen::Matrix3d> llt(A);
         const Eigen::Matrix3d L = llt.matrixL();
         const Eigen::Matrix3d M = L.transpose() * B * L;
-        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-        es.computeDirect(M, Eigen::EigenvaluesOnly);
+        // The iterative solver on a fixed 3x3 (no heap): computeDirect()'s closed form loses
+        // up to 1e-5 relative accuracy on ill-conditioned products.
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(M, Eigen::EigenvaluesOnly);
         const Eigen::Vector3d ev = es.eigenvalues();
         return std::sqrt(std::max(0.0, ev[0])) + std::sqrt(std::max(0.0, ev[1])) + std::sqrt(std::max(0.0, ev[2]));
     }

@@ -27,7 +27,7 @@ using BeliefMetricPtr = std::shared_ptr<const BeliefMetric>;
 /// W2 = sqrt(|mu1 - mu2|^2 + tr P1 + tr P2 - 2 tr((P1^1/2 P2 P1^1/2)^1/2)), a metric on
 /// Gaussians (Givens and Shortt 1984), unlike the squared form printed in the paper.
 /// tr((P1^1/2 P2 P1^1/2)^1/2) = sum_i sqrt(eig_i(P1 P2)) is computed in closed form for n = 2,
-/// with Eigen's direct 3x3 eigen solver on L^T P2 L (P1 = L L^T) for n = 3, and with a general
+/// with a fixed-size 3x3 self-adjoint eigen solver on L^T P2 L (P1 = L L^T) for n = 3, and with a general
 /// self-adjoint eigen solver otherwise.
 class WassersteinMetric : public BeliefMetric
 {
