@@ -74,7 +74,7 @@ void BM_W2Distance(benchmark::State &state)
 BENCHMARK(BM_W2Distance)->ArgName("n")->Arg(2)->Arg(3)->Arg(4)->Arg(6);
 
 /// The general eigen-solver path of tr((P1^1/2 P2 P1^1/2)^1/2), for comparison with the fast
-/// paths that distance() takes for n = 2 (closed form) and n = 3 (direct 3x3 eigen solver).
+/// paths that distance() takes for n = 2 (closed form) and n = 3 (fixed-size 3x3 eigen solver).
 void BM_W2TraceSqrtGeneral(benchmark::State &state)
 {
     const auto n = static_cast<unsigned>(state.range(0));

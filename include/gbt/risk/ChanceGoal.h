@@ -13,7 +13,9 @@ namespace gbt::risk
 /// convex goal G (a ball goal is passed as its inscribed polytope, so G under-approximates the
 /// user's goal). distanceGoal() is the distance of the mean to G, for approximate solutions.
 /// sampleGoal() draws a mean uniformly inside G and a covariance from the space's sampler
-/// options, which is how OMPL's planners apply their goal bias.
+/// options, which is how OMPL's planners apply their goal bias. isSatisfied(), distanceGoal()
+/// and missBound() are thread-safe; sampleGoal() uses the goal's own random generator and, like
+/// OMPL's goal samplers, must not be called from two threads at once.
 class ChanceGoal : public ompl::base::GoalSampleableRegion
 {
 public:
