@@ -4,6 +4,7 @@
 #include "gbt/io/Svg.h"
 #include "gbt/planning/BeliefProblem.h"
 #include "gbt/planning/PlannerFactory.h"
+#include "gbt/sim/ClosedLoopSimulator.h"
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -24,6 +25,7 @@ enum ExitCode : int
     kFailure = 1,
     kBadInput = 2,
     kNoSolution = 3,
+    kConstraintViolated = 4,
 };
 
 struct PlanArgs
@@ -87,6 +89,69 @@ int runPlan(const PlanArgs &args)
                   << (!args.out.empty() && wroteSvg ? " and " : "") << (wroteSvg ? args.svg : "") << '\n';
     return plan.exact ? kSolved : kNoSolution;
 }
+struct SimulateArgs
+{
+    std::string scene;
+    std::string plan;
+    std::size_t rollouts{10000};
+    std::uint64_t seed{1};
+    std::string svg;
+    std::size_t draw{20};
+    unsigned threads{0};
+};
+
+int runSimulate(const SimulateArgs &args)
+{
+    const gbt::io::Scene scene = gbt::io::loadScene(args.scene);
+    gbt::planning::Plan plan;
+    try
+    {
+        plan = gbt::io::readPlan(args.plan);
+    }
+    catch (const std::runtime_error &e)
+    {
+        throw std::invalid_argument(e.what()); // a missing or broken plan file is bad input
+    }
+    const gbt::sim::ClosedLoopSimulator simulator(scene, plan);
+    gbt::sim::SimulationOptions options;
+    options.rollouts = args.rollouts;
+    options.seed = args.seed;
+    options.threads = args.threads;
+    options.keepTrajectories = args.svg.empty() ? 0 : args.draw;
+    std::cerr << "gbt: simulating " << args.rollouts << " closed-loop rollouts of " << plan.states.size() << " steps\n";
+    const gbt::sim::SimulationReport r = simulator.run(options);
+    const double delta = 1.0 - scene.pSafe;
+    const auto &worst = r.steps[r.worstStep];
+    double plannedMax = 0.0;
+    for (const auto &s : r.steps)
+        plannedMax = std::max(plannedMax, s.plannedBound);
+    std::printf("rollouts                        %zu (%.2f s)\n", args.rollouts, r.seconds);
+    std::printf("chance constraint Delta         %.4f per step\n", delta);
+    std::printf("planned max per-step bound      %.5f\n", plannedMax);
+    std::printf("simulated max per-step freq.    %.5f  [%.5f, %.5f] at step %u (planned bound there %.5f)\n",
+                worst.collision.estimate, worst.collision.lower, worst.collision.upper, worst.step, worst.plannedBound);
+    std::printf("simulated path-wise freq.       %.5f  [%.5f, %.5f]\n", r.pathwise.estimate, r.pathwise.lower,
+                r.pathwise.upper);
+    std::printf("simulated goal-miss freq.       %.5f  [%.5f, %.5f] (planned bound %.5f)\n", r.goalMiss.estimate,
+                r.goalMiss.lower, r.goalMiss.upper, plan.goalMissBound);
+    std::printf("intervals: two-sided 99%% Clopper-Pearson\n");
+    if (!args.svg.empty())
+    {
+        if (scene.workspaceDim() != 2)
+            std::cerr << "gbt: no SVG for a 3D scene\n";
+        else
+        {
+            gbt::io::SvgOptions svg;
+            svg.rollouts = &r.trajectories;
+            gbt::io::writeSvg(scene, &plan, args.svg, svg);
+            std::cerr << "gbt: wrote " << args.svg << '\n';
+        }
+    }
+    const bool violated = worst.collision.lower > delta || r.goalMiss.lower > delta;
+    if (violated)
+        std::cerr << "gbt: the execution violates the chance constraint (lower confidence limit above Delta)\n";
+    return violated ? kConstraintViolated : kSolved;
+}
 } // namespace
 
 int main(int argc, char **argv)
@@ -108,6 +173,17 @@ int main(int argc, char **argv)
     plan->add_option("--sampling-bias", planArgs.samplingBias, "Covariance sampling bias p_bias in [0, 1]");
     plan->add_flag("-q,--quiet", planArgs.quiet, "No progress lines");
 
+    SimulateArgs simArgs;
+    CLI::App *simulate = app.add_subcommand("simulate", "Execute a plan in closed loop (Monte Carlo) and report "
+                                                        "empirical collision and goal-miss frequencies");
+    simulate->add_option("scene", simArgs.scene, "Scene file (YAML)")->required();
+    simulate->add_option("plan", simArgs.plan, "Plan file (JSON) from gbt plan")->required();
+    simulate->add_option("--rollouts", simArgs.rollouts, "Number of rollouts");
+    simulate->add_option("--seed", simArgs.seed, "Random seed");
+    simulate->add_option("--threads", simArgs.threads, "Worker threads (0: all cores)");
+    simulate->add_option("--svg", simArgs.svg, "Picture of the plan with some rollouts (2D)");
+    simulate->add_option("--draw", simArgs.draw, "Rollouts drawn in the picture");
+
     try
     {
         app.parse(argc, argv);
@@ -121,6 +197,8 @@ int main(int argc, char **argv)
 
     try
     {
+        if (*simulate)
+            return runSimulate(simArgs);
         if (*plan || app.get_subcommands().empty())
             return runPlan(planArgs);
     }

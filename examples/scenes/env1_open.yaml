@@ -54,7 +54,10 @@ goal: {ball: {center: [90, 90], radius: 10}}
 
 # Reference: P_safe = 0.95 in the paper's benchmarks. sum_of_bounds is gbt's default checker
 # (sound and never more conservative than Blackmore's).
-chance: {p_safe: 0.95, checker: sum_of_bounds}
+# measurement_margin: planning counts on a measurement only where the 3-sigma box of the predicted
+# position belief lies inside the region (the paper used the nominal mean alone; in closed-loop
+# simulation such plans graze regions and collide more often than Delta allows).
+chance: {p_safe: 0.95, checker: sum_of_bounds, measurement_margin: 3}
 
 # Reference: SST with selection radius 5, pruning radius 1, goal bias 0.05, sampling bias 0.2
 # with lambda_low giving Sigma = 0.5 I; lambda_max grew with the tree (gbt: a fixed value, see below). Time and seed

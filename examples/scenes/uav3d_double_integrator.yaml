@@ -1,7 +1,8 @@
 # A 3D example that is not from the paper: a multirotor UAV modelled as a double integrator
 # (state: position x, y, z, then velocity) flying between buildings over a 100 m x 100 m block.
-# GPS works only above the roof line of the low buildings (the "open sky" layer z >= 12 m);
-# between the walls at street level there is no fix. All numbers are gbt's choice, made so that
+# GPS works only above z = 5 m; close to the ground (multipath between the walls) there is no
+# fix. (A floor of 12 m, above the hall's roof, made the scene hard to solve once planning counts
+# on a fix only 3 sigma inside the region: see chance.measurement_margin.) All numbers are gbt's choice, made so that
 # the scene is plannable within the default time; the LQR weights reproduce the gain of the
 # authors' later code (see system.feedback_gain).
 name: uav3d_double_integrator
@@ -33,9 +34,11 @@ system:
   velocity_bounds: [-5, 5]
   steps: [1, 20]
 
-# GPS fix with 0.5 m standard deviation (R = 0.25 I on the measured position) above z = 12 m.
+# GPS fix with 0.5 m standard deviation (R = 0.25 I on the measured position) above z = 5 m.
 measurement_regions:
-  - {box: {min: [0, 0, 12], max: [100, 100, 30]}, noise: 0.25}
+  # The region extends beyond the workspace: GPS does not stop at the workspace's walls or
+  # ceiling, and the 3-sigma measurement margin must not shrink it there.
+  - {box: {min: [-1000, -1000, 5], max: [1000, 1000, 1000]}, noise: 0.25}
 
 # Buildings. The two towers reach the ceiling and must be flown around (a slalom: one rises from
 # the south edge, the other from the north edge); the low hall (10 m) can be overflown in the
@@ -54,7 +57,10 @@ start: {mean: [10, 10, 15, 0, 0, 0], covariance: 0.25}
 # this layer (steady state of the propagation: Sigma 0.050 + Lambda 0.143 per axis, sigma 0.44 m).
 goal: {ball: {center: [90, 80, 15], radius: 5}}
 
-chance: {p_safe: 0.95, checker: sum_of_bounds}
+# measurement_margin: planning counts on a measurement only where the 3-sigma box of the predicted
+# position belief lies inside the region (the paper used the nominal mean alone; in closed-loop
+# simulation such plans graze regions and collide more often than Delta allows).
+chance: {p_safe: 0.95, checker: sum_of_bounds, measurement_margin: 3}
 
 # SST as in the 2D scenes; more time for the 6-dimensional state, and a smaller lambda_low since
 # GPS keeps the covariance well below 0.5.

@@ -642,7 +642,14 @@ private:
         if (!node.IsDefined())
             return;
         requireMap(node, "chance");
-        checkKeys(node, "chance", {"p_safe", "checker"});
+        checkKeys(node, "chance", {"p_safe", "checker", "measurement_margin"});
+        if (node["measurement_margin"].IsDefined())
+        {
+            const double k = number(node["measurement_margin"], "chance.measurement_margin");
+            if (!(k >= 0.0))
+                fail("chance.measurement_margin", "must be a non-negative number of standard deviations");
+            scene.measurementMargin = k;
+        }
         if (node["p_safe"].IsDefined())
         {
             const double p = number(node["p_safe"], "chance.p_safe");

@@ -409,6 +409,19 @@ std::string sceneToSvg(const Scene &scene, const planning::Plan *plan, const Svg
             }
             out << "\"/>\n";
         }
+        if (options.rollouts != nullptr)
+        {
+            // Simulated executions: thin polylines of true positions, under the plan.
+            for (const auto &traj : *options.rollouts)
+            {
+                out << "<polyline class=\"rollout\" fill=\"none\" stroke=\"#444444\" stroke-width=\"0.7\" "
+                       "stroke-opacity=\"0.5\" points=\"";
+                for (std::size_t i = 0; i < traj.size(); ++i)
+                    if (traj[i].size() >= 2)
+                        out << (i ? " " : "") << f.point(traj[i][0], traj[i][1]);
+                out << "\"/>\n";
+            }
+        }
         const std::size_t n = plan->states.size();
         if (options.ellipseEvery > 0)
         {

@@ -58,7 +58,12 @@ template <int N, int M, int P> void BeliefPropagator::stepFixed(const double *in
     MatNN lambdaNext = F * lambda * F.transpose();
     MatNN sigmaNext;
 
-    const Eigen::MatrixXd *Rptr = measurements_->noiseAt(xNext.data());
+    // The measurement at x_k: the predicted position belief is N(x_nominal+, Sigma- + F Lambda F^T).
+    double Ppos[9];
+    for (unsigned c = 0; c < d_; ++c)
+        for (unsigned r = 0; r < d_; ++r)
+            Ppos[r + c * d_] = sigmaPrior(r, c) + lambdaNext(r, c);
+    const Eigen::MatrixXd *Rptr = measurements_->noiseAt(xNext.data(), Ppos, d_);
     if (Rptr == nullptr)
     {
         sigmaNext = sigmaPrior;

@@ -66,7 +66,7 @@ BeliefProblem::BeliefProblem(const io::Scene &scene) : scene_(scene)
     cspace->setBounds(cbounds);
 
     si_ = std::make_shared<ompl::control::SpaceInformation>(space_, cspace);
-    auto measurements = std::make_shared<model::MeasurementModel>(scene_.measurementRegions);
+    auto measurements = std::make_shared<model::MeasurementModel>(scene_.measurementRegions, scene_.measurementMargin);
     propagator_ = std::make_shared<model::BeliefPropagator>(si_, sys, measurements);
     si_->setStatePropagator(propagator_);
     si_->setPropagationStepSize(sys.dt);

@@ -7,6 +7,7 @@
 #include "gbt/model/MeasurementModel.h"
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -96,6 +97,10 @@ struct Scene
     double pSafe{0.95};
     /// \brief Checker name: "sum_of_bounds", "blackmore" or "monte_carlo".
     std::string checker{"sum_of_bounds"};
+    /// \brief Planning counts on a measurement only where the k-sigma box of the predicted
+    /// position belief lies inside the region (k = this value; 0: at the nominal mean only, as in
+    /// the paper). See model::MeasurementModel.
+    double measurementMargin{3.0};
     /// \brief Planner settings.
     PlannerSettings planner;
 

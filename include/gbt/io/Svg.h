@@ -6,6 +6,7 @@
 #include "gbt/planning/Plan.h"
 
 #include <string>
+#include <vector>
 
 namespace gbt::io
 {
@@ -18,6 +19,8 @@ struct SvgOptions
     bool drawTree{true};
     /// \brief Draw 2-sigma ellipses of Sigma + Lambda every this many steps (0: none).
     unsigned ellipseEvery{5};
+    /// \brief Simulated executions to draw (true workspace positions per step), or nullptr.
+    const std::vector<std::vector<Eigen::VectorXd>> *rollouts{nullptr};
 };
 
 /// \brief SVG of a 2D scene: workspace bounds, measurement regions, obstacles (raw and inflated

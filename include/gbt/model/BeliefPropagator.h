@@ -18,7 +18,9 @@ namespace gbt::model
 ///     Sigma+     = (I - L C) Sigma- (I - L C)^T + L R L^T            (Joseph form: stays SPD)
 ///     Lambda+    = (A - B K) Lambda (A - B K)^T + L C Sigma-
 ///
-/// R is taken at the new nominal mean, where the measurement z_k of x_k is made. Sigma+ and
+/// R comes from the measurement model for the predicted position belief N(x_nominal+,
+/// Sigma- + F Lambda F^T), F = A - B K (at the nominal mean itself when the model's margin is 0,
+/// as in the paper; see MeasurementModel for why gbt's scenes use a margin). Sigma+ and
 /// Lambda+ are symmetrised after every step. Uses fixed-size Eigen kernels for n = 2, 3, 4, 6.
 class BeliefPropagator : public ompl::control::StatePropagator
 {

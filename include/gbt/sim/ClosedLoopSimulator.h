@@ -1,0 +1,87 @@
+/// \file ClosedLoopSimulator.h
+/// \brief Monte Carlo execution of a plan with the paper's controller, to check its chance constraints.
+#pragma once
+
+#include "gbt/io/Scene.h"
+#include "gbt/planning/Plan.h"
+#include "gbt/risk/Checkers.h"
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+namespace gbt::sim
+{
+/// \brief Options of a simulation run.
+struct SimulationOptions
+{
+    /// \brief Number of independent rollouts.
+    std::size_t rollouts{10000};
+    /// \brief Seed; rollout i uses a stream derived from (seed, i), so results do not depend on
+    /// the number of threads.
+    std::uint64_t seed{1};
+    /// \brief Worker threads (0: one per hardware thread).
+    unsigned threads{0};
+    /// \brief Two-sided confidence of the reported Clopper-Pearson intervals.
+    double confidence{0.99};
+    /// \brief Number of rollouts whose true positions are kept (for pictures).
+    std::size_t keepTrajectories{0};
+};
+
+/// \brief Collision statistics of one time step over all rollouts.
+struct StepStatistics
+{
+    /// \brief Step index (0 = start).
+    unsigned step{0};
+    /// \brief Empirical collision frequency with its confidence interval.
+    risk::MonteCarloEstimate collision;
+    /// \brief The planner's bound at this step (from the plan).
+    double plannedBound{0.0};
+};
+
+/// \brief What the rollouts showed.
+struct SimulationReport
+{
+    /// \brief Per-step collision frequencies.
+    std::vector<StepStatistics> steps;
+    /// \brief Index into steps of the largest per-step frequency.
+    std::size_t worstStep{0};
+    /// \brief Fraction of rollouts that collide at some step.
+    risk::MonteCarloEstimate pathwise;
+    /// \brief Fraction of rollouts whose final true position is outside the goal.
+    risk::MonteCarloEstimate goalMiss;
+    /// \brief Empirical mean of the final true state (state frame).
+    Eigen::VectorXd finalMean;
+    /// \brief Empirical covariance of the final true state around the final nominal mean
+    /// (state frame); to be compared with the plan's Sigma + Lambda.
+    Eigen::MatrixXd finalCovariance;
+    /// \brief True workspace positions of the first keepTrajectories rollouts, per step.
+    std::vector<std::vector<Eigen::VectorXd>> trajectories;
+    /// \brief Seconds the rollouts took.
+    double seconds{0.0};
+};
+
+/// \brief Executes a plan the way the paper's controller would: the true initial state drawn
+/// from the start belief, true process noise w ~ N(0, Q), a measurement z = C x + v with
+/// v ~ N(0, R(x)) whenever the true state lies in a measurement region, a Kalman filter estimate
+/// x_hat, and the feedback law u = u_nominal - K (x_hat - x_nominal). Collisions are counted
+/// against the scene's obstacles themselves (boxes and polygons, with the robot radius), not
+/// against their convex parts; the goal miss against the user's goal region, not the
+/// under-approximating polytope the planner used.
+class ClosedLoopSimulator
+{
+public:
+    /// \brief A simulator of \a plan in \a scene. \throws std::invalid_argument if the plan does
+    /// not fit the scene (dimensions, step counts) or has no states.
+    ClosedLoopSimulator(io::Scene scene, planning::Plan plan);
+    /// \brief Runs the rollouts (in parallel). Thread-safe.
+    SimulationReport run(const SimulationOptions &options = {}) const;
+
+private:
+    io::Scene scene_;
+    planning::Plan plan_;
+};
+
+/// \brief True if the robot (a disc/sphere of radius r around x_W) touches the region.
+bool robotTouches(const geometry::Region &region, const double *x_W, double r);
+} // namespace gbt::sim
