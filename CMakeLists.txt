@@ -14,6 +14,7 @@ option(GBT_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GbtDependencies)
+find_package(Threads REQUIRED)
 
 # --- CGAL lives in its own internal static library (DESIGN.md section 8): CGAL::CGAL adds
 # -frounding-math to whatever links it, which breaks Boost.Math's erf_inv in Release builds.
@@ -32,7 +33,7 @@ target_include_directories(gbt PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(gbt
-  PUBLIC gbt::ompl Eigen3::Eigen
+  PUBLIC gbt::ompl Eigen3::Eigen Threads::Threads
   PRIVATE gbt_cgal yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_options(gbt PRIVATE -Wall -Wextra -Wpedantic)
 

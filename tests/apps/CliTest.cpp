@@ -112,3 +112,35 @@ TEST(CliTest, BadOptionExitsTwo)
 {
     EXPECT_EQ(runCli("plan --time notanumber").code, 2);
 }
+
+TEST(CliTest, SimulatesAPlan)
+{
+    const fs::path dir = tempDir();
+    const fs::path json = dir / "s.json", svg = dir / "s.svg";
+    ASSERT_EQ(runCli("plan " + scene("env3_block") + " --time 0.5 --seed 3 -q --svg '' --out " + json.string()).code,
+              0);
+    const Result r = runCli("simulate " + scene("env3_block") + " " + json.string() + " --rollouts 500 --svg " +
+                            svg.string() + " --draw 5");
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("simulated max per-step freq."), std::string::npos) << r.output;
+    std::ifstream in(svg);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::size_t rollouts = 0;
+    for (std::size_t pos = 0; (pos = text.str().find("class=\"rollout\"", pos)) != std::string::npos; ++pos)
+        ++rollouts;
+    EXPECT_EQ(rollouts, 5u);
+}
+
+TEST(CliTest, SimulateRejectsBrokenPlanFile)
+{
+    const fs::path bad = tempDir() / "broken.json";
+    {
+        std::ofstream out(bad);
+        out << "{\"states\": 3}";
+    }
+    const Result r = runCli("simulate " + scene("env3_block") + " " + bad.string());
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("broken.json"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("missing key"), std::string::npos) << r.output;
+}
