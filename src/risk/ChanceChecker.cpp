@@ -61,33 +61,81 @@ bool ChanceChecker::isSafe(const WorkspaceBelief &belief) const
     return collisionBound(belief) <= delta_;
 }
 
+namespace
+{
+/// Keeps the face with the smallest t = margin / sqrt(var) without a square root per face:
+/// t1 < t2 is decided on the signs and on margin^2 / var.
+struct SmallestMargin
+{
+    double margin{1.0};
+    double var{0.0}; // var = 0 with margin > 0 stands for t = +inf
+    bool any{false};
+
+    void offer(double m, double v)
+    {
+        if (!any || less(m, v))
+        {
+            margin = m;
+            var = v;
+            any = true;
+        }
+    }
+    bool less(double m, double v) const
+    {
+        // Compare m / sqrt(v) with margin / sqrt(var); v = 0 gives +-inf.
+        if (v <= 0.0 || var <= 0.0)
+            return value(m, v) < value(margin, var);
+        if ((m < 0.0) != (margin < 0.0))
+            return m < 0.0;
+        const double lhs = m * m * var, rhs = margin * margin * v;
+        return m < 0.0 ? lhs > rhs : lhs < rhs;
+    }
+    static double value(double m, double v)
+    {
+        if (v > 0.0)
+            return m / std::sqrt(v);
+        return m >= 0.0 ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
+    }
+};
+} // namespace
+
 double ChanceChecker::minStandardisedMargin(std::size_t j, const WorkspaceBelief &belief) const
 {
     const ObstacleSet &obs = *obstacles_;
     const unsigned d = obs.dimension();
     const double *mu = belief.mean.data();
     const double *P = belief.P.data();
-    double tmin = std::numeric_limits<double>::infinity();
-    for (std::size_t f = obs.faceBegin(j); f < obs.faceBegin(j + 1); ++f)
+    SmallestMargin best;
+    if (d == 2)
     {
-        const double *a = obs.normal(f);
-        double am = 0.0, var = 0.0;
-        for (unsigned r = 0; r < d; ++r)
+        const double p00 = P[0], p01 = P[2], p11 = P[3];
+        for (std::size_t f = obs.faceBegin(j); f < obs.faceBegin(j + 1); ++f)
         {
-            am += a[r] * mu[r];
-            double pa = 0.0;
-            for (unsigned c = 0; c < d; ++c)
-                pa += P[r + c * d] * a[c];
-            var += a[r] * pa;
+            const double *a = obs.normal(f);
+            const double am = a[0] * mu[0] + a[1] * mu[1];
+            const double var = a[0] * a[0] * p00 + 2.0 * a[0] * a[1] * p01 + a[1] * a[1] * p11;
+            best.offer(obs.offset(f) - am, var);
         }
-        const double margin = obs.offset(f) - am;
-        // A degenerate direction (var = 0) gives t = +-inf, i.e. probability 1 or 0 for the face.
-        const double t = var > 0.0 ? margin / std::sqrt(var)
-                                   : (margin >= 0.0 ? std::numeric_limits<double>::infinity()
-                                                    : -std::numeric_limits<double>::infinity());
-        tmin = std::min(tmin, t);
     }
-    return tmin;
+    else
+    {
+        for (std::size_t f = obs.faceBegin(j); f < obs.faceBegin(j + 1); ++f)
+        {
+            const double *a = obs.normal(f);
+            double am = 0.0, var = 0.0;
+            for (unsigned r = 0; r < d; ++r)
+            {
+                am += a[r] * mu[r];
+                double pa = 0.0;
+                for (unsigned c = 0; c < d; ++c)
+                    pa += P[r + c * d] * a[c];
+                var += a[r] * pa;
+            }
+            best.offer(obs.offset(f) - am, var);
+        }
+    }
+    // A degenerate direction (var = 0) gives t = +-inf, i.e. probability 1 or 0 for the face.
+    return best.any ? SmallestMargin::value(best.margin, best.var) : std::numeric_limits<double>::infinity();
 }
 
 ChanceCheckerPtr makeChecker(const std::string &name, ObstacleSetPtr obstacles, double delta,
