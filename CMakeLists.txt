@@ -34,7 +34,7 @@ target_include_directories(gbt PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(gbt
   PUBLIC gbt::ompl Eigen3::Eigen Threads::Threads
-  PRIVATE gbt_cgal yaml-cpp nlohmann_json::nlohmann_json)
+  PRIVATE gbt_cgal yaml-cpp nlohmann_json::nlohmann_json assimp::assimp)
 target_compile_options(gbt PRIVATE -Wall -Wextra -Wpedantic)
 
 add_executable(gbt_cli apps/gbt.cpp)

@@ -5,6 +5,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(Boost 1.71 REQUIRED)
+find_package(assimp REQUIRED)
 
 # OMPL 1.5.2's omplConfig.cmake sets variables only (no imported target), and its
 # OMPL_LIBRARIES names Boost's filesystem/serialization/system libraries (DESIGN.md section 8).

@@ -1,0 +1,30 @@
+/// \file MeshLoader.h
+/// \brief Loading obstacle meshes (OBJ, STL, PLY, COLLADA, glTF) into the workspace frame.
+#pragma once
+
+#include "gbt/geometry/TriangleMesh.h"
+
+#include <Eigen/Core>
+#include <string>
+
+namespace gbt::geometry
+{
+/// \brief Where a mesh file goes in the workspace: x_W = T(translation) R(roll, pitch, yaw)
+/// (scale * x_file), after the file's own node transforms.
+struct MeshPlacement
+{
+    /// \brief Uniform scale (e.g. 0.01 for a file in centimetres); must be positive.
+    double scale{1.0};
+    /// \brief Translation in W (metres).
+    Eigen::Vector3d translation{Eigen::Vector3d::Zero()};
+    /// \brief Roll, pitch, yaw in radians (R = Rz(yaw) Ry(pitch) Rx(roll)).
+    Eigen::Vector3d rotationRpy{Eigen::Vector3d::Zero()};
+};
+
+/// \brief Loads every triangle of every mesh of the file's node hierarchy, with node transforms
+/// applied, placed by \a placement, welded (see TriangleMesh::weld). Uses assimp; the formats
+/// are those assimp reads (OBJ, STL, PLY, DAE, glTF 2 among them).
+/// \throws MeshError for a missing or unreadable file, an unsupported format, a file without
+/// triangles, or non-finite vertices.
+TriangleMesh loadMesh(const std::string &path, const MeshPlacement &placement = {});
+} // namespace gbt::geometry

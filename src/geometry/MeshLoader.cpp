@@ -1,0 +1,90 @@
+// assimp stays in this translation unit: the public header only names gbt types.
+#include "gbt/geometry/MeshLoader.h"
+
+#include <Eigen/Geometry>
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <filesystem>
+
+namespace gbt::geometry
+{
+namespace
+{
+Eigen::Matrix4d toEigen(const aiMatrix4x4 &m)
+{
+    Eigen::Matrix4d out;
+    out << m.a1, m.a2, m.a3, m.a4, m.b1, m.b2, m.b3, m.b4, m.c1, m.c2, m.c3, m.c4, m.d1, m.d2, m.d3, m.d4;
+    return out;
+}
+
+void collect(const aiScene *scene, const aiNode *node, const Eigen::Matrix4d &parent, TriangleMesh &out,
+             const std::string &path)
+{
+    const Eigen::Matrix4d T = parent * toEigen(node->mTransformation);
+    for (unsigned k = 0; k < node->mNumMeshes; ++k)
+    {
+        const aiMesh *mesh = scene->mMeshes[node->mMeshes[k]];
+        const int base = static_cast<int>(out.vertices.size());
+        for (unsigned v = 0; v < mesh->mNumVertices; ++v)
+        {
+            const aiVector3D &p = mesh->mVertices[v];
+            const Eigen::Vector4d x = T * Eigen::Vector4d(p.x, p.y, p.z, 1.0);
+            if (!x.allFinite())
+                throw MeshError(path,
+                                "vertex " + std::to_string(v) + " of mesh '" + mesh->mName.C_Str() + "' is not finite");
+            out.vertices.emplace_back(x.head<3>());
+        }
+        for (unsigned f = 0; f < mesh->mNumFaces; ++f)
+        {
+            const aiFace &face = mesh->mFaces[f];
+            if (face.mNumIndices != 3)
+                continue; // points and lines carry no volume
+            out.triangles.push_back({base + static_cast<int>(face.mIndices[0]),
+                                     base + static_cast<int>(face.mIndices[1]),
+                                     base + static_cast<int>(face.mIndices[2])});
+        }
+    }
+    for (unsigned c = 0; c < node->mNumChildren; ++c)
+        collect(scene, node->mChildren[c], T, out, path);
+}
+} // namespace
+
+TriangleMesh loadMesh(const std::string &path, const MeshPlacement &placement)
+{
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec))
+        throw MeshError(path, fs::exists(path, ec) ? "not a regular file" : "no such file");
+    if (!(placement.scale > 0.0) || !std::isfinite(placement.scale) || !placement.translation.allFinite() ||
+        !placement.rotationRpy.allFinite())
+        throw MeshError(path, "placement needs a positive scale and finite translation and rotation");
+
+    Assimp::Importer importer;
+    std::string ext = fs::path(path).extension().string();
+    if (ext.size() > 1 && !importer.IsExtensionSupported(ext))
+        throw MeshError(path, "unsupported mesh format '" + ext + "'");
+    // Triangulate polygons; keep vertices as written (welding is done by gbt with a tolerance).
+    const aiScene *scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_SortByPType);
+    if (scene == nullptr || scene->mRootNode == nullptr)
+        throw MeshError(path, std::string("cannot read mesh: ") + importer.GetErrorString());
+
+    TriangleMesh mesh;
+    collect(scene, scene->mRootNode, Eigen::Matrix4d::Identity(), mesh, path);
+    if (mesh.triangles.empty())
+        throw MeshError(path, "the file holds no triangles");
+
+    const Eigen::Matrix3d R = (Eigen::AngleAxisd(placement.rotationRpy.z(), Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(placement.rotationRpy.y(), Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(placement.rotationRpy.x(), Eigen::Vector3d::UnitX()))
+                                  .toRotationMatrix();
+    for (auto &v : mesh.vertices)
+        v = R * (placement.scale * v) + placement.translation;
+    Eigen::Vector3d lo, hi;
+    mesh.bounds(lo, hi);
+    mesh.weld(1e-9 * std::max(1.0, (hi - lo).norm()));
+    if (mesh.triangles.empty())
+        throw MeshError(path, "every triangle is degenerate");
+    return mesh;
+}
+} // namespace gbt::geometry
