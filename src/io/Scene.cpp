@@ -588,7 +588,59 @@ private:
         if (!node.IsSequence())
             fail("obstacles", "expected a list of obstacles");
         for (std::size_t i = 0; i < node.size(); ++i)
-            scene.obstacles.push_back({region(node[i], at("obstacles", i), {"box", "polygon", "mesh"}, {})});
+        {
+            const std::string path = at("obstacles", i);
+            if (node[i].IsMap() && node[i]["mesh"].IsDefined())
+            {
+                checkKeys(node[i], path, {"mesh"});
+                scene.obstacles.push_back(meshObstacle(node[i]["mesh"], join(path, "mesh")));
+            }
+            else
+            {
+                ObstacleSpec o;
+                o.region = region(node[i], path, {"box", "polygon", "mesh"}, {});
+                scene.obstacles.push_back(o);
+            }
+        }
+    }
+
+    ObstacleSpec meshObstacle(const YAML::Node &node, const std::string &path) const
+    {
+        if (d_ != 3)
+            fail(path, "mesh obstacles need a 3D workspace (2D mesh worlds are not supported yet)");
+        requireMap(node, path);
+        checkKeys(node, path, {"file", "scale", "translation", "rotation_rpy", "fallback"});
+        ObstacleSpec o;
+        o.isMesh = true;
+        const std::string file = string(require(node, path, "file"), join(path, "file"));
+        std::filesystem::path resolved(file);
+        if (resolved.is_relative() && !sourcePath_.empty())
+            resolved = std::filesystem::path(sourcePath_).parent_path() / resolved;
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(resolved, ec))
+            fail(join(path, "file"), "no such mesh file '" + resolved.string() + "'");
+        o.meshFile = resolved.string();
+        if (node["scale"].IsDefined())
+        {
+            o.placement.scale = number(node["scale"], join(path, "scale"));
+            if (!(o.placement.scale > 0.0))
+                fail(join(path, "scale"), "must be positive");
+        }
+        if (node["translation"].IsDefined())
+            o.placement.translation = vector(node["translation"], join(path, "translation"), 3);
+        if (node["rotation_rpy"].IsDefined())
+            o.placement.rotationRpy = vector(node["rotation_rpy"], join(path, "rotation_rpy"), 3);
+        if (node["fallback"].IsDefined())
+        {
+            const std::string f = string(node["fallback"], join(path, "fallback"));
+            if (f == "hull")
+                o.fallback = geometry::MeshFallback::Hull;
+            else if (f == "slabs")
+                o.fallback = geometry::MeshFallback::Slabs;
+            else
+                fail(join(path, "fallback"), "unknown fallback '" + f + "' (expected hull or slabs)");
+        }
+        return o;
     }
 
     void parseStart(const YAML::Node &node, Scene &scene) const

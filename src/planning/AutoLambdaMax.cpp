@@ -12,11 +12,7 @@ namespace
 {
 risk::ObstacleSetPtr sceneObstacles(const io::Scene &scene)
 {
-    std::vector<geometry::ConvexPolytope> parts;
-    for (const auto &o : scene.obstacles)
-        for (const auto &p : geometry::convexParts(o.region, true))
-            parts.push_back(p.inflated(scene.robotRadius));
-    return std::make_shared<risk::ObstacleSet>(std::move(parts), scene.workspaceDim());
+    return std::make_shared<risk::ObstacleSet>(inflatedObstacleParts(scene), scene.workspaceDim());
 }
 } // namespace
 

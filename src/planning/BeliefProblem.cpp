@@ -9,6 +9,7 @@
 #include <ompl/base/PlannerData.h>
 #include <ompl/control/PathControl.h>
 #include <ompl/control/spaces/RealVectorControlSpace.h>
+#include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 #include <sstream>
 
@@ -17,6 +18,44 @@ namespace gbt::planning
 namespace
 {
 using Clock = std::chrono::steady_clock;
+}
+
+std::vector<geometry::ConvexPolytope> obstacleParts(const io::ObstacleSpec &obstacle)
+{
+    if (!obstacle.isMesh)
+        return geometry::convexParts(obstacle.region, true);
+    geometry::DecompositionOptions options;
+    options.fallback = obstacle.fallback;
+    const geometry::Decomposition d =
+        geometry::decomposeMesh(geometry::loadMesh(obstacle.meshFile, obstacle.placement), options);
+    for (std::size_t c = 0; c < d.components.size(); ++c)
+        OMPL_DEBUG("gbt: %s component %zu: %zu triangles, %s, %zu parts", obstacle.meshFile.c_str(), c,
+                   d.components[c].triangles, d.components[c].method.c_str(), d.components[c].parts);
+    OMPL_INFORM("gbt: %s: %zu convex parts from %zu components in %.3f s", obstacle.meshFile.c_str(), d.parts.size(),
+                d.components.size(), d.seconds);
+    return d.parts;
+}
+
+std::vector<geometry::ConvexPolytope> inflatedObstacleParts(const io::Scene &scene)
+{
+    std::vector<geometry::ConvexPolytope> parts;
+    for (std::size_t k = 0; k < scene.obstacles.size(); ++k)
+    {
+        try
+        {
+            for (const auto &p : obstacleParts(scene.obstacles[k]))
+                parts.push_back(p.inflated(scene.robotRadius));
+        }
+        catch (const geometry::MeshError &e)
+        {
+            throw io::SceneError(scene.sourcePath, "obstacles[" + std::to_string(k) + "].mesh", e.what());
+        }
+        catch (const std::invalid_argument &e)
+        {
+            throw io::SceneError(scene.sourcePath, "obstacles[" + std::to_string(k) + "]", e.what());
+        }
+    }
+    return parts;
 }
 
 BeliefProblem::BeliefProblem(const io::Scene &scene) : scene_(scene)
@@ -72,19 +111,7 @@ BeliefProblem::BeliefProblem(const io::Scene &scene) : scene_(scene)
     si_->setPropagationStepSize(sys.dt);
     si_->setMinMaxControlDuration(scene_.minSteps, scene_.maxSteps);
 
-    std::vector<geometry::ConvexPolytope> parts;
-    for (std::size_t k = 0; k < scene_.obstacles.size(); ++k)
-    {
-        try
-        {
-            for (const auto &p : geometry::convexParts(scene_.obstacles[k].region, true))
-                parts.push_back(p.inflated(scene_.robotRadius));
-        }
-        catch (const std::invalid_argument &e)
-        {
-            throw io::SceneError(file, "obstacles[" + std::to_string(k) + "]", e.what());
-        }
-    }
+    std::vector<geometry::ConvexPolytope> parts = inflatedObstacleParts(scene_);
     obstacles_ = std::make_shared<risk::ObstacleSet>(std::move(parts), d);
     risk::ChanceCheckerPtr chance;
     try

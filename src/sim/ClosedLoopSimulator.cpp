@@ -1,5 +1,7 @@
 #include "gbt/sim/ClosedLoopSimulator.h"
 
+#include "gbt/planning/BeliefProblem.h"
+
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <chrono>
@@ -103,6 +105,10 @@ ClosedLoopSimulator::ClosedLoopSimulator(io::Scene scene, planning::Plan plan)
             throw std::invalid_argument("simulate: plan states do not match the scene's state dimension");
     if (!plan_.states.front().mean.isApprox(scene_.startMean, 1e-9))
         throw std::invalid_argument("simulate: the plan does not start at the scene's start mean");
+    for (const auto &o : scene_.obstacles)
+        if (o.isMesh)
+            for (const auto &p : planning::obstacleParts(o))
+                meshParts_.push_back(p.inflated(scene_.robotRadius));
 }
 
 SimulationReport ClosedLoopSimulator::run(const SimulationOptions &options) const

@@ -473,7 +473,7 @@ std::vector<BrokenScene> brokenScenes()
          "velocity"},
         {"mesh obstacle",
          sceneWith({{"obstacles", "obstacles:\n  - {mesh: {file: ../meshes/forest.obj, scale: 1.0}}"}}),
-         "obstacles[0].mesh", "not supported yet (issue 3)"},
+         "obstacles[0].mesh", "mesh obstacles need a 3D workspace"},
         {"obstacle without shape", sceneWith({{"obstacles", "obstacles:\n  - {}"}}), "obstacles[0]",
          "expected one shape"},
         {"noise not SPD",

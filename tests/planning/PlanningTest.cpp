@@ -45,7 +45,7 @@ void expectPlanSatisfiesChanceConstraints(const BeliefProblem &problem, const Pl
 
     std::vector<geometry::ConvexPolytope> parts;
     for (const auto &o : scene.obstacles)
-        for (const auto &p : geometry::convexParts(o.region, true))
+        for (const auto &p : obstacleParts(o))
             parts.push_back(p.inflated(scene.robotRadius));
     const risk::SumOfBoundsChecker fresh(std::make_shared<risk::ObstacleSet>(parts, d), delta);
 

@@ -2,6 +2,8 @@
 /// \brief The scene file (DESIGN.md section 5): workspace, robot, system, regions, start, goal, planner.
 #pragma once
 
+#include "gbt/geometry/ConvexDecomposition.h"
+#include "gbt/geometry/MeshLoader.h"
 #include "gbt/geometry/Region.h"
 #include "gbt/model/LinearSystem.h"
 #include "gbt/model/MeasurementModel.h"
@@ -57,11 +59,19 @@ struct PlannerSettings
     double pruningRadius{1.0};
 };
 
-/// \brief An obstacle of the scene file: a box or polygon region (meshes come with the mesh issue).
+/// \brief An obstacle of the scene file: a box or polygon region, or a mesh file (3D scenes).
 struct ObstacleSpec
 {
-    /// \brief The region (W frame), before robot-radius inflation.
+    /// \brief The region (W frame), before robot-radius inflation (not used for meshes).
     geometry::Region region;
+    /// \brief True if the obstacle is the mesh file below.
+    bool isMesh{false};
+    /// \brief Mesh file path, resolved against the scene file's folder.
+    std::string meshFile;
+    /// \brief Where the mesh goes in W.
+    geometry::MeshPlacement placement;
+    /// \brief Fallback for open or broken components of the mesh.
+    geometry::MeshFallback fallback{geometry::MeshFallback::Hull};
 };
 
 /// \brief A parsed and validated scene.

@@ -17,6 +17,15 @@
 
 namespace gbt::planning
 {
+/// \brief The convex parts of a scene obstacle (W frame, not yet inflated): a box or polygon
+/// region split into convex parts, or a mesh loaded and decomposed (geometry::decomposeMesh).
+/// \throws geometry::MeshError for a broken mesh file.
+std::vector<geometry::ConvexPolytope> obstacleParts(const io::ObstacleSpec &obstacle);
+
+/// \brief Every obstacle's convex parts grown by the robot radius (W frame).
+/// \throws io::SceneError naming the obstacle's key for a broken mesh or polygon.
+std::vector<geometry::ConvexPolytope> inflatedObstacleParts(const io::Scene &scene);
+
 /// \brief lambda_max by the paper's definition (section IV-A): for each state axis i, the smallest
 /// lambda such that the belief with variance lambda on axis i and a tiny epsilon on the others
 /// violates the chance constraint at every mean. Leaving the workspace counts as a collision

@@ -66,8 +66,9 @@ struct SimulationReport
 /// v ~ N(0, R(x)) whenever the true state lies in a measurement region, a Kalman filter estimate
 /// x_hat, and the feedback law u = u_nominal - K (x_hat - x_nominal). Collisions are counted
 /// against the scene's obstacles themselves (boxes and polygons, with the robot radius), not
-/// against their convex parts; the goal miss against the user's goal region, not the
-/// under-approximating polytope the planner used.
+/// against their convex parts (mesh obstacles: against their decomposed parts grown by the robot
+/// radius, which counts slightly more collisions than the mesh itself); the goal miss against
+/// the user's goal region, not the under-approximating polytope the planner used.
 class ClosedLoopSimulator
 {
 public:
@@ -80,6 +81,7 @@ public:
 private:
     io::Scene scene_;
     planning::Plan plan_;
+    std::vector<geometry::ConvexPolytope> meshParts_; // mesh obstacles, inflated by the radius
 };
 
 /// \brief True if the robot (a disc/sphere of radius r around x_W) touches the region.

@@ -1,0 +1,104 @@
+// Mesh obstacles in scene files: parsing, path resolution, errors naming the key, and the
+// planning problem built on the decomposed parts.
+#include "gbt/io/Scene.h"
+#include "gbt/planning/BeliefProblem.h"
+
+#include <filesystem>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <ompl/util/Console.h>
+
+namespace gbt::io
+{
+namespace
+{
+const std::string kHeader = R"(
+workspace: {bounds: [[0, 100], [0, 100], [0, 30]]}
+system:
+  model: double_integrator
+  dt: 0.1
+  process_noise: 0.01
+  feedback_gain: {state_weight: 1.0, control_weight: 0.1}
+  control_bounds: [-3, 3]
+  velocity_bounds: [-5, 5]
+start: {mean: [5, 5, 20], covariance: 0.25}
+goal: {ball: {center: [90, 90, 20], radius: 5}}
+)";
+
+std::string keyOf(const std::string &text, const std::string &origin)
+{
+    try
+    {
+        parseScene(text, origin);
+    }
+    catch (const SceneError &e)
+    {
+        return e.key() + ": " + e.reason();
+    }
+    return "no error";
+}
+} // namespace
+
+TEST(SceneMeshTest, MeshObstacleIsResolvedAndDecomposed)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    const std::string origin = std::string(GBT_SOURCE_DIR) + "/examples/scenes/inline.yaml";
+    const Scene s = parseScene(kHeader + "obstacles:\n  - {mesh: {file: ../../meshes/forest.obj, scale: 1.0, "
+                                         "translation: [0, 0, 0], rotation_rpy: [0, 0, 0], fallback: slabs}}\n",
+                               origin);
+    ASSERT_EQ(s.obstacles.size(), 1u);
+    EXPECT_TRUE(s.obstacles[0].isMesh);
+    EXPECT_EQ(s.obstacles[0].fallback, geometry::MeshFallback::Slabs);
+    EXPECT_EQ(planning::obstacleParts(s.obstacles[0]).size(), 12u);
+    const planning::BeliefProblem problem(s);
+    EXPECT_EQ(problem.obstacles()->size(), 12u);
+}
+
+TEST(SceneMeshTest, MeshErrorsNameTheKey)
+{
+    const std::string origin = std::string(GBT_SOURCE_DIR) + "/examples/scenes/inline.yaml";
+    EXPECT_NE(
+        keyOf(kHeader + "obstacles:\n  - {mesh: {file: nope.obj}}\n", origin).find("obstacles[0].mesh.file: no such"),
+        std::string::npos);
+    EXPECT_NE(keyOf(kHeader + "obstacles:\n  - {mesh: {file: ../../meshes/forest.obj, fallback: glue}}\n", origin)
+                  .find("obstacles[0].mesh.fallback"),
+              std::string::npos);
+    EXPECT_NE(keyOf(kHeader + "obstacles:\n  - {mesh: {file: ../../meshes/forest.obj, scale: -1}}\n", origin)
+                  .find("obstacles[0].mesh.scale"),
+              std::string::npos);
+    EXPECT_NE(keyOf(kHeader + "obstacles:\n  - {mesh: {file: ../../meshes/forest.obj, colour: red}}\n", origin)
+                  .find("obstacles[0].mesh.colour"),
+              std::string::npos);
+    const std::string twoD = R"(
+workspace: {bounds: [[0, 100], [0, 100]]}
+system: {model: single_integrator, dt: 0.1, process_noise: 0.04, feedback_gain: 7, control_bounds: [-10, 10]}
+start: {mean: [10, 10], covariance: 1}
+goal: {box: {min: [80, 80], max: [90, 90]}}
+obstacles:
+  - {mesh: {file: ../../meshes/maze_floor.obj}}
+)";
+    EXPECT_NE(keyOf(twoD, origin).find("obstacles[0].mesh: mesh obstacles need a 3D workspace"), std::string::npos)
+        << keyOf(twoD, origin);
+}
+
+TEST(SceneMeshTest, BrokenMeshFileIsABadScene)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    const auto dir = std::filesystem::temp_directory_path() / "gbt_scene_mesh";
+    std::filesystem::create_directories(dir);
+    {
+        std::ofstream(dir / "empty.obj") << "# nothing\n";
+    }
+    const Scene s = parseScene(kHeader + "obstacles:\n  - {mesh: {file: empty.obj}}\n", (dir / "s.yaml").string());
+    try
+    {
+        planning::BeliefProblem problem(s);
+        FAIL() << "expected a SceneError";
+    }
+    catch (const SceneError &e)
+    {
+        EXPECT_EQ(e.key(), "obstacles[0].mesh");
+        EXPECT_NE(e.reason().find("empty.obj"), std::string::npos) << e.reason();
+    }
+}
+} // namespace gbt::io
