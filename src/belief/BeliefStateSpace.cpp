@@ -156,6 +156,10 @@ double BeliefStateSpace::distance(const ompl::base::State *state1, const ompl::b
         const double cross = std::sqrt(std::max(0.0, tr + 2.0 * std::sqrt(std::max(0.0, det))));
         return std::sqrt(std::max(0.0, dx * dx + dy * dy + p0 + p3 + q0 + q3 - 2.0 * cross));
     }
+    // Identical beliefs are at distance 0 exactly (the eigen-solver paths leave ~1e-7 of
+    // round-off, which OMPL planners that match states by distance, such as PDST, trip over).
+    if (std::memcmp(a->values, b->values, (n_ + 2 * n_ * n_) * sizeof(double)) == 0)
+        return 0.0;
     double P1[kMaxStateDim * kMaxStateDim], P2[kMaxStateDim * kMaxStateDim];
     const unsigned nn = n_ * n_;
     const double *S1 = a->sigma(n_), *L1 = a->lambda(n_), *S2 = b->sigma(n_), *L2 = b->lambda(n_);

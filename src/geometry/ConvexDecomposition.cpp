@@ -121,7 +121,13 @@ Decomposition decomposeMesh(const TriangleMesh &mesh, const DecompositionOptions
                     const Eigen::Vector3d a = c.vertices[static_cast<std::size_t>(t[0])];
                     const Eigen::Vector3d b = c.vertices[static_cast<std::size_t>(t[1])];
                     const Eigen::Vector3d d = c.vertices[static_cast<std::size_t>(t[2])];
-                    const Eigen::Vector3d n = (b - a).cross(d - a).normalized();
+                    const Eigen::Vector3d cr = (b - a).cross(d - a);
+                    if (!(cr.norm() > 0.0))
+                    {
+                        ++report.droppedSlivers; // a degenerate triangle has no area
+                        continue;
+                    }
+                    const Eigen::Vector3d n = cr.normalized();
                     out.parts.push_back(
                         hullWithMargin({a + h * n, b + h * n, d + h * n, a - h * n, b - h * n, d - h * n}, eps));
                 }

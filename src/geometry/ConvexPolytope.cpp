@@ -6,6 +6,7 @@
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace gbt::geometry
@@ -81,9 +82,9 @@ ConvexPolytope ConvexPolytope::convexPolygon(const std::vector<Eigen::Vector2d> 
     {
         const Eigen::Vector2d &a = poly[(i + n - 1) % n], &b = poly[i], &c = poly[(i + 1) % n];
         const double cr = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
-        if (cr < 0.0)
-            throw std::invalid_argument("polygon is not convex");
         const double scale = (b - a).norm() * (c - a).norm();
+        if (cr < -1e-12 * scale)
+            throw std::invalid_argument("polygon is not convex");
         if (cr > 1e-12 * scale)
             v.push_back(b);
     }
@@ -96,7 +97,13 @@ ConvexPolytope ConvexPolytope::convexPolygon(const std::vector<Eigen::Vector2d> 
     {
         const Eigen::Vector2d e = v[(i + 1) % v.size()] - v[i];
         normals.row(i) << e.y(), -e.x(); // outward for a counter-clockwise polygon
-        offsets[i] = normals.row(i).dot(v[i]);
+        // The largest offset over all input vertices: corners dropped as collinear (or put
+        // slightly outside by rounding) still satisfy every face, so the polytope contains the
+        // polygon.
+        double off = -std::numeric_limits<double>::infinity();
+        for (const auto &p : poly)
+            off = std::max(off, normals.row(i).dot(p));
+        offsets[i] = off;
         vertices.emplace_back(v[i]);
     }
     return ConvexPolytope(std::move(normals), std::move(offsets), std::move(vertices));

@@ -192,9 +192,10 @@ bool isConvexPolygon(const std::vector<Eigen::Vector2d> &p)
     int sign = 0;
     for (std::size_t i = 0; i < n; ++i)
     {
-        const double c = cross(p[i], p[(i + 1) % n], p[(i + 2) % n]);
-        if (c == 0.0)
-            continue;
+        const Eigen::Vector2d &a = p[i], &b = p[(i + 1) % n], &d = p[(i + 2) % n];
+        const double c = cross(a, b, d);
+        if (std::abs(c) <= 1e-12 * (b - a).norm() * (d - a).norm())
+            continue; // collinear up to rounding
         const int s = c > 0 ? 1 : -1;
         if (sign != 0 && s != sign)
             return false;

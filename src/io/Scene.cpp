@@ -440,7 +440,7 @@ private:
             used.insert({"A", "B", "C", "Q", "K"});
         else
             used.insert({"process_noise", "feedback_gain"});
-        if (modelName == "double_integrator")
+        if (modelName == "double_integrator" || modelName == "linear")
             used.insert("velocity_bounds");
         for (auto it = node.begin(); it != node.end(); ++it)
         {
@@ -449,7 +449,7 @@ private:
             {
                 std::string hint;
                 if (key == "velocity_bounds")
-                    hint = " (only double_integrator has a velocity state)";
+                    hint = " (only double_integrator and linear have non-position states)";
                 else if (modelName == "linear")
                     hint = " (model linear takes the matrices A, B, C, Q and K)";
                 else if (key.size() == 1)
@@ -562,6 +562,12 @@ private:
         if (modelName == "double_integrator")
             perAxisBounds(require(node, path, "velocity_bounds"), "system.velocity_bounds", d, "axis",
                           scene.velocityLower, scene.velocityUpper);
+        const unsigned extra = scene.system.stateDim() > d_ ? scene.system.stateDim() - d_ : 0;
+        if (modelName == "linear" && extra > 0)
+            perAxisBounds(require(node, path, "velocity_bounds"), "system.velocity_bounds", extra, "state",
+                          scene.velocityLower, scene.velocityUpper);
+        else if (modelName == "linear" && node["velocity_bounds"].IsDefined())
+            fail("system.velocity_bounds", "the state has no entries beyond the position");
     }
 
     void parseMeasurementRegions(const YAML::Node &node, Scene &scene) const

@@ -124,6 +124,10 @@ BeliefProblem::BeliefProblem(const io::Scene &scene) : scene_(scene)
     {
         throw io::SceneError(file, "chance", e.what());
     }
+    catch (const std::domain_error &e)
+    {
+        throw io::SceneError(file, "chance.p_safe", std::string("too close to 1 for this checker: ") + e.what());
+    }
     checker_ = std::make_shared<risk::BeliefValidityChecker>(si_, chance);
     si_->setStateValidityChecker(checker_);
     si_->setup();
@@ -217,8 +221,10 @@ Plan BeliefProblem::solve(double seconds, const std::function<void(const std::st
     {
         const auto path = pdef_->getSolutionPath()->as<ompl::control::PathControl>();
         plan = makePlan(*path);
+        // Exact only if the re-propagated steps reproduce the planner's path and every one of
+        // them, and the goal, passes the checks (an OMPL planner's path is not taken on trust).
         plan.exact = status == ompl::base::PlannerStatus::EXACT_SOLUTION && !pdef_->hasApproximateSolution() &&
-                     goal_->isSatisfied(path->getStates().back(), nullptr);
+                     plan.verified && plan.goalMissBound <= 1.0 - scene_.pSafe;
     }
     plan.solved = pdef_->hasSolution();
     plan.scene = scene_.name;
@@ -280,9 +286,12 @@ Plan BeliefProblem::makePlan(const ompl::control::PathControl &path) const
         ps.sigma = Eigen::Map<const Eigen::MatrixXd>(cur.data() + n, n, n);
         ps.lambda = Eigen::Map<const Eigen::MatrixXd>(cur.data() + n + n * n, n, n);
         ps.collisionBound = checker_->collisionBound(tmp);
+        if (!checker_->isValid(tmp))
+            plan.verified = false;
         plan.maxCollisionBound = std::max(plan.maxCollisionBound, ps.collisionBound);
         plan.states.push_back(std::move(ps));
     };
+    plan.verified = true;
     record(0);
     unsigned step = 0;
     for (std::size_t k = 0; k < path.getControlCount(); ++k)
@@ -300,6 +309,11 @@ Plan BeliefProblem::makePlan(const ompl::control::PathControl &path) const
             cur.swap(next);
             record(++step);
         }
+        // The replayed end of this control must be the path's next state.
+        const double *expected = path.getState(k + 1)->as<belief::BeliefStateSpace::StateType>()->values;
+        for (std::size_t i = 0; i < cur.size(); ++i)
+            if (std::abs(cur[i] - expected[i]) > 1e-9 * (1.0 + std::abs(expected[i])))
+                plan.verified = false;
     }
     auto *ts = tmp->as<belief::BeliefStateSpace::StateType>();
     std::copy(cur.begin(), cur.end(), ts->values);

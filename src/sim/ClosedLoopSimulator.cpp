@@ -89,8 +89,9 @@ ClosedLoopSimulator::ClosedLoopSimulator(io::Scene scene, planning::Plan plan)
     const unsigned n = scene_.system.stateDim();
     if (plan_.states.empty())
         throw std::invalid_argument("simulate: the plan has no states");
-    if (n > static_cast<unsigned>(kMax))
-        throw std::invalid_argument("simulate: state dimension above 12");
+    if (n > static_cast<unsigned>(kMax) || scene_.system.controlDim() > static_cast<unsigned>(kMax) ||
+        scene_.system.measurementDim() > static_cast<unsigned>(kMax))
+        throw std::invalid_argument("simulate: state, control or measurement dimension above 12");
     std::size_t steps = 0;
     for (const auto &c : plan_.controls)
     {

@@ -158,3 +158,20 @@ TEST(RegionTest, ContainsAndBounds)
               0.0);
 }
 } // namespace gbt::geometry
+
+namespace gbt::geometry
+{
+TEST(ConvexPolytopeTest, NearlyCollinearCornerIsAcceptedAndContained)
+{
+    // The middle corner is collinear in exact arithmetic (orientation +5e-17) but -2.8e-14 in
+    // doubles: the polygon is convex, and its polytope must contain every input vertex.
+    const std::vector<Eigen::Vector2d> poly{{8.612800773534579, 50.21200067549313},
+                                            {17.51186041780932, 44.336585377472915},
+                                            {31.457980030607537, 35.12895583048247},
+                                            {25, 60}};
+    EXPECT_TRUE(isConvexPolygon(poly));
+    const auto p = ConvexPolytope::convexPolygon(poly);
+    for (const auto &v : poly)
+        EXPECT_TRUE(p.contains(v)) << v.transpose();
+}
+} // namespace gbt::geometry

@@ -226,6 +226,7 @@ TEST(SceneTest, LinearModel)
                                "  C: [[1, 0, 0], [0, 1, 0]]\n"
                                "  Q: 0.01\n"
                                "  K: [[5, 0, 0], [0, 5, 0]]\n"
+                               "  velocity_bounds: [[-1, 1]]\n"
                                "  control_bounds: [-1, 1]\n";
     const std::string text = "workspace: {bounds: [[0, 10], [0, 10]]}\n" + system +
                              "measurement_regions: [{box: {min: [0, 0], max: [5, 5]}, noise: [[1, 0], [0, 2]]}]\n"

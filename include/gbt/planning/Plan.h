@@ -56,8 +56,12 @@ struct Plan
     std::uint32_t seed{0};
     /// \brief A path was found (exact or approximate).
     bool solved{false};
-    /// \brief The path reaches the goal with its chance constraint.
+    /// \brief The path reaches the goal with its chance constraint (and is verified).
     bool exact{false};
+    /// \brief Re-propagating the controls from the start reproduced every state of the planner's
+    /// path and every step passed the validity check (set by BeliefProblem::makePlan; not in the
+    /// plan file).
+    bool verified{false};
     /// \brief Safety probability.
     double pSafe{0.95};
     /// \brief Checker used.
