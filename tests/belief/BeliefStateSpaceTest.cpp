@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/Random.h"
+
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 #include <ompl/base/ProjectionEvaluator.h>
@@ -58,21 +60,9 @@ std::shared_ptr<BeliefStateSpace> makeSpace(unsigned n, unsigned d, const std::s
     return space;
 }
 
-/// \brief A random SPD matrix O diag(ev) O^T with eigenvalues in [lo, hi].
 MatrixXd randomSpd(std::mt19937 &gen, unsigned n, double lo = 0.05, double hi = 2.0)
 {
-    std::normal_distribution<double> normal(0.0, 1.0);
-    std::uniform_real_distribution<double> u(lo, hi);
-    MatrixXd M(n, n);
-    for (unsigned j = 0; j < n; ++j)
-        for (unsigned i = 0; i < n; ++i)
-            M(i, j) = normal(gen);
-    const MatrixXd O = Eigen::HouseholderQR<MatrixXd>(M).householderQ();
-    VectorXd ev(n);
-    for (unsigned i = 0; i < n; ++i)
-        ev[i] = u(gen);
-    const MatrixXd P = O * ev.asDiagonal() * O.transpose();
-    return 0.5 * (P + P.transpose());
+    return gbt::test::randomSpdUniform(gen, n, lo, hi);
 }
 
 /// \brief Fills a belief with a random mean (inside the bounds of makeSpace), Sigma and Lambda.

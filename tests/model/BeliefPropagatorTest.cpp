@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/Random.h"
+
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 #include <ompl/control/SpaceInformation.h>
@@ -127,21 +129,9 @@ double relativeError(const MatrixXd &a, const MatrixXd &b)
     return (a - b).cwiseAbs().maxCoeff() / std::max(b.cwiseAbs().maxCoeff(), 1e-300);
 }
 
-/// \brief A random SPD matrix with eigenvalues in [lo, hi] and a random rotation (correlated).
 MatrixXd randomSpd(std::mt19937 &gen, unsigned n, double lo, double hi)
 {
-    std::normal_distribution<double> normal(0.0, 1.0);
-    std::uniform_real_distribution<double> u(lo, hi);
-    MatrixXd M(n, n);
-    for (unsigned j = 0; j < n; ++j)
-        for (unsigned i = 0; i < n; ++i)
-            M(i, j) = normal(gen);
-    const MatrixXd O = Eigen::HouseholderQR<MatrixXd>(M).householderQ();
-    VectorXd ev(n);
-    for (unsigned i = 0; i < n; ++i)
-        ev[i] = u(gen);
-    const MatrixXd P = O * ev.asDiagonal() * O.transpose();
-    return 0.5 * (P + P.transpose());
+    return gbt::test::randomSpdUniform(gen, n, lo, hi);
 }
 
 /// \brief A vector with U(lo, hi) entries (std::mt19937, unlike Eigen's Random() which uses rand()).

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/Random.h"
+
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 
@@ -57,18 +59,7 @@ std::pair<double, double> riccatiResiduals(const MatrixXd &A, const MatrixXd &B,
 
 MatrixXd randomSpd(std::mt19937 &gen, unsigned n, double lo, double hi)
 {
-    std::normal_distribution<double> normal(0.0, 1.0);
-    std::uniform_real_distribution<double> u(lo, hi);
-    MatrixXd M(n, n);
-    for (unsigned j = 0; j < n; ++j)
-        for (unsigned i = 0; i < n; ++i)
-            M(i, j) = normal(gen);
-    const MatrixXd O = Eigen::HouseholderQR<MatrixXd>(M).householderQ();
-    VectorXd ev(n);
-    for (unsigned i = 0; i < n; ++i)
-        ev[i] = u(gen);
-    const MatrixXd P = O * ev.asDiagonal() * O.transpose();
-    return 0.5 * (P + P.transpose());
+    return gbt::test::randomSpdUniform(gen, n, lo, hi);
 }
 
 LinearSystem validSingleIntegrator()

@@ -31,6 +31,22 @@ Eigen::MatrixXd randomSpd(std::mt19937 &rng, int n, double lo, double hi)
     return 0.5 * (P + P.transpose());
 }
 
+Eigen::MatrixXd randomSpdUniform(std::mt19937 &gen, unsigned n, double lo, double hi)
+{
+    std::normal_distribution<double> normal(0.0, 1.0);
+    std::uniform_real_distribution<double> u(lo, hi);
+    Eigen::MatrixXd M(n, n);
+    for (unsigned j = 0; j < n; ++j)
+        for (unsigned i = 0; i < n; ++i)
+            M(i, j) = normal(gen);
+    const Eigen::MatrixXd O = Eigen::HouseholderQR<Eigen::MatrixXd>(M).householderQ();
+    Eigen::VectorXd ev(n);
+    for (unsigned i = 0; i < n; ++i)
+        ev[i] = u(gen);
+    const Eigen::MatrixXd P = O * ev.asDiagonal() * O.transpose();
+    return 0.5 * (P + P.transpose());
+}
+
 Eigen::VectorXd randomVector(std::mt19937 &rng, int n, double lo, double hi)
 {
     std::uniform_real_distribution<double> u(lo, hi);
