@@ -8,20 +8,18 @@
 
 namespace gbt::planning
 {
-namespace
-{
-risk::ObstacleSetPtr sceneObstacles(const io::Scene &scene)
-{
-    return std::make_shared<risk::ObstacleSet>(inflatedObstacleParts(scene), scene.workspaceDim());
-}
-} // namespace
-
 Eigen::VectorXd autoLambdaMax(const io::Scene &scene, unsigned gridPerAxis)
+{
+    return autoLambdaMax(scene, std::make_shared<risk::ObstacleSet>(inflatedObstacleParts(scene), scene.workspaceDim()),
+                         gridPerAxis);
+}
+
+Eigen::VectorXd autoLambdaMax(const io::Scene &scene, const risk::ObstacleSetPtr &obstacles, unsigned gridPerAxis)
 {
     const unsigned d = scene.workspaceDim();
     const unsigned n = scene.system.stateDim();
     const double delta = 1.0 - scene.pSafe;
-    const risk::SumOfBoundsChecker checker(sceneObstacles(scene), delta);
+    const risk::SumOfBoundsChecker checker(obstacles, delta);
     const unsigned g = std::max(2u, d == 3 ? std::min(gridPerAxis, 21u) : gridPerAxis);
     const Eigen::VectorXd lo = scene.workspaceLower, hi = scene.workspaceUpper;
 

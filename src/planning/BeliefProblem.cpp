@@ -87,8 +87,12 @@ BeliefProblem::BeliefProblem(const io::Scene &scene) : scene_(scene)
     }
     space_->setBounds(bounds);
 
+    // Obstacles first: meshes are loaded and decomposed once, for lambda_max and the checker.
+    obstacles_ = std::make_shared<risk::ObstacleSet>(inflatedObstacleParts(scene_), d);
+
     belief::CovarianceSamplingOptions sampling;
-    sampling.lambdaMax = scene_.planner.lambdaMax.size() > 0 ? scene_.planner.lambdaMax : autoLambdaMax(scene_);
+    sampling.lambdaMax =
+        scene_.planner.lambdaMax.size() > 0 ? scene_.planner.lambdaMax : autoLambdaMax(scene_, obstacles_);
     if (sampling.lambdaMax.size() != static_cast<Eigen::Index>(n))
         throw io::SceneError(file, "planner.lambda_max", "needs one value per state dimension");
     sampling.lambdaLow = Eigen::VectorXd::Constant(n, scene_.planner.lambdaLow);
@@ -111,8 +115,6 @@ BeliefProblem::BeliefProblem(const io::Scene &scene) : scene_(scene)
     si_->setPropagationStepSize(sys.dt);
     si_->setMinMaxControlDuration(scene_.minSteps, scene_.maxSteps);
 
-    std::vector<geometry::ConvexPolytope> parts = inflatedObstacleParts(scene_);
-    obstacles_ = std::make_shared<risk::ObstacleSet>(std::move(parts), d);
     risk::ChanceCheckerPtr chance;
     try
     {

@@ -8,15 +8,6 @@
 
 namespace gbt::risk
 {
-TEST(GaussianTest, BuildIsRelease)
-{
-#ifndef NDEBUG
-    GTEST_SKIP() << "not a Release build: the -frounding-math pitfall only shows with NDEBUG";
-#else
-    SUCCEED();
-#endif
-}
-
 TEST(GaussianTest, ErfInvHasReferenceValues)
 {
     // erf^-1(0.5) = 0.4769362762044699 (Abramowitz and Stegun tables).

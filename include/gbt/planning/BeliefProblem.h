@@ -33,6 +33,8 @@ std::vector<geometry::ConvexPolytope> inflatedObstacleParts(const io::Scene &sce
 /// (\a gridPerAxis points per position axis) and lambda is found by bisection with the
 /// sum_of_bounds checker. Velocity axes (no collision) use the same rule against their bounds.
 Eigen::VectorXd autoLambdaMax(const io::Scene &scene, unsigned gridPerAxis = 41);
+/// \brief autoLambdaMax() with the scene's obstacle parts already built (inflatedObstacleParts()).
+Eigen::VectorXd autoLambdaMax(const io::Scene &scene, const risk::ObstacleSetPtr &obstacles, unsigned gridPerAxis = 41);
 
 /// \brief The belief-A planning problem of a scene: belief state space with its metric and
 /// covariance sampling, control space and bounds, propagator (step size dt, steps per control
