@@ -8,7 +8,9 @@
 /// written as null; "cost": null reads back as +infinity, "time_to_first_solution": null as -1,
 /// any other null summary number as NaN. Non-finite values inside states or controls are refused
 /// on writing (a plan like that is broken and JSON cannot hold them). Unknown keys are ignored
-/// on reading; "cost_history" may be missing (DESIGN.md section 6 does not list it).
+/// on reading; "cost_history" may be missing (DESIGN.md section 6 does not list it). Every plan
+/// starts with "format_version" (docs/plan-format.md); plans written before it existed have none
+/// and read as version 1, and a plan of a newer version than kFormatVersion is refused.
 #include "gbt/io/PlanFile.h"
 
 #include <nlohmann/json.hpp>
@@ -27,6 +29,9 @@ namespace gbt::io
 namespace
 {
 using Json = nlohmann::ordered_json;
+
+/// \brief The plan file format version this gbt writes and the newest it reads.
+constexpr unsigned kFormatVersion = 1;
 
 // ---------------------------------------------------------------- writing
 
@@ -336,6 +341,7 @@ std::string fileError(const std::string &what, const std::string &path)
 std::string planToJson(const planning::Plan &plan)
 {
     Json j;
+    j["format_version"] = kFormatVersion;
     j["scene"] = plan.scene;
     j["planner"] = plan.planner;
     j["metric"] = plan.metric;
@@ -413,6 +419,13 @@ planning::Plan planFromJson(const std::string &json)
     if (!j.is_object())
     {
         throw std::runtime_error("plan file: expected a JSON object at the top level");
+    }
+
+    const auto version = j.find("format_version");
+    if (version != j.end() && unsignedInt(*version, "format_version") > kFormatVersion)
+    {
+        bad("format_version", "version " + std::to_string(version->get<unsigned>()) +
+                                  " is newer than this gbt reads (" + std::to_string(kFormatVersion) + ")");
     }
 
     planning::Plan plan;

@@ -159,7 +159,8 @@ TEST(PlanFile, KeysAndLayoutFollowTheDesign)
     {
         keys.push_back(item.key());
     }
-    const std::vector<std::string> expected{"scene",
+    const std::vector<std::string> expected{"format_version",
+                                            "scene",
                                             "planner",
                                             "metric",
                                             "seed",
