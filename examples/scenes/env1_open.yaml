@@ -1,7 +1,8 @@
 # Environment 1 of the paper (Ho, Sunberg, Lahijanian, ICRA 2022): an open workspace with no
-# obstacles and no measurement region. Figures from the authors' public code are summarised in
-# /work/shared/reference/original-experiments.md ("the reference" below); every choice that the
-# reference does not fix is recorded next to the key it concerns.
+# obstacles and no measurement region. Figures are taken from the authors' public research code
+# (GitHub qhho/GaussianBeliefTrees: branch main, close to the paper, and branch TRO, a later
+# journal version; "the reference" below); every choice that the reference does not fix is
+# recorded next to the key it concerns.
 name: env1_open
 
 # Reference: workspace [0,100]^2.

@@ -1,5 +1,6 @@
-# Environment 2 of the paper, taken here to be the "narrow passage" scene of the authors' public
-# code (/work/shared/reference/original-experiments.md, "the reference" below). The reference does
+# Environment 2 of the paper (Ho, Sunberg, Lahijanian, ICRA 2022), taken here to be the "narrow
+# passage" scene of the authors' public code (GitHub qhho/GaussianBeliefTrees, "the reference"
+# below; the sources of the figures are listed in env1_open.yaml). The reference does
 # not record which of its scene files is which of the paper's environments; this assignment
 # (open = 1, narrow passage = 2, block = 3) is gbt's choice.
 name: env2_narrow_passage

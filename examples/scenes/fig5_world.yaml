@@ -1,5 +1,5 @@
 # The online re-planning scenario of the paper's Fig. 5 (section V-C), with the obstacles of the
-# authors' replanning demo (/work/shared/reference/original-experiments.md, "the reference"):
+# authors' replanning demo (their public code, GitHub qhho/GaussianBeliefTrees, "the reference"):
 # the robot first knows only the obstacle [50,100]x[40,80]; while it executes its plan it detects
 # a second one, [0,43]x[40,80] (fig5_world.yaml holds both), which leaves a 7 m gap at
 # x in [43, 50] that is 40 m long. Without the second obstacle the direct route needs no

@@ -26,8 +26,8 @@ system:
     - [0, 0, 0, 0, 0.01, 0]
     - [0, 0, 0, 0, 0, 0.01]
   # Discrete LQR weights (state I, control 0.1 I). At dt = 0.1 this gives per axis
-  # K = [2.5857 3.4434] (position, velocity), the gain seen in the authors' later code
-  # (/work/shared/reference/original-experiments.md), with closed-loop spectral radius 0.90.
+  # K = [2.5857 3.4434] (position, velocity), the gain seen in the authors' later code (branch
+  # TRO of GitHub qhho/GaussianBeliefTrees), with closed-loop spectral radius 0.90.
   feedback_gain: {state_weight: 1.0, control_weight: 0.1}
   # Accelerations of +-3 m/s^2 per axis and speeds of +-5 m/s per axis: a gentle multirotor.
   control_bounds: [-3, 3]

@@ -3,8 +3,8 @@
 # unicycle x' = v cos(phi), y' = v sin(phi), phi' = omega, v' = a under dynamic feedback
 # linearization (De Luca, Oriolo, Vendittelli 2000) is planned as the 2D double integrator in
 # (x, y, vx, vy); the plan's accelerations map back to (a, omega) (model/LinearizedUnicycle.h).
-# The authors' later code had this model (/work/shared/reference/original-experiments.md,
-# "the reference" below) but records no noise values for it: those are gbt's choice, made so that
+# The authors' later code had this model (branch TRO of their public code, GitHub
+# qhho/GaussianBeliefTrees, "the reference" below) but records no noise values for it: those are gbt's choice, made so that
 # the goal chance constraint is feasible without measurements (computation at the goal below).
 name: unicycle_env1
 

@@ -1,6 +1,7 @@
 # Environment 3 of the paper (the block; geometry as in env3_block.yaml) with the linearized
 # second-order unicycle of unicycle_env1.yaml instead of the single integrator
-# (model/LinearizedUnicycle.h). Reference: /work/shared/reference/original-experiments.md.
+# (model/LinearizedUnicycle.h). Reference: the authors' public code, GitHub
+# qhho/GaussianBeliefTrees (branch TRO for the unicycle).
 name: unicycle_env3
 
 # Reference: workspace [0,100]^2.
