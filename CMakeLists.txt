@@ -44,12 +44,34 @@ set_target_properties(gbt_cli PROPERTIES OUTPUT_NAME gbt)
 target_include_directories(gbt_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/apps)
 target_link_libraries(gbt_cli PRIVATE gbt CLI11::CLI11 yaml-cpp)
 target_compile_options(gbt_cli PRIVATE -Wall -Wextra)
-target_compile_definitions(gbt_cli PRIVATE GBT_DEFAULT_SCENE="${CMAKE_CURRENT_SOURCE_DIR}/examples/scenes/default.yaml")
+
+# --- `gbt --version`: version, git revision and dependency versions (generated/GbtBuildInfo.h).
+include(GbtBuildInfo)
+target_include_directories(gbt_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+# --- Data files (the bundled scenes, their meshes, the study files) are found relative to the
+# executable, never through an absolute path of the build machine: an installed gbt
+# (<prefix>/bin/gbt) looks in <prefix>/share/gbt, a gbt in its build tree in the source tree.
+# Both paths are relative to the executable's folder.
+include(GNUInstallDirs)
+set(GBT_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/gbt)
+if(IS_ABSOLUTE "${CMAKE_INSTALL_BINDIR}" OR IS_ABSOLUTE "${GBT_INSTALL_DATADIR}")
+  file(RELATIVE_PATH GBT_DATA_FROM_INSTALLED_EXE ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/gbt)
+else()
+  file(RELATIVE_PATH GBT_DATA_FROM_INSTALLED_EXE /prefix/${CMAKE_INSTALL_BINDIR} /prefix/${GBT_INSTALL_DATADIR})
+endif()
+if(CMAKE_RUNTIME_OUTPUT_DIRECTORY)
+  set(gbt_cli_build_dir ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+else()
+  set(gbt_cli_build_dir ${CMAKE_CURRENT_BINARY_DIR})
+endif()
+file(RELATIVE_PATH GBT_DATA_FROM_BUILD_EXE ${gbt_cli_build_dir} ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(gbt_cli PRIVATE GBT_DATA_FROM_INSTALLED_EXE="${GBT_DATA_FROM_INSTALLED_EXE}"
+  GBT_DATA_FROM_BUILD_EXE="${GBT_DATA_FROM_BUILD_EXE}")
 
 # --- Installation (README "Using gbt from CMake"): the library, the internal gbt_cgal archive it
 # needs at link time (gbt is static by default), the headers, the gbt executable, and a package
 # config with an exported gbt::gbt target so that find_package(gbt) works.
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 set(GBT_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/gbt)
 install(TARGETS gbt gbt_cgal EXPORT gbtTargets
@@ -58,6 +80,13 @@ install(TARGETS gbt gbt_cgal EXPORT gbtTargets
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS gbt_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/gbt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The example scenes (default.yaml is what `gbt plan` plans without a scene), the meshes they use
+# and the study files keep their relative layout under share/gbt, so that the scenes' mesh paths
+# (../../meshes/...) and the studies' scene paths (../scenes/...) resolve there too.
+install(DIRECTORY examples/scenes examples/bench DESTINATION ${GBT_INSTALL_DATADIR}/examples FILES_MATCHING
+  PATTERN "*.yaml")
+install(DIRECTORY meshes DESTINATION ${GBT_INSTALL_DATADIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(EXPORT gbtTargets NAMESPACE gbt:: DESTINATION ${GBT_INSTALL_CMAKEDIR})
 
 # The packages that gbtConfig.cmake finds again for the consumer: one entry per imported target

@@ -8,10 +8,6 @@
 #include <string>
 #include <vector>
 
-#ifndef GBT_DEFAULT_SCENE
-#define GBT_DEFAULT_SCENE "examples/scenes/default.yaml"
-#endif
-
 namespace gbt::cli
 {
 /// \brief Exit codes of the gbt command line.

@@ -7,17 +7,47 @@
 #include "gbt/io/Svg.h"
 #include "gbt/planning/BeliefProblem.h"
 
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <ompl/util/RandomNumbers.h>
+#include <stdexcept>
+#include <system_error>
 
 namespace gbt::cli
 {
 namespace
 {
+namespace fs = std::filesystem;
+
+/// \brief The bundled default scene, found relative to the running executable: an installed gbt
+/// (<prefix>/bin/gbt) uses <prefix>/share/gbt/examples/scenes/default.yaml, a gbt in its build
+/// tree the source tree's examples/scenes/default.yaml (both relative paths are fixed by CMake).
+/// \throws std::invalid_argument naming the places looked at if neither exists.
+std::string defaultScene()
+{
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (ec)
+        throw std::invalid_argument("no scene file given, and the bundled default scene cannot be located (the "
+                                    "executable's path is unknown: " +
+                                    ec.message() + "); give a scene file");
+    const fs::path scene = fs::path("examples") / "scenes" / "default.yaml";
+    std::string looked;
+    for (const char *data : {GBT_DATA_FROM_INSTALLED_EXE, GBT_DATA_FROM_BUILD_EXE})
+    {
+        const fs::path candidate = (exe.parent_path() / data / scene).lexically_normal();
+        if (fs::is_regular_file(candidate, ec))
+            return candidate.string();
+        looked += (looked.empty() ? "" : " and ") + candidate.string();
+    }
+    throw std::invalid_argument("no scene file given, and the bundled default scene is not installed (looked for " +
+                                looked + "); give a scene file");
+}
+
 struct PlanArgs
 {
-    std::string scene{GBT_DEFAULT_SCENE};
+    std::string scene;
     std::string out{"plan.json"};
     std::string svg{"plan.svg"};
     std::string exportPath;
@@ -30,7 +60,7 @@ struct PlanArgs
 
 int runPlan(const PlanArgs &args)
 {
-    gbt::io::Scene scene = gbt::io::loadScene(args.scene);
+    gbt::io::Scene scene = gbt::io::loadScene(args.scene.empty() ? defaultScene() : args.scene);
     if (!args.planner.empty())
         scene.planner.name = args.planner;
     if (!args.metric.empty())

@@ -1,29 +1,52 @@
 // The gbt command line: plans chance-constrained paths in Gaussian belief space.
 #include "Commands.h"
 
+#include "GbtBuildInfo.h"
 #include "gbt/io/Scene.h"
 
 #include <iostream>
 #include <ompl/util/Console.h>
 #include <stdexcept>
+#include <string>
 
 using namespace gbt::cli;
+
+namespace
+{
+/// \brief What `gbt --version` prints: gbt's version and git revision (captured when the build was
+/// configured; "unknown" outside a git checkout, "-dirty" for uncommitted changes then) and the
+/// versions of the libraries it was built with.
+std::string versionText()
+{
+    return std::string("gbt ") + GBT_VERSION + " (git " + GBT_GIT_REVISION + ", " + GBT_BUILD_TYPE +
+           ")\nbuilt with OMPL " + GBT_OMPL_VERSION + ", FCL " + GBT_FCL_VERSION + ", CGAL " + GBT_CGAL_VERSION +
+           ", assimp " + GBT_ASSIMP_VERSION + ", Eigen " + GBT_EIGEN_VERSION;
+}
+
+const char *const kExitCodes =
+    "Exit codes: 0 solved (or success), 1 any other failure, 2 bad input (the message "
+    "names the file, the key and the reason), 3 no solution in the time given, 4 (simulate) "
+    "the plan does not keep its promise.\nFormats: docs/scene-format.md, docs/plan-format.md "
+    "and docs/bench-format.md in the source tree (share/doc/gbt when installed).";
+} // namespace
 
 int main(int argc, char **argv)
 {
     CLI::App app{"gbt: chance-constrained motion planning in Gaussian belief space"};
     app.require_subcommand(0, 1);
+    // Options of the top level (-v) are also accepted after the subcommand: `gbt plan -v`.
+    app.fallthrough();
+    app.set_version_flag("--version", versionText());
+    app.footer(kExitCodes);
     bool verbose = false;
     app.add_flag("-v,--verbose", verbose, "Show OMPL's log messages");
 
-    const Command plan = addPlanCommand(app);
     const std::vector<Command> commands{
-        plan,
-        addSimulateCommand(app),
-        addCheckCommand(app),
-        addBenchCommand(app),
-        addDecomposeCommand(app),
+        addPlanCommand(app),  addSimulateCommand(app),  addCheckCommand(app),
+        addBenchCommand(app), addDecomposeCommand(app),
     };
+    for (const Command &c : commands)
+        c.app->footer(kExitCodes);
 
     try
     {
@@ -41,7 +64,9 @@ int main(int argc, char **argv)
         for (const Command &c : commands)
             if (*c.app)
                 return c.run();
-        return plan.run(); // no subcommand: plan the bundled default scene
+        // No subcommand: the help (`gbt plan` plans the bundled default scene).
+        std::cout << app.help();
+        return kSolved;
     }
     catch (const gbt::io::SceneError &e)
     {
