@@ -28,6 +28,22 @@ const char *const kExitCodes =
     "names the file, the key and the reason), 3 no solution in the time given, 4 (simulate) "
     "the plan does not keep its promise.\nFormats: docs/scene-format.md, docs/plan-format.md "
     "and docs/bench-format.md in the source tree (share/doc/gbt when installed).";
+/// \brief Shows each option's default in the help ("--out TEXT=plan.json"), except the "not given"
+/// markers of options whose default is the scene's or the study's own value: -1, an empty list,
+/// and 0 for the options that override a study value.
+void showDefaults(CLI::App &app)
+{
+    for (CLI::Option *option : app.get_options())
+    {
+        if (option->get_type_size() == 0 || option->get_positional())
+            continue; // flags and positionals: nothing to show
+        option->capture_default_str();
+        const std::string value = option->get_default_str();
+        const bool overrides = option->get_description().rfind("Override", 0) == 0;
+        if (value == "-1" || value == "-1.0" || value == "[]" || (overrides && value == "0"))
+            option->default_str("");
+    }
+}
 } // namespace
 
 int main(int argc, char **argv)
@@ -46,7 +62,10 @@ int main(int argc, char **argv)
         addBenchCommand(app), addDecomposeCommand(app),
     };
     for (const Command &c : commands)
+    {
         c.app->footer(kExitCodes);
+        showDefaults(*c.app);
+    }
 
     try
     {

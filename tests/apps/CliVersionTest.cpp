@@ -34,11 +34,16 @@ TEST(CliVersionTest, BareGbtPrintsHelpWithSubcommandsAndExitCodes)
     EXPECT_EQ(r.output.find("gbt: planning"), std::string::npos) << r.output;
 }
 
-TEST(CliVersionTest, SubcommandHelpShowsExitCodes)
+TEST(CliVersionTest, SubcommandHelpShowsDefaultsAndExitCodes)
 {
     const auto r = runCli("plan --help");
     EXPECT_EQ(r.code, 0) << r.output;
     EXPECT_NE(r.output.find("Exit codes"), std::string::npos) << r.output;
+    // Defaults are shown, the "take the scene's value" markers are not.
+    EXPECT_NE(r.output.find("=plan.json"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("=-1"), std::string::npos) << r.output;
+    const auto sim = runCli("simulate --help");
+    EXPECT_NE(sim.output.find("=10000"), std::string::npos) << sim.output;
 }
 
 TEST(CliVersionTest, VerboseFlagWorksAfterTheSubcommand)
