@@ -1,10 +1,14 @@
+#include "gbt/geometry/ConvexDecomposition.h"
 #include "gbt/geometry/ConvexPolytope.h"
 #include "gbt/geometry/PolygonPartition.h"
 #include "gbt/geometry/Region.h"
+#include "support/MeshWorld.h"
 #include "support/Random.h"
 
+#include <algorithm>
 #include <cmath>
 #include <gtest/gtest.h>
+#include <limits>
 #include <random>
 
 namespace gbt::geometry
@@ -173,5 +177,134 @@ TEST(ConvexPolytopeTest, NearlyCollinearCornerIsAcceptedAndContained)
     const auto p = ConvexPolytope::convexPolygon(poly);
     for (const auto &v : poly)
         EXPECT_TRUE(p.contains(v)) << v.transpose();
+}
+} // namespace gbt::geometry
+
+namespace gbt::geometry
+{
+namespace
+{
+/// Random closed pyramids (a 4- to 8-gon base: the apex is a vertex where more than 3 faces meet)
+/// and hulls of random point clouds, as CGAL hulls without a face push.
+std::vector<ConvexPolytope> randomSolids(std::mt19937 &rng, int count)
+{
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::vector<ConvexPolytope> out;
+    for (int j = 0; j < count; ++j)
+    {
+        std::vector<Eigen::Vector3d> pts;
+        const Eigen::Vector3d c = test::randomVector(rng, 3, -5.0, 5.0);
+        if (j % 2 == 0)
+        {
+            const int k = 4 + j / 2 % 5;
+            const double phase = 2.0 * M_PI * u(rng), height = 0.2 + 3.0 * u(rng);
+            for (int i = 0; i < k; ++i)
+            {
+                const double a = phase + 2.0 * M_PI * i / k;
+                pts.push_back(c + Eigen::Vector3d(std::cos(a), (0.3 + u(rng)) * std::sin(a), 0.0));
+            }
+            pts.push_back(c + Eigen::Vector3d(0.3 * u(rng), 0.3 * u(rng), height));
+        }
+        else
+            for (int i = 0; i < 12; ++i)
+                pts.push_back(c + test::randomVector(rng, 3, -1.0, 1.0).cwiseProduct(test::randomVector(rng, 3, 0.2, 3.0)));
+        out.push_back(convexHull3(pts));
+    }
+    return out;
+}
+
+/// Random convex polygons from the constructor (no face push).
+std::vector<ConvexPolytope> randomPolygons(std::mt19937 &rng, int count)
+{
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::vector<ConvexPolytope> out;
+    for (int j = 0; j < count; ++j)
+    {
+        const int k = 3 + j % 6;
+        const double phase = 2.0 * M_PI * u(rng), sy = 0.05 + 2.0 * u(rng);
+        std::vector<Eigen::Vector2d> v;
+        for (int i = 0; i < k; ++i)
+        {
+            const double a = phase + 2.0 * M_PI * i / k;
+            v.emplace_back(3.0 * std::cos(a), sy * std::sin(a));
+        }
+        out.push_back(ConvexPolytope::convexPolygon(v));
+    }
+    return out;
+}
+
+/// Largest amount by which the inflation's box or vertex hull falls short of P + B_r (<= 0 when
+/// both contain it), and the largest violation of its halfspaces by its own vertices.
+struct InflationError
+{
+    double boxShortfall{-1.0};
+    double hullShortfall{-1.0};
+    double vertexOutside{-1.0};
+};
+
+InflationError inflationError(std::mt19937 &rng, const ConvexPolytope &p, double r)
+{
+    const ConvexPolytope q = p.inflated(r);
+    const unsigned d = p.dimension();
+    InflationError e;
+    e.boxShortfall = -std::numeric_limits<double>::infinity();
+    for (unsigned i = 0; i < d; ++i)
+        e.boxShortfall = std::max({e.boxShortfall, q.lower()[i] - (p.lower()[i] - r), (p.upper()[i] + r) - q.upper()[i]});
+    // The support function of P + B_r in direction w is max_v w^T v + r.
+    std::normal_distribution<double> g;
+    e.hullShortfall = -std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 300; ++k)
+    {
+        Eigen::VectorXd w(d);
+        for (unsigned i = 0; i < d; ++i)
+            w[i] = g(rng);
+        w.normalize();
+        double hp = -std::numeric_limits<double>::infinity(), hq = hp;
+        for (const auto &v : p.vertices())
+            hp = std::max(hp, w.dot(v));
+        for (const auto &v : q.vertices())
+            hq = std::max(hq, w.dot(v));
+        e.hullShortfall = std::max(e.hullShortfall, hp + r - hq);
+    }
+    e.vertexOutside = -std::numeric_limits<double>::infinity();
+    for (const auto &v : q.vertices())
+    {
+        e.vertexOutside = std::max(e.vertexOutside, q.signedDistanceBound(v));
+        for (unsigned i = 0; i < d; ++i)
+            EXPECT_TRUE(v[i] >= q.lower()[i] && v[i] <= q.upper()[i]) << "vertex outside the part's own box";
+    }
+    return e;
+}
+} // namespace
+
+TEST(ConvexPolytopeTest, InflatedBoxAndVerticesContainTheMinkowskiSum)
+{
+    // Every consumer of an inflated part's box (culling, the segment broadphase) or vertices
+    // (drawing, FCL shapes) needs them to contain P + B_r. Mesh parts have every face pushed out
+    // by 1e-9 of the mesh size, so that no face passes through a vertex; pyramids have an apex
+    // where more than three faces meet.
+    std::mt19937 rng(31);
+    const std::vector<std::pair<const char *, std::vector<ConvexPolytope>>> families{
+        {"2D polygons", randomPolygons(rng, 24)},
+        {"2D mesh parts", test::meshWorld2D(rng, 16)},
+        {"3D pyramids and hulls", randomSolids(rng, 24)},
+        {"3D mesh pyramids", test::meshWorld3D(rng, 16)}};
+    for (const auto &[name, parts] : families)
+        for (double r : {0.1, 0.5, 2.0})
+        {
+            InflationError worst;
+            for (const auto &p : parts)
+            {
+                const InflationError e = inflationError(rng, p, r);
+                worst.boxShortfall = std::max(worst.boxShortfall, e.boxShortfall);
+                worst.hullShortfall = std::max(worst.hullShortfall, e.hullShortfall);
+                worst.vertexOutside = std::max(worst.vertexOutside, e.vertexOutside);
+            }
+            // The box is exact (grown outwards by one rounding); the hull and the halfspaces are
+            // computed in doubles of magnitude about 10: 1e-9 is far above their rounding.
+            EXPECT_LE(worst.boxShortfall, 0.0) << name << ", r = " << r;
+            EXPECT_LE(worst.hullShortfall, 1e-9) << name << ", r = " << r;
+            EXPECT_LE(worst.vertexOutside, 1e-9) << name << ", r = " << r;
+        }
 }
 } // namespace gbt::geometry

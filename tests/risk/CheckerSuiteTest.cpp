@@ -1,12 +1,16 @@
 // The shared suite every chance checker must pass: soundness against a Monte Carlo reference
 // on random beliefs (correlated covariances included) and random convex worlds in 2D and 3D.
 #include "gbt/risk/Checkers.h"
+#include "support/MeshWorld.h"
 #include "support/Random.h"
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <functional>
 #include <gtest/gtest.h>
+#include <limits>
 #include <random>
+#include <string>
 
 namespace gbt::risk
 {
@@ -66,6 +70,30 @@ std::vector<Case> randomCases(unsigned d, int count, unsigned seed)
         k.obstacles = std::make_shared<ObstacleSet>(std::move(polys), d);
         k.belief.mean = mu;
         k.belief.P = test::randomSpd(rng, d, 0.05, 20.0);
+        cases.push_back(std::move(k));
+    }
+    return cases;
+}
+
+/// Beliefs in the inflation shell of a mesh world of 20 parts (>= 16: the planner's sum of bounds
+/// culls) inflated by the robot radius 0.5: means 0.8 r outside a raw part's box, within r of
+/// it; position standard deviations 0.01 to 0.5 m.
+std::vector<Case> shellCases(unsigned d, int count, unsigned seed)
+{
+    constexpr double r = 0.5;
+    std::mt19937 rng(seed);
+    const auto raw = d == 2 ? test::meshWorld2D(rng, 20) : test::meshWorld3D(rng, 20);
+    std::vector<ConvexPolytope> parts;
+    for (const auto &p : raw)
+        parts.push_back(p.inflated(r));
+    const auto obstacles = std::make_shared<ObstacleSet>(std::move(parts), d);
+    std::vector<Case> cases;
+    for (int c = 0; c < count; ++c)
+    {
+        Case k;
+        k.obstacles = obstacles;
+        k.belief.mean = test::shellPoint(rng, raw[static_cast<std::size_t>(c) % raw.size()], r, 0.8);
+        k.belief.P = test::randomSpd(rng, static_cast<int>(d), 1e-4, 0.25);
         cases.push_back(std::move(k));
     }
     return cases;
@@ -142,6 +170,72 @@ TEST_P(CheckerSuite, BoundIsSoundAgainstMonteCarlo3D)
 {
     const auto cases = randomCases(3, 100, 12);
     EXPECT_EQ(countUnsound(cases, [this](const ObstacleSetPtr &o) { return make(o); }), 0);
+}
+
+TEST_P(CheckerSuite, InflationShellOfMeshWorldIsSound2D)
+{
+    EXPECT_EQ(countUnsound(shellCases(2, 60, 14), [this](const ObstacleSetPtr &o) { return make(o); }), 0);
+}
+
+TEST_P(CheckerSuite, InflationShellOfMeshWorldIsSound3D)
+{
+    EXPECT_EQ(countUnsound(shellCases(3, 60, 15), [this](const ObstacleSetPtr &o) { return make(o); }), 0);
+}
+
+TEST_P(CheckerSuite, NonFiniteOrNonSpdBeliefIsUnsafe)
+{
+    // A NaN or infinite mean or covariance entry, or a covariance that is not symmetric positive
+    // definite, must give bound 1 and unsafe through the checker itself (not only because a state
+    // space's bounds check runs first), in an empty world, a world far from the belief, and a
+    // world that the planner culls.
+    for (unsigned d : {2u, 3u})
+    {
+        std::mt19937 rng(60 + d);
+        std::vector<ConvexPolytope> far{ConvexPolytope::box(Eigen::VectorXd::Constant(d, 10.0),
+                                                            Eigen::VectorXd::Constant(d, 12.0))};
+        std::vector<ConvexPolytope> mesh;
+        for (const auto &p : d == 2 ? test::meshWorld2D(rng, 20) : test::meshWorld3D(rng, 20))
+            mesh.push_back(p.inflated(0.5));
+        const std::vector<ObstacleSetPtr> worlds{std::make_shared<ObstacleSet>(std::vector<ConvexPolytope>{}, d),
+                                                 std::make_shared<ObstacleSet>(std::move(far), d),
+                                                 std::make_shared<ObstacleSet>(std::move(mesh), d)};
+        const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+        WorkspaceBelief valid;
+        valid.mean = WorkspaceVector::Constant(d, -5.0);
+        valid.P = WorkspaceMatrix::Identity(d, d) * 0.01;
+        std::vector<std::pair<std::string, WorkspaceBelief>> bad;
+        auto add = [&](const std::string &what, const std::function<void(WorkspaceBelief &)> &edit)
+        {
+            WorkspaceBelief b = valid;
+            edit(b);
+            bad.emplace_back(what, b);
+        };
+        add("NaN mean", [&](WorkspaceBelief &b) { b.mean[0] = nan; });
+        add("+inf mean", [&](WorkspaceBelief &b) { b.mean[1] = inf; });
+        add("-inf mean", [&](WorkspaceBelief &b) { b.mean[0] = -inf; });
+        add("NaN variance", [&](WorkspaceBelief &b) { b.P(0, 0) = nan; });
+        add("NaN covariance", [&](WorkspaceBelief &b) { b.P(0, 1) = b.P(1, 0) = nan; });
+        add("infinite variance", [&](WorkspaceBelief &b) { b.P(1, 1) = inf; });
+        add("indefinite", [&](WorkspaceBelief &b) { b.P(0, 1) = b.P(1, 0) = 0.02; });
+        add("negative definite", [&](WorkspaceBelief &b) { b.P = -b.P; });
+        add("zero", [&](WorkspaceBelief &b) { b.P.setZero(); });
+        add("singular", [&](WorkspaceBelief &b) { b.P(0, 0) = 0.0; });
+        add("not symmetric", [&](WorkspaceBelief &b) { b.P(0, 1) = 0.005; });
+        for (std::size_t w = 0; w < worlds.size(); ++w)
+        {
+            const auto checker = make(worlds[w]);
+            EXPECT_TRUE(checker->isSafe(valid)) << d << "D world " << w << ": the control belief must be safe";
+            for (const auto &[what, b] : bad)
+            {
+                double bound = -1.0;
+                bool safe = true;
+                EXPECT_NO_THROW(bound = checker->collisionBound(b)) << d << "D world " << w << ": " << what;
+                EXPECT_NO_THROW(safe = checker->isSafe(b)) << d << "D world " << w << ": " << what;
+                EXPECT_EQ(bound, 1.0) << d << "D world " << w << ": " << what;
+                EXPECT_FALSE(safe) << d << "D world " << w << ": " << what;
+            }
+        }
+    }
 }
 
 TEST_P(CheckerSuite, BoundIsAProbability)

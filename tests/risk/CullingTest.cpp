@@ -3,6 +3,7 @@
 #include "gbt/geometry/CollisionWorld.h"
 #include "gbt/risk/Checkers.h"
 #include "gbt/risk/Gaussian.h"
+#include "support/MeshWorld.h"
 #include "support/Random.h"
 
 #include <cmath>
@@ -43,6 +44,26 @@ WorkspaceBelief randomBelief(std::mt19937 &rng, unsigned d)
 
 constexpr double kDelta = 0.05;
 constexpr double kShare = 0.1;
+
+/// A mesh world of 20 parts (>= 16, so that the planner culls) inflated by the robot radius.
+struct InflatedMeshWorld
+{
+    std::vector<ConvexPolytope> raw;
+    ObstacleSetPtr obstacles;
+};
+
+InflatedMeshWorld inflatedMeshWorld(std::mt19937 &rng, unsigned d, double r)
+{
+    InflatedMeshWorld w;
+    w.raw = d == 2 ? test::meshWorld2D(rng, 20) : test::meshWorld3D(rng, 20);
+    std::vector<ConvexPolytope> parts;
+    for (const auto &p : w.raw)
+        parts.push_back(p.inflated(r));
+    w.obstacles = std::make_shared<ObstacleSet>(std::move(parts), d);
+    return w;
+}
+
+constexpr double kRobotRadius = 0.5;
 } // namespace
 
 TEST(Culling, RadiusIsTheChiSquareQuantileOfTheTail)
@@ -152,5 +173,84 @@ TEST(Culling, FactoryCullsLargeWorldsOnly)
     bad.cullingTailShare = 1.0;
     EXPECT_THROW(makeChecker("sum_of_bounds", large, kDelta, bad), std::invalid_argument);
     EXPECT_THROW(CulledSumOfBoundsChecker(large, kDelta, 0.0), std::invalid_argument);
+}
+} // namespace gbt::risk
+
+namespace gbt::risk
+{
+TEST(Culling, ShellBeliefsInInflatedMeshWorldsAreSound)
+{
+    // Means between a mesh part and its inflated boundary (0.8 r outside the part's own box),
+    // with covariances small enough (sigma 0.01 to 0.15 m) that the culling ellipsoid's box does
+    // not reach the raw part: culling must use the inflated part's box. Bonferroni over both
+    // dimensions' cases as in Culling.BoundIsSoundAgainstMonteCarlo.
+    constexpr int kCases = 60;
+    const double confidence = 1.0 - 1e-3 / (2 * kCases);
+    for (unsigned d : {2u, 3u})
+    {
+        std::mt19937 rng(40 + d);
+        const InflatedMeshWorld w = inflatedMeshWorld(rng, d, kRobotRadius);
+        const CulledSumOfBoundsChecker culled(w.obstacles, kDelta, kShare);
+        int unsound = 0;
+        double worstBound = 0.0, worstLower = 0.0;
+        for (int i = 0; i < kCases; ++i)
+        {
+            WorkspaceBelief b;
+            b.mean = test::shellPoint(rng, w.raw[static_cast<std::size_t>(i) % w.raw.size()], kRobotRadius, 0.8);
+            b.P = test::randomSpd(rng, static_cast<int>(d), 1e-4, 0.0225);
+            const MonteCarloChecker reference(w.obstacles, kDelta, 20000, confidence, 700 + i);
+            const MonteCarloEstimate mc = reference.estimate(b);
+            const double bound = culled.collisionBound(b);
+            if (bound < mc.lower)
+            {
+                if (++unsound == 1 || mc.lower - bound > worstLower - worstBound)
+                {
+                    worstBound = bound;
+                    worstLower = mc.lower;
+                }
+            }
+        }
+        EXPECT_EQ(unsound, 0) << d << "D: of " << kCases << " shell beliefs; worst: bound " << worstBound
+                              << " below the Monte Carlo lower limit " << worstLower;
+    }
+}
+
+TEST(Culling, SegmentThroughInflationShellHitsThePart)
+{
+    // The segment test (the planner's thin-wall rule) against sampled points: a segment with a
+    // point inside an inflated part must be reported, whether or not it meets the raw part's box.
+    for (unsigned d : {2u, 3u})
+    {
+        std::mt19937 rng(50 + d);
+        const InflatedMeshWorld w = inflatedMeshWorld(rng, d, kRobotRadius);
+        const geometry::CollisionWorld &world = w.obstacles->world();
+        int withInside = 0, missed = 0;
+        auto check = [&](const Eigen::VectorXd &a, const Eigen::VectorXd &b)
+        {
+            bool inside = false;
+            for (int s = 0; s <= 200 && !inside; ++s)
+            {
+                const Eigen::VectorXd x = a + (b - a) * (s / 200.0);
+                inside = w.obstacles->containsPoint(x.data());
+            }
+            withInside += inside ? 1 : 0;
+            missed += inside && !world.segmentHits(a.data(), b.data()) ? 1 : 0;
+        };
+        for (std::size_t j = 0; j < w.raw.size(); ++j)
+            for (int k = 0; k < 10; ++k)
+            {
+                // Through a shell point (inside the inflated part), 0.05 r either side.
+                const Eigen::VectorXd x = test::shellPoint(rng, w.raw[j], kRobotRadius, 0.8);
+                const Eigen::VectorXd t = 0.05 * kRobotRadius * test::randomVector(rng, d, -1.0, 1.0).normalized();
+                check(x - t, x + t);
+                // A random segment of up to 3 m near the part.
+                const Eigen::VectorXd c = 0.5 * (w.raw[j].lower() + w.raw[j].upper());
+                const Eigen::VectorXd a = c + test::randomVector(rng, d, -4.0, 4.0);
+                check(a, a + test::randomVector(rng, d, -1.5, 1.5));
+            }
+        EXPECT_GT(withInside, static_cast<int>(w.raw.size()) * 10) << "the segments must reach the parts";
+        EXPECT_EQ(missed, 0) << d << "D: " << missed << " of " << withInside
+                             << " segments with a sampled point inside an inflated part were not reported";
+    }
 }
 } // namespace gbt::risk
