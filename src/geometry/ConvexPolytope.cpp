@@ -3,7 +3,7 @@
 #include "gbt/geometry/PolygonPartition.h"
 #include "gbt/geometry/Region.h"
 
-#include <Eigen/QR>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -184,8 +184,13 @@ double ConvexPolytope::signedDistanceBound(const Eigen::Ref<const Eigen::VectorX
 
 namespace
 {
-// Clips a counter-clockwise convex polygon by the halfplane n^T x <= c (Sutherland-Hodgman).
-std::vector<Eigen::VectorXd> clipPolygon(const std::vector<Eigen::VectorXd> &poly, const Eigen::Vector2d &n, double c)
+/// Clips the convex polygon \a poly (vertices in cyclic order, in 2D or on a plane in 3D) by the
+/// halfspace n^T x <= c (Sutherland-Hodgman). The new corners on the plane n^T x = c, and kept
+/// corners exactly on it, are appended to \a onPlane. A new corner is interpolated from the inner
+/// end of its edge towards the outer one, so the two faces sharing an edge compute bitwise the
+/// same point.
+std::vector<Eigen::VectorXd> clipPolygon(const std::vector<Eigen::VectorXd> &poly, const Eigen::VectorXd &n, double c,
+                                         std::vector<Eigen::VectorXd> *onPlane)
 {
     std::vector<Eigen::VectorXd> out;
     for (std::size_t i = 0; i < poly.size(); ++i)
@@ -193,11 +198,101 @@ std::vector<Eigen::VectorXd> clipPolygon(const std::vector<Eigen::VectorXd> &pol
         const Eigen::VectorXd &a = poly[i], &b = poly[(i + 1) % poly.size()];
         const double da = n.dot(a) - c, db = n.dot(b) - c;
         if (da <= 0.0)
+        {
             out.push_back(a);
+            if (da == 0.0 && onPlane != nullptr)
+                onPlane->push_back(a);
+        }
         if ((da < 0.0 && db > 0.0) || (da > 0.0 && db < 0.0))
-            out.push_back(a + (b - a) * (da / (da - db)));
+        {
+            const Eigen::VectorXd &in = da < 0.0 ? a : b, &outer = da < 0.0 ? b : a;
+            const double din = std::min(da, db), dout = std::max(da, db);
+            out.push_back(in + (outer - in) * (din / (din - dout)));
+            if (onPlane != nullptr)
+                onPlane->push_back(out.back());
+        }
     }
     return out;
+}
+
+/// The distinct points of \a points (exact comparison) in counter-clockwise order about the unit
+/// normal \a n (seen from the side n points to), by angle around their centroid.
+std::vector<Eigen::VectorXd> planarRing(std::vector<Eigen::VectorXd> points, const Eigen::Vector3d &n)
+{
+    std::vector<Eigen::VectorXd> unique;
+    for (auto &p : points)
+        if (std::none_of(unique.begin(), unique.end(), [&](const Eigen::VectorXd &q) { return q == p; }))
+            unique.push_back(std::move(p));
+    if (unique.size() < 3)
+        return {};
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (const auto &p : unique)
+        centre += p;
+    centre /= static_cast<double>(unique.size());
+    const Eigen::Vector3d u = n.unitOrthogonal(), w = n.cross(u);
+    std::vector<std::pair<double, std::size_t>> keyed;
+    for (std::size_t i = 0; i < unique.size(); ++i)
+    {
+        const Eigen::Vector3d q = unique[i] - centre;
+        keyed.emplace_back(std::atan2(q.dot(w), q.dot(u)), i);
+    }
+    std::sort(keyed.begin(), keyed.end());
+    std::vector<Eigen::VectorXd> ring;
+    for (const auto &k : keyed)
+        ring.push_back(unique[k.second]);
+    return ring;
+}
+
+/// The vertices of the box [lo, hi] cut by every halfspace N.row(i) x <= c[i], by clipping the
+/// box with one halfspace after another: every step is an exact convex clip (no tolerance decides
+/// which faces meet at a vertex), so degenerate vertices (more than d faces) and faces that pass
+/// near but not through a vertex are handled alike. 3D keeps the polyhedron as its face polygons;
+/// each clip closes it with the cap polygon of the new corners.
+std::vector<Eigen::VectorXd> clippedBoxVertices(const Eigen::VectorXd &lo, const Eigen::VectorXd &hi,
+                                                const Eigen::MatrixXd &N, const Eigen::VectorXd &c)
+{
+    const auto d = lo.size();
+    std::vector<std::vector<Eigen::VectorXd>> faces;
+    if (d == 2)
+        faces.push_back({Eigen::Vector2d(lo[0], lo[1]), Eigen::Vector2d(hi[0], lo[1]), Eigen::Vector2d(hi[0], hi[1]),
+                         Eigen::Vector2d(lo[0], hi[1])});
+    else
+    {
+        auto corner = [&](int k) -> Eigen::VectorXd
+        { return Eigen::Vector3d(k & 1 ? hi[0] : lo[0], k & 2 ? hi[1] : lo[1], k & 4 ? hi[2] : lo[2]); };
+        // The six faces, each as the corner bits that vary over it (any cyclic order will do).
+        for (int axis = 0; axis < 3; ++axis)
+            for (int side = 0; side < 2; ++side)
+            {
+                const int fixed = side << axis, b1 = 1 << ((axis + 1) % 3), b2 = 1 << ((axis + 2) % 3);
+                faces.push_back({corner(fixed), corner(fixed | b1), corner(fixed | b1 | b2), corner(fixed | b2)});
+            }
+    }
+    for (Eigen::Index i = 0; i < N.rows(); ++i)
+    {
+        const Eigen::VectorXd n = N.row(i).transpose();
+        std::vector<Eigen::VectorXd> cap;
+        std::vector<std::vector<Eigen::VectorXd>> next;
+        for (const auto &f : faces)
+        {
+            auto clipped = clipPolygon(f, n, c[i], d == 3 ? &cap : nullptr);
+            if (clipped.size() >= 3)
+                next.push_back(std::move(clipped));
+        }
+        if (d == 3)
+        {
+            auto ring = planarRing(std::move(cap), n);
+            if (!ring.empty())
+                next.push_back(std::move(ring));
+        }
+        faces = std::move(next);
+    }
+    std::vector<Eigen::VectorXd> vertices;
+    for (const auto &f : faces)
+        for (const auto &v : f)
+            if (std::none_of(vertices.begin(), vertices.end(), [&](const Eigen::VectorXd &q) { return q == v; }))
+                vertices.push_back(v);
+    return vertices;
 }
 } // namespace
 
@@ -205,39 +300,30 @@ ConvexPolytope ConvexPolytope::inflated(double r) const
 {
     if (r == 0.0)
         return *this;
-    if (!(r > 0.0))
-        throw std::invalid_argument("inflation radius must be non-negative");
+    if (!(r > 0.0) || !std::isfinite(r))
+        throw std::invalid_argument("inflation radius must be non-negative and finite");
     const unsigned d = dimension();
     // The faces grow by r (normals are unit). Alone they would turn sharp corners into long
     // spikes, so the result is also cut by the bounding box grown by r: both contain every point
     // within r of the polytope, hence so does their intersection (still an over-approximation).
-    std::vector<Eigen::VectorXd> grown;
-    grown.reserve(vertices_.size());
-    for (const auto &v : vertices_)
+    // The grown box is exactly the bounding box of P + B_r (rounded outwards), and it is the
+    // result's box: culling and the segment broadphase skip a part by its box, so the box must
+    // contain the whole inflated part.
+    Eigen::VectorXd lo(d), hi(d);
+    for (unsigned i = 0; i < d; ++i)
     {
-        // The new corner is where the shifted faces active at v meet (exact for simple vertices).
-        std::vector<Eigen::Index> active;
-        for (Eigen::Index i = 0; i < normals_.rows(); ++i)
-            if (std::abs(normals_.row(i).dot(v) - offsets_[i]) <= 1e-9 * (1.0 + std::abs(offsets_[i])))
-                active.push_back(i);
-        Eigen::MatrixXd A(active.size(), d);
-        Eigen::VectorXd b(active.size());
-        for (std::size_t k = 0; k < active.size(); ++k)
-        {
-            A.row(k) = normals_.row(active[k]);
-            b[k] = offsets_[active[k]] + r;
-        }
-        grown.emplace_back(active.size() >= d ? Eigen::VectorXd(A.colPivHouseholderQr().solve(b)) : v);
+        lo[i] = std::nextafter(lower_[i] - r, -std::numeric_limits<double>::infinity());
+        hi[i] = std::nextafter(upper_[i] + r, std::numeric_limits<double>::infinity());
     }
-    const Eigen::VectorXd lo = lower_.array() - r, hi = upper_.array() + r;
 
     std::vector<Eigen::RowVectorXd> normals;
     std::vector<double> offsets;
     for (Eigen::Index i = 0; i < normals_.rows(); ++i)
     {
         normals.push_back(normals_.row(i));
-        offsets.push_back(offsets_[i] + r);
+        offsets.push_back(std::nextafter(offsets_[i] + r, std::numeric_limits<double>::infinity()));
     }
+    const auto grownFaces = static_cast<Eigen::Index>(normals.size());
     for (unsigned i = 0; i < d; ++i)
         for (int sg : {1, -1})
         {
@@ -261,25 +347,17 @@ ConvexPolytope ConvexPolytope::inflated(double r) const
         c[k] = offsets[k];
     }
 
-    if (d == 2)
-    {
-        // Exact vertices: clip the grown polygon (counter-clockwise) by the grown box.
-        for (unsigned i = 0; i < 2; ++i)
-        {
-            Eigen::Vector2d e = Eigen::Vector2d::Zero();
-            e[i] = 1.0;
-            grown = clipPolygon(grown, e, hi[i]);
-            grown = clipPolygon(grown, -e, -lo[i]);
-        }
-    }
-    else
-    {
-        // Vertices clamped into the box: their bounding box is that of the grown polytope cut by
-        // the box (clamping is monotone per axis), which is what culling and drawing use.
-        for (auto &v : grown)
-            v = v.cwiseMax(lo).cwiseMin(hi);
-    }
-    return ConvexPolytope(std::move(N), std::move(c), std::move(grown));
+    // The vertices of the grown faces cut by the box, from the halfspaces alone; clamped into the
+    // box against rounding of the new corners.
+    std::vector<Eigen::VectorXd> vertices = clippedBoxVertices(lo, hi, N.topRows(grownFaces), c.head(grownFaces));
+    for (auto &v : vertices)
+        v = v.cwiseMax(lo).cwiseMin(hi);
+    if (vertices.size() < d + 1)
+        throw std::invalid_argument("ConvexPolytope::inflated: the grown faces leave no volume");
+    ConvexPolytope out(std::move(N), std::move(c), std::move(vertices));
+    out.lower_ = lo;
+    out.upper_ = hi;
+    return out;
 }
 
 std::vector<ConvexPolytope> convexParts(const Region &region, bool overApproximate)

@@ -1,5 +1,5 @@
-#include "gbt/geometry/ConvexDecomposition.h"
 #include "gbt/geometry/ConvexPolytope.h"
+#include "gbt/geometry/ConvexDecomposition.h"
 #include "gbt/geometry/PolygonPartition.h"
 #include "gbt/geometry/Region.h"
 #include "support/MeshWorld.h"
@@ -207,7 +207,8 @@ std::vector<ConvexPolytope> randomSolids(std::mt19937 &rng, int count)
         }
         else
             for (int i = 0; i < 12; ++i)
-                pts.push_back(c + test::randomVector(rng, 3, -1.0, 1.0).cwiseProduct(test::randomVector(rng, 3, 0.2, 3.0)));
+                pts.push_back(c +
+                              test::randomVector(rng, 3, -1.0, 1.0).cwiseProduct(test::randomVector(rng, 3, 0.2, 3.0)));
         out.push_back(convexHull3(pts));
     }
     return out;
@@ -249,7 +250,8 @@ InflationError inflationError(std::mt19937 &rng, const ConvexPolytope &p, double
     InflationError e;
     e.boxShortfall = -std::numeric_limits<double>::infinity();
     for (unsigned i = 0; i < d; ++i)
-        e.boxShortfall = std::max({e.boxShortfall, q.lower()[i] - (p.lower()[i] - r), (p.upper()[i] + r) - q.upper()[i]});
+        e.boxShortfall =
+            std::max({e.boxShortfall, q.lower()[i] - (p.lower()[i] - r), (p.upper()[i] + r) - q.upper()[i]});
     // The support function of P + B_r in direction w is max_v w^T v + r.
     std::normal_distribution<double> g;
     e.hullShortfall = -std::numeric_limits<double>::infinity();

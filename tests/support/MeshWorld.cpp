@@ -15,8 +15,7 @@ namespace
 Eigen::Vector3d gridCentre(std::mt19937 &rng, int j, int perRow, unsigned d)
 {
     std::uniform_real_distribution<double> jitter(-1.0, 1.0);
-    Eigen::Vector3d c(10.0 * (j % perRow) + 5.0 + jitter(rng), 10.0 * ((j / perRow) % perRow) + 5.0 + jitter(rng),
-                      0.0);
+    Eigen::Vector3d c(10.0 * (j % perRow) + 5.0 + jitter(rng), 10.0 * ((j / perRow) % perRow) + 5.0 + jitter(rng), 0.0);
     if (d == 3)
         c.z() = 10.0 * (j / (perRow * perRow)) + 5.0 + jitter(rng);
     return c;
