@@ -4,14 +4,32 @@
 #include "gbt/risk/Checkers.h"
 #include "gbt/risk/EllipsoidChecker.h"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace gbt::risk
 {
+bool isValidBelief(const WorkspaceBelief &belief, unsigned d)
+{
+    const auto n = static_cast<Eigen::Index>(d);
+    if (belief.mean.size() != n || belief.P.rows() != n || belief.P.cols() != n)
+        throw std::invalid_argument("belief of dimension " + std::to_string(belief.mean.size()) + " (covariance " +
+                                    std::to_string(belief.P.rows()) + " x " + std::to_string(belief.P.cols()) +
+                                    ") in a workspace of dimension " + std::to_string(d));
+    if (!belief.mean.allFinite() || !belief.P.allFinite())
+        return false;
+    const double tol = 1e-9 * belief.P.diagonal().cwiseAbs().maxCoeff();
+    if (!((belief.P - belief.P.transpose()).cwiseAbs().maxCoeff() <= tol))
+        return false;
+    const WorkspaceMatrix symmetric = 0.5 * (belief.P + belief.P.transpose());
+    return Eigen::LLT<WorkspaceMatrix>(symmetric).info() == Eigen::Success;
+}
+
 ObstacleSet::ObstacleSet(std::vector<geometry::ConvexPolytope> parts, unsigned dimension)
   : parts_(std::move(parts)), d_(dimension)
 {
@@ -197,7 +215,7 @@ ChanceChecker::ChanceChecker(ObstacleSetPtr obstacles, double delta) : obstacles
 
 bool ChanceChecker::isSafe(const WorkspaceBelief &belief) const
 {
-    return collisionBound(belief) <= delta_;
+    return isValidBelief(belief, obstacles_->dimension()) && collisionBound(belief) <= delta_;
 }
 
 namespace

@@ -28,6 +28,8 @@ ChanceGoal::ChanceGoal(const ompl::base::SpaceInformationPtr &si, geometry::Conv
 double ChanceGoal::missBound(const ompl::base::State *st) const
 {
     const WorkspaceBelief b = workspaceMarginal(st, n_, d_);
+    if (!isValidBelief(b, d_))
+        return 1.0;
     double sum = 0.0;
     for (unsigned f = 0; f < goal_.numFaces(); ++f)
     {
@@ -43,7 +45,8 @@ double ChanceGoal::distanceGoal(const ompl::base::State *st) const
 {
     const double *m = st->as<belief::BeliefStateSpace::StateType>()->mean();
     const Eigen::Map<const Eigen::VectorXd> x(m, d_);
-    return std::max(0.0, goal_.signedDistanceBound(x));
+    const double distance = goal_.signedDistanceBound(x);
+    return std::isnan(distance) ? std::numeric_limits<double>::infinity() : std::max(0.0, distance);
 }
 
 bool ChanceGoal::isSatisfied(const ompl::base::State *st, double *distance) const

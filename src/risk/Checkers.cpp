@@ -26,6 +26,8 @@ BlackmoreChecker::BlackmoreChecker(ObstacleSetPtr obstacles, double delta)
 
 double BlackmoreChecker::collisionBound(const WorkspaceBelief &belief) const
 {
+    if (!isValidBelief(belief, obstacles_->dimension()))
+        return 1.0;
     double worst = 0.0;
     for (std::size_t j = 0; j < obstacles_->size(); ++j)
         worst = std::max(worst, normalCdf(minStandardisedMargin(j, belief)));
@@ -34,6 +36,8 @@ double BlackmoreChecker::collisionBound(const WorkspaceBelief &belief) const
 
 bool BlackmoreChecker::isSafe(const WorkspaceBelief &belief) const
 {
+    if (!isValidBelief(belief, obstacles_->dimension()))
+        return false;
     // Safe iff for every part some face has (a^T mu - b) / sigma >= threshold, i.e. the smallest
     // standardised margin (b - a^T mu) / sigma is at most -threshold.
     for (std::size_t j = 0; j < obstacles_->size(); ++j)
@@ -49,6 +53,8 @@ SumOfBoundsChecker::SumOfBoundsChecker(ObstacleSetPtr obstacles, double delta)
 
 double SumOfBoundsChecker::collisionBound(const WorkspaceBelief &belief) const
 {
+    if (!isValidBelief(belief, obstacles_->dimension()))
+        return 1.0;
     double sum = 0.0;
     for (std::size_t j = 0; j < obstacles_->size(); ++j)
         sum += normalCdf(minStandardisedMargin(j, belief));
@@ -57,6 +63,8 @@ double SumOfBoundsChecker::collisionBound(const WorkspaceBelief &belief) const
 
 bool SumOfBoundsChecker::isSafe(const WorkspaceBelief &belief) const
 {
+    if (!isValidBelief(belief, obstacles_->dimension()))
+        return false;
     double sum = 0.0;
     for (std::size_t j = 0; j < obstacles_->size(); ++j)
     {
@@ -100,6 +108,8 @@ double CulledSumOfBoundsChecker::nearSum(const WorkspaceBelief &belief, double s
 
 double CulledSumOfBoundsChecker::collisionBound(const WorkspaceBelief &belief) const
 {
+    if (!isValidBelief(belief, obstacles_->dimension()))
+        return 1.0;
     std::size_t count = 0;
     const double sum = nearSum(belief, std::numeric_limits<double>::infinity(), count);
     return std::min(1.0, count == obstacles_->size() ? sum : alpha_ + sum);
@@ -107,6 +117,8 @@ double CulledSumOfBoundsChecker::collisionBound(const WorkspaceBelief &belief) c
 
 bool CulledSumOfBoundsChecker::isSafe(const WorkspaceBelief &belief) const
 {
+    if (!isValidBelief(belief, obstacles_->dimension()))
+        return false;
     // Stopping once the sum alone exceeds Delta gives the same answer as collisionBound() <= Delta:
     // the terms are non-negative, so the full sum (with or without alpha) exceeds Delta too.
     std::size_t count = 0;
@@ -143,6 +155,9 @@ MonteCarloChecker::MonteCarloChecker(ObstacleSetPtr obstacles, double delta, std
 
 MonteCarloEstimate MonteCarloChecker::estimate(const WorkspaceBelief &belief, std::size_t samples) const
 {
+    if (!isValidBelief(belief, obstacles_->dimension()))
+        throw std::invalid_argument("MonteCarloChecker: the belief has a non-finite mean or a covariance that is not "
+                                    "symmetric positive definite");
     const std::size_t n = samples == 0 ? samples_ : samples;
     const auto d = belief.mean.size();
     // Seed from the configured seed and the belief's bytes: repeatable and free of shared state.
@@ -179,6 +194,8 @@ MonteCarloEstimate MonteCarloChecker::estimate(const WorkspaceBelief &belief, st
 
 double MonteCarloChecker::collisionBound(const WorkspaceBelief &belief) const
 {
+    if (!isValidBelief(belief, obstacles_->dimension()))
+        return 1.0;
     return estimate(belief).upper;
 }
 } // namespace gbt::risk

@@ -273,6 +273,8 @@ bool meanInside(const ObstacleSet &obs, const WorkspaceBelief &b, const Query &q
 
 double EllipsoidChecker::freeRadius(const WorkspaceBelief &belief) const
 {
+    if (!isValidBelief(belief, obstacles_->dimension()))
+        return 0.0;
     const Query q = impl_->query(belief);
     if (meanInside(*obstacles_, belief, q))
         return 0.0;
@@ -318,6 +320,8 @@ double EllipsoidChecker::collisionBound(const WorkspaceBelief &belief) const
 
 bool EllipsoidChecker::isSafe(const WorkspaceBelief &belief) const
 {
+    if (!isValidBelief(belief, obstacles_->dimension()))
+        return false;
     const Query q = impl_->query(belief);
     if (meanInside(*obstacles_, belief, q))
         return false;

@@ -1,7 +1,7 @@
 // The goal chance constraint rejects beliefs that no bound can be trusted for (NaN, infinite, not
 // symmetric positive definite), as the obstacle checkers do.
-#include "gbt/belief/BeliefStateSpace.h"
 #include "gbt/risk/ChanceGoal.h"
+#include "gbt/belief/BeliefStateSpace.h"
 
 #include <gtest/gtest.h>
 #include <limits>
@@ -34,7 +34,7 @@ TEST(ChanceGoal, NonFiniteOrNonSpdBeliefIsNeverInTheGoal)
     EXPECT_EQ(distance, 0.0);
     const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
     const std::vector<std::pair<const char *, std::pair<int, double>>> edits{
-        {"NaN mean", {0, nan}},      {"infinite mean", {1, inf}},       {"NaN variance", {2, nan}},
+        {"NaN mean", {0, nan}},       {"infinite mean", {1, inf}},       {"NaN variance", {2, nan}},
         {"NaN covariance", {3, nan}}, {"negative variance", {2, -0.01}}, {"infinite Lambda", {2 + 4, inf}}};
     for (const auto &[what, edit] : edits)
     {

@@ -191,8 +191,8 @@ TEST_P(CheckerSuite, NonFiniteOrNonSpdBeliefIsUnsafe)
     for (unsigned d : {2u, 3u})
     {
         std::mt19937 rng(60 + d);
-        std::vector<ConvexPolytope> far{ConvexPolytope::box(Eigen::VectorXd::Constant(d, 10.0),
-                                                            Eigen::VectorXd::Constant(d, 12.0))};
+        std::vector<ConvexPolytope> far{
+            ConvexPolytope::box(Eigen::VectorXd::Constant(d, 10.0), Eigen::VectorXd::Constant(d, 12.0))};
         std::vector<ConvexPolytope> mesh;
         for (const auto &p : d == 2 ? test::meshWorld2D(rng, 20) : test::meshWorld3D(rng, 20))
             mesh.push_back(p.inflated(0.5));

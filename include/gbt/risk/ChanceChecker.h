@@ -34,6 +34,12 @@ struct WorkspaceBelief
     WorkspaceMatrix P;
 };
 
+/// \brief True if a checker can bound \a belief: a finite mean and a finite covariance that is
+/// symmetric (to 1e-9 of its largest variance) and positive definite. Every checker reports any
+/// other belief as certainly colliding (bound 1, unsafe), whatever the obstacles.
+/// \throws std::invalid_argument if the mean or the covariance is not of dimension \a d.
+bool isValidBelief(const WorkspaceBelief &belief, unsigned d);
+
 /// \brief A closed obstacle mesh component kept as its raw surface (W frame, not inflated): the
 /// exact solid for the ground truth and the ellipsoid checker. The obstacle is every point within
 /// \a inflation (the robot radius) of the solid the surface encloses.
@@ -125,9 +131,11 @@ public:
     virtual ~ChanceChecker() = default;
     /// \brief Name used in scene files ("sum_of_bounds", "blackmore", "ellipsoid", "monte_carlo").
     virtual std::string name() const = 0;
-    /// \brief An upper bound on P(x in some obstacle) for x ~ N(mean, P).
+    /// \brief An upper bound on P(x in some obstacle) for x ~ N(mean, P); 1 for a belief that is
+    /// not isValidBelief() (NaN, infinite, not symmetric positive definite).
     virtual double collisionBound(const WorkspaceBelief &belief) const = 0;
-    /// \brief True if the belief satisfies the chance constraint (default: bound <= Delta).
+    /// \brief True if the belief satisfies the chance constraint (default: bound <= Delta); false
+    /// for a belief that is not isValidBelief().
     virtual bool isSafe(const WorkspaceBelief &belief) const;
     /// \brief The risk budget Delta.
     double delta() const { return delta_; }

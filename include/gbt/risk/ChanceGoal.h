@@ -23,13 +23,14 @@ public:
     ChanceGoal(const ompl::base::SpaceInformationPtr &si, geometry::ConvexPolytope goal_W, double delta);
     /// \brief Distance of the mean to G (0 inside) and whether the chance constraint holds.
     bool isSatisfied(const ompl::base::State *st, double *distance) const override;
-    /// \brief Distance of the mean to G, 0 inside.
+    /// \brief Distance of the mean to G, 0 inside (infinite for a NaN mean).
     double distanceGoal(const ompl::base::State *st) const override;
     /// \brief A belief with mean uniform in G, sampled Sigma, Lambda = 0.
     void sampleGoal(ompl::base::State *st) const override;
     /// \brief Unbounded.
     unsigned int maxSampleCount() const override;
-    /// \brief The bound sum_i Phi((a_i^T mu - b_i) / sigma_i) on P(x not in G).
+    /// \brief The bound sum_i Phi((a_i^T mu - b_i) / sigma_i) on P(x not in G); 1 for a belief that
+    /// is not isValidBelief().
     double missBound(const ompl::base::State *st) const;
     /// \brief The goal polytope (W frame).
     const geometry::ConvexPolytope &polytope() const { return goal_; }

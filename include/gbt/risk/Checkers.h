@@ -115,6 +115,7 @@ public:
     /// \brief Upper confidence limit of the estimate.
     double collisionBound(const WorkspaceBelief &belief) const override;
     /// \brief The estimate with its interval, with \a samples draws (0: the configured count).
+    /// \throws std::invalid_argument for a belief that is not isValidBelief() (collisionBound() gives 1).
     MonteCarloEstimate estimate(const WorkspaceBelief &belief, std::size_t samples = 0) const;
 
 private:

@@ -55,7 +55,7 @@ public:
     /// \brief k_Delta = sqrt(F_chi2^-1(1 - Delta; d)).
     double safeRadius() const { return kDelta_; }
     /// \brief k*: the largest k (within the tolerance, from below) for which E_k is verified free
-    /// of obstacles; 0 if the mean is inside one.
+    /// of obstacles; 0 if the mean is inside one or the belief is not isValidBelief().
     double freeRadius(const WorkspaceBelief &belief) const;
     /// \brief 1 - F_chi2(k^2; d) = Q(d / 2, k^2 / 2), the mass outside E_k.
     static double tail(double k, unsigned d);
