@@ -1,6 +1,7 @@
-// Broadphase culling: one chance check (same belief size) in worlds of 10 .. 10 000 disjoint parts,
+// Broadphase culling: one chance check (same belief size) in worlds of 10 .. 100 000 disjoint parts,
 // the plain sum of bounds (linear in N) against the culled one (grows with the parts near the
-// belief), and the mean-segment test between propagation steps.
+// belief), the culled check in the corpus city (scripts/generate_corpus.py), and the mean-segment
+// test between propagation steps.
 #include "common.h"
 
 #include "gbt/geometry/CollisionWorld.h"
@@ -9,75 +10,22 @@
 #include <Eigen/Geometry>
 #include <benchmark/benchmark.h>
 #include <cmath>
+#include <limits>
 
 namespace gbt
 {
 namespace
 {
+using bench::cellsPerAxis;
+using bench::dimensionOf;
 using bench::kInputs;
+using Shape = bench::GridShape;
 constexpr std::size_t kMask = kInputs - 1;
-/// Side of the grid cell that holds one part (m): the density of parts is the same in every world.
-constexpr double kCell = 10.0;
+constexpr double kCell = bench::kGridCell;
 
-enum class Shape
-{
-    Box2D,
-    Polygon2D,
-    Box3D
-};
-
-unsigned dimensionOf(Shape s)
-{
-    return s == Shape::Box3D ? 3 : 2;
-}
-
-/// Cells per axis for \a n parts in d dimensions (the world is a cube of that many cells).
-unsigned cellsPerAxis(std::size_t n, unsigned d)
-{
-    return static_cast<unsigned>(std::ceil(std::pow(static_cast<double>(n), 1.0 / d) - 1e-9));
-}
-
-/// \a n disjoint parts, one in each of the first n cells of a grid of kCell cells: boxes with sides
-/// 2..6 m, or random convex 3..8-gons of radius 1..3 m, at a random place inside their cell.
 risk::ObstacleSetPtr world(Shape shape, std::size_t n)
 {
-    const unsigned d = dimensionOf(shape), m = cellsPerAxis(n, d);
-    std::mt19937_64 rng(1000 + n);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    std::vector<geometry::ConvexPolytope> parts;
-    for (std::size_t j = 0; j < n; ++j)
-    {
-        Eigen::VectorXd cell(d);
-        std::size_t rest = j;
-        for (unsigned k = 0; k < d; ++k, rest /= m)
-            cell[k] = kCell * static_cast<double>(rest % m);
-        if (shape == Shape::Polygon2D)
-        {
-            const int sides = 3 + static_cast<int>(u(rng) * 6.0);
-            const double r = 1.0 + 2.0 * u(rng), th = 2.0 * M_PI * u(rng);
-            const Eigen::Vector2d c =
-                cell + Eigen::Vector2d::Constant(r) + (kCell - 2.0 * r) * Eigen::Vector2d(u(rng), u(rng));
-            std::vector<Eigen::Vector2d> v;
-            for (int i = 0; i < sides; ++i)
-            {
-                const double a = th + 2.0 * M_PI * i / sides;
-                v.push_back(c + r * Eigen::Vector2d(std::cos(a), std::sin(a)));
-            }
-            parts.push_back(geometry::ConvexPolytope::convexPolygon(v));
-        }
-        else
-        {
-            Eigen::VectorXd lo(d), hi(d);
-            for (unsigned k = 0; k < d; ++k)
-            {
-                const double side = 2.0 + 4.0 * u(rng);
-                lo[k] = cell[k] + (kCell - side) * u(rng);
-                hi[k] = lo[k] + side;
-            }
-            parts.push_back(geometry::ConvexPolytope::box(lo, hi));
-        }
-    }
-    return std::make_shared<risk::ObstacleSet>(std::move(parts), d);
+    return bench::gridWorld(shape, n);
 }
 
 /// kInputs beliefs with means uniform over the world and sigma 0.2 .. 2 m (the same in every world).
@@ -133,13 +81,58 @@ template <Shape S, bool Culled> void BM_ChanceCheck(benchmark::State &state)
     state.counters["near_parts"] = static_cast<double>(near) / static_cast<double>(kInputs);
 }
 
-#define GBT_CULLING_SIZES ->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)
+#define GBT_CULLING_SIZES ->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Arg(100000)
 BENCHMARK_TEMPLATE(BM_ChanceCheck, Shape::Box2D, false)->Name("BM_Culling_Box2D_Plain") GBT_CULLING_SIZES;
 BENCHMARK_TEMPLATE(BM_ChanceCheck, Shape::Box2D, true)->Name("BM_Culling_Box2D_Culled") GBT_CULLING_SIZES;
 BENCHMARK_TEMPLATE(BM_ChanceCheck, Shape::Polygon2D, false)->Name("BM_Culling_Polygon2D_Plain") GBT_CULLING_SIZES;
 BENCHMARK_TEMPLATE(BM_ChanceCheck, Shape::Polygon2D, true)->Name("BM_Culling_Polygon2D_Culled") GBT_CULLING_SIZES;
 BENCHMARK_TEMPLATE(BM_ChanceCheck, Shape::Box3D, false)->Name("BM_Culling_Box3D_Plain") GBT_CULLING_SIZES;
 BENCHMARK_TEMPLATE(BM_ChanceCheck, Shape::Box3D, true)->Name("BM_Culling_Box3D_Culled") GBT_CULLING_SIZES;
+
+/// The culled check in the corpus city (1 024 buildings, 136 272 triangles; its parts from the
+/// decomposition cache after the first run): beliefs uniform over the city's bounds (streets and
+/// buildings, to 10 m above the roofs), sigma 0.2 .. 2 m as above. Compare with
+/// BM_Culling_Box3D_Culled/10 (target: within 3x).
+void BM_Culling_City_Culled(benchmark::State &state)
+{
+    const std::string path = bench::corpusMeshPath("city");
+    if (path.empty())
+    {
+        state.SkipWithError("city.obj not generated (needs Python 3 at configure time)");
+        return;
+    }
+    const auto obstacles = std::make_shared<risk::ObstacleSet>(bench::corpusParts(path), 3);
+    Eigen::VectorXd lo(3), hi(3);
+    lo.setConstant(std::numeric_limits<double>::infinity());
+    hi.setConstant(-std::numeric_limits<double>::infinity());
+    for (const auto &p : obstacles->parts())
+    {
+        lo = lo.cwiseMin(p.lower());
+        hi = hi.cwiseMax(p.upper());
+    }
+    hi[2] += 10.0;
+    std::mt19937_64 rng(77);
+    std::vector<risk::WorkspaceBelief> bs(kInputs);
+    for (auto &b : bs)
+    {
+        b.mean = bench::randomInBox(rng, lo, hi);
+        b.P = bench::randomSpd(rng, 3, 0.04, 4.0);
+    }
+    const risk::CulledSumOfBoundsChecker checker(obstacles, 0.05, 0.1);
+    std::size_t safe = 0;
+    for (const auto &b : bs)
+        safe += checker.isSafe(b) ? 1 : 0;
+    std::size_t i = 0;
+    for (auto _ : state)
+    {
+        bool r = checker.isSafe(bs[i++ & kMask]);
+        benchmark::DoNotOptimize(r);
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+    state.counters["parts"] = static_cast<double>(obstacles->size());
+    state.counters["safe_fraction"] = static_cast<double>(safe) / static_cast<double>(kInputs);
+}
+BENCHMARK(BM_Culling_City_Culled);
 
 // Crossover of plain and culled (CheckerOptions::cullingMinParts).
 #define GBT_CROSSOVER_SIZES ->RangeMultiplier(2)->Range(4, 256)

@@ -1,12 +1,17 @@
 // Mesh decomposition: exact convex decomposition (CGAL Nef) of a closed ~1000-face non-convex
-// solid, the same loaded from the decomposition cache, and the 2D footprint partition of it.
+// solid, the same loaded from the decomposition cache, and the 2D footprint partition of it; then
+// load + decomposition of every mesh of the corpus (scripts/generate_corpus.py), uncached and cached.
 // The solid is an extruded star polygon (star-shaped around its centre, so each cap is a fan):
 // n = 250 outline vertices give 2 n cap triangles and 2 n side triangles = 1000 faces.
+#include "common.h"
+
 #include "gbt/geometry/ConvexDecomposition.h"
 #include "gbt/geometry/DecompositionCache.h"
 #include "gbt/geometry/FootprintPartition.h"
+#include "gbt/geometry/MeshLoader.h"
 
 #include <benchmark/benchmark.h>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 
@@ -94,4 +99,80 @@ void BM_Footprint1000(benchmark::State &state)
     state.counters["parts"] = static_cast<double>(parts);
 }
 BENCHMARK(BM_Footprint1000)->Unit(benchmark::kMillisecond);
+} // namespace
+
+namespace
+{
+/// The corpus meshes (scripts/generate_corpus.py): the small committed ones and the full-size ones
+/// generated into the build folder.
+const char *const kCorpus[] = {"double_sided",  "cracked",    "room_walls", "trap",
+                               "twisted_small", "city_small", "twisted",    "city"};
+
+/// Load (assimp + weld) and decomposition of a corpus mesh with the default options (or the slabs
+/// fallback), uncached; counters per mesh for the report. Iterations(1): the large ones take long.
+void BM_DecomposeCorpus(benchmark::State &state, const std::string &name, MeshFallback fallback)
+{
+    const std::string path = gbt::bench::corpusMeshPath(name);
+    if (path.empty())
+    {
+        state.SkipWithError((name + ".obj not generated (needs Python 3 at configure time)").c_str());
+        return;
+    }
+    DecompositionOptions options;
+    options.fallback = fallback;
+    Decomposition d;
+    TriangleMesh mesh;
+    double loadSeconds = 0.0;
+    for (auto _ : state)
+    {
+        const auto t0 = std::chrono::steady_clock::now();
+        mesh = loadMesh(path);
+        loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        d = decomposeMesh(mesh, options);
+        benchmark::DoNotOptimize(d.parts.data());
+    }
+    std::size_t closed = 0;
+    for (const auto &c : d.components)
+        closed += c.closed ? 1 : 0;
+    state.counters["triangles_welded"] = static_cast<double>(mesh.triangles.size());
+    state.counters["components"] = static_cast<double>(d.components.size());
+    state.counters["closed_components"] = static_cast<double>(closed);
+    state.counters["parts"] = static_cast<double>(d.parts.size());
+    state.counters["load_s"] = loadSeconds;
+    state.counters["decompose_s"] = d.seconds;
+}
+
+/// The same decomposition loaded from the decomposition cache (filled first if needed).
+void BM_DecomposeCorpusCached(benchmark::State &state, const std::string &name)
+{
+    const std::string path = gbt::bench::corpusMeshPath(name);
+    if (path.empty())
+    {
+        state.SkipWithError((name + ".obj not generated (needs Python 3 at configure time)").c_str());
+        return;
+    }
+    gbt::bench::corpusParts(path); // fill (or reuse) the cache entry
+    std::size_t parts = 0;
+    for (auto _ : state)
+        parts = gbt::bench::corpusParts(path).size();
+    state.counters["parts"] = static_cast<double>(parts);
+}
+
+const bool kCorpusRegistered = []
+{
+    for (const char *name : kCorpus)
+    {
+        benchmark::RegisterBenchmark((std::string("BM_DecomposeCorpus/") + name).c_str(), BM_DecomposeCorpus, name,
+                                     MeshFallback::Hull)
+            ->Unit(benchmark::kMillisecond)
+            ->Iterations(1);
+        benchmark::RegisterBenchmark((std::string("BM_DecomposeCorpusCached/") + name).c_str(),
+                                     BM_DecomposeCorpusCached, name)
+            ->Unit(benchmark::kMillisecond);
+    }
+    benchmark::RegisterBenchmark("BM_DecomposeCorpus/trap_slabs", BM_DecomposeCorpus, "trap", MeshFallback::Slabs)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
+    return true;
+}();
 } // namespace

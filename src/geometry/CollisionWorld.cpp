@@ -309,7 +309,8 @@ struct CollisionWorld::Impl
     }
 };
 
-CollisionWorld::CollisionWorld(const std::vector<ConvexPolytope> &parts, unsigned dimension)
+CollisionWorld::CollisionWorld(const std::vector<ConvexPolytope> &parts, unsigned dimension,
+                               const util::ProgressSink &progress)
   : impl_(std::make_unique<Impl>())
 {
     if (dimension != 2 && dimension != 3)
@@ -321,7 +322,9 @@ CollisionWorld::CollisionWorld(const std::vector<ConvexPolytope> &parts, unsigne
         throw std::invalid_argument("CollisionWorld: too many parts");
     w.faceBegin.push_back(0);
     std::vector<fcl::CollisionObject<double> *> raw;
-    for (std::size_t j = 0; j < parts.size(); ++j)
+    // One unit per part, and one for the tree (FCL's setup and the flattening).
+    util::Progress report("culling world", parts.size() + 1, progress, "parts");
+    for (std::size_t j = 0; j < parts.size(); ++j, report.advance())
     {
         const ConvexPolytope &p = parts[j];
         if (p.dimension() != dimension)
@@ -355,6 +358,8 @@ CollisionWorld::CollisionWorld(const std::vector<ConvexPolytope> &parts, unsigne
         else
             w.flatten(w.nodes3, w.manager.getTree().getRoot());
     }
+    report.advance();
+    report.finish();
 }
 
 CollisionWorld::~CollisionWorld() = default;

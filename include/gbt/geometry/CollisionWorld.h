@@ -4,6 +4,7 @@
 #pragma once
 
 #include "gbt/geometry/ConvexPolytope.h"
+#include "gbt/util/Progress.h"
 
 #include <cstddef>
 #include <memory>
@@ -25,10 +26,12 @@ public:
     /// \brief Called with a part index; returns false to stop the query early.
     using Visitor = bool (*)(void *context, std::size_t part);
 
-    /// \brief A world of \a parts (W frame, all of \a dimension 2 or 3, each bounded).
+    /// \brief A world of \a parts (W frame, all of \a dimension 2 or 3, each bounded); progress of
+    /// the build (parts done / total) goes to \a progress at most once a second.
     /// \throws std::invalid_argument for another dimension, a part of the wrong dimension or a part
     /// with fewer than d + 1 vertices.
-    CollisionWorld(const std::vector<ConvexPolytope> &parts, unsigned dimension);
+    CollisionWorld(const std::vector<ConvexPolytope> &parts, unsigned dimension,
+                   const util::ProgressSink &progress = util::omplProgressSink());
     ~CollisionWorld();
     CollisionWorld(const CollisionWorld &) = delete;
     CollisionWorld &operator=(const CollisionWorld &) = delete;

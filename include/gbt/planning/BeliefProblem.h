@@ -9,6 +9,7 @@
 #include "gbt/planning/Plan.h"
 #include "gbt/risk/BeliefValidityChecker.h"
 #include "gbt/risk/ChanceGoal.h"
+#include "gbt/util/Progress.h"
 
 #include <functional>
 #include <ompl/base/Planner.h>
@@ -41,10 +42,14 @@ risk::ObstacleSetPtr sceneObstacles(const io::Scene &scene);
 /// violates the chance constraint at every mean. Leaving the workspace counts as a collision
 /// (each bound face is a halfspace obstacle), the means tried are a grid over the bounds
 /// (\a gridPerAxis points per position axis) and lambda is found by bisection with the
-/// sum_of_bounds checker. Velocity axes (no collision) use the same rule against their bounds.
+/// sum_of_bounds checker the planner uses (risk::makeChecker: culled through the obstacle set's
+/// CollisionWorld in worlds of 16 parts or more), to a relative tolerance of 1e-3. Velocity axes
+/// (no collision) use the same rule against their bounds.
 Eigen::VectorXd autoLambdaMax(const io::Scene &scene, unsigned gridPerAxis = 41);
-/// \brief autoLambdaMax() with the scene's obstacle parts already built (inflatedObstacleParts()).
-Eigen::VectorXd autoLambdaMax(const io::Scene &scene, const risk::ObstacleSetPtr &obstacles, unsigned gridPerAxis = 41);
+/// \brief autoLambdaMax() with the scene's obstacle parts already built (inflatedObstacleParts());
+/// progress (bisection steps done / total) goes to \a progress at most once a second.
+Eigen::VectorXd autoLambdaMax(const io::Scene &scene, const risk::ObstacleSetPtr &obstacles, unsigned gridPerAxis = 41,
+                              const util::ProgressSink &progress = util::omplProgressSink());
 
 /// \brief The belief-A planning problem of a scene: belief state space with its metric and
 /// covariance sampling, control space and bounds, propagator (step size dt, steps per control
