@@ -141,11 +141,14 @@ INSTANTIATE_TEST_SUITE_P(PaperEnvironments, SolvesEnvironment,
                                            PlanRun{"uav3d_double_integrator", "sst", 8000}),
                          [](const auto &info) { return info.param.scene + "_" + info.param.planner; });
 
-// Mesh worlds: a 2D maze whose walls are a mesh (its footprint partitioned into convex parts) and
-// a 3D single integrator around a mesh building (exact decomposition).
+// Mesh worlds: a 2D maze whose walls are a mesh (its footprint partitioned into convex parts), a
+// 3D single integrator around a mesh building (exact decomposition), a UAV leaving the corpus trap
+// (open, double-sided, 1 622 slabs; lambda_max auto) through its narrow exit and a UAV crossing the
+// corpus city (64 buildings; lambda_max auto).
 INSTANTIATE_TEST_SUITE_P(MeshWorlds, SolvesEnvironment,
                          ::testing::Values(PlanRun{"maze2d_mesh", "sst", 100000},
-                                           PlanRun{"uav3d_mesh_single", "sst", 5000}),
+                                           PlanRun{"uav3d_mesh_single", "sst", 5000},
+                                           PlanRun{"uav3d_trap", "sst", 3000}, PlanRun{"uav3d_city", "sst", 4000}),
                          [](const auto &info) { return info.param.scene + "_" + info.param.planner; });
 
 TEST(BeliefSSTTest, PruningKeepsTreeSmallerThanRRT)

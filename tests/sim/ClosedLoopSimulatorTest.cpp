@@ -68,7 +68,8 @@ TEST_P(ExecutesSafely, PerStepCollisionAndGoalMissWithinDelta)
 
 INSTANTIATE_TEST_SUITE_P(ExampleScenes, ExecutesSafely,
                          ::testing::Values(SimCase{"env1_open", 30000}, SimCase{"env2_narrow_passage", 60000},
-                                           SimCase{"env3_block", 30000}, SimCase{"uav3d_building", 6000}),
+                                           SimCase{"env3_block", 30000}, SimCase{"uav3d_building", 6000},
+                                           SimCase{"uav3d_trap", 3000}, SimCase{"uav3d_city", 4000}),
                          [](const auto &info) { return info.param.scene; });
 
 TEST(ClosedLoopSimulatorTest, PaperMeasurementModelIsViolatedInExecution)
