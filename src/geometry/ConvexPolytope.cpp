@@ -213,13 +213,28 @@ ConvexPolytope ConvexPolytope::inflated(double r) const
     // within r of the polytope, hence so does their intersection (still an over-approximation).
     std::vector<Eigen::VectorXd> grown;
     grown.reserve(vertices_.size());
+    // Faces active at a vertex: within a tolerance relative to the polytope's extent, since parts
+    // made with their faces pushed out (mesh decompositions) have vertices slightly inside them.
+    const double tol = 1e-7 * (1.0 + (upper_ - lower_).norm());
     for (const auto &v : vertices_)
     {
         // The new corner is where the shifted faces active at v meet (exact for simple vertices).
         std::vector<Eigen::Index> active;
         for (Eigen::Index i = 0; i < normals_.rows(); ++i)
-            if (std::abs(normals_.row(i).dot(v) - offsets_[i]) <= 1e-9 * (1.0 + std::abs(offsets_[i])))
+            if (std::abs(normals_.row(i).dot(v) - offsets_[i]) <= tol + 1e-9 * std::abs(offsets_[i]))
                 active.push_back(i);
+        if (active.size() < d)
+        {
+            // Faces pushed out further than that: the d faces nearest to v (least squares below),
+            // so that the corner still moves out with them instead of staying where it was.
+            std::vector<std::pair<double, Eigen::Index>> bySlack;
+            for (Eigen::Index i = 0; i < normals_.rows(); ++i)
+                bySlack.emplace_back(offsets_[i] - normals_.row(i).dot(v), i);
+            std::sort(bySlack.begin(), bySlack.end());
+            active.clear();
+            for (std::size_t k = 0; k < bySlack.size() && k < d; ++k)
+                active.push_back(bySlack[k].second);
+        }
         Eigen::MatrixXd A(active.size(), d);
         Eigen::VectorXd b(active.size());
         for (std::size_t k = 0; k < active.size(); ++k)

@@ -137,13 +137,13 @@ TEST(CorpusTest, OpenRoomInsideIsFree)
 }
 
 // The double-sided L: once its duplicates are dropped and it is oriented it is a closed solid, so
-// its notch (x, y > 8) is free and its arms are covered.
+// its notch (x, y > 8; the point tried lies inside its convex hull) is free and its arms are covered.
 TEST(CorpusTest, DoubleSidedSolidKeepsItsNotchFree)
 {
     const Decomposed d("double_sided", {});
     EXPECT_TRUE(d.covered(Eigen::Vector3d(4, 20, 5)));
     EXPECT_TRUE(d.covered(Eigen::Vector3d(15, 4, 5)));
-    EXPECT_FALSE(d.covered(Eigen::Vector3d(15, 20, 5))) << d.decomposition.components.front().method;
+    EXPECT_FALSE(d.covered(Eigen::Vector3d(11, 11, 5))) << d.decomposition.components.front().method;
 }
 
 // The cracked cube (1 mm crack, T-junctions): its inside is covered (sound for a solid either way).
