@@ -49,7 +49,10 @@ void expectPlanSatisfiesChanceConstraints(const BeliefProblem &problem, const Pl
     for (const auto &o : scene.obstacles)
         for (const auto &p : obstacleParts(o))
             parts.push_back(p.inflated(scene.robotRadius));
-    const risk::SumOfBoundsChecker fresh(std::make_shared<risk::ObstacleSet>(parts, d), delta);
+    // The planner's sum_of_bounds (culled in worlds of 16 parts or more, as makeChecker() decides),
+    // built anew from the parts.
+    const auto freshChecker = risk::makeChecker("sum_of_bounds", std::make_shared<risk::ObstacleSet>(parts, d), delta);
+    const risk::ChanceChecker &fresh = *freshChecker;
 
     std::vector<double> x(n + 2 * n * n);
     Eigen::Map<Eigen::VectorXd>(x.data(), n) = scene.startMean;
