@@ -49,7 +49,10 @@ void expectPlanSatisfiesChanceConstraints(const BeliefProblem &problem, const Pl
     for (const auto &o : scene.obstacles)
         for (const auto &p : obstacleParts(o))
             parts.push_back(p.inflated(scene.robotRadius));
-    const risk::SumOfBoundsChecker fresh(std::make_shared<risk::ObstacleSet>(parts, d), delta);
+    // The planner's sum_of_bounds (culled in worlds of 16 parts or more, as makeChecker() decides),
+    // built anew from the parts.
+    const auto freshChecker = risk::makeChecker("sum_of_bounds", std::make_shared<risk::ObstacleSet>(parts, d), delta);
+    const risk::ChanceChecker &fresh = *freshChecker;
 
     std::vector<double> x(n + 2 * n * n);
     Eigen::Map<Eigen::VectorXd>(x.data(), n) = scene.startMean;
@@ -141,11 +144,14 @@ INSTANTIATE_TEST_SUITE_P(PaperEnvironments, SolvesEnvironment,
                                            PlanRun{"uav3d_double_integrator", "sst", 8000}),
                          [](const auto &info) { return info.param.scene + "_" + info.param.planner; });
 
-// Mesh worlds: a 2D maze whose walls are a mesh (its footprint partitioned into convex parts) and
-// a 3D single integrator around a mesh building (exact decomposition).
+// Mesh worlds: a 2D maze whose walls are a mesh (its footprint partitioned into convex parts), a
+// 3D single integrator around a mesh building (exact decomposition), a UAV leaving the corpus trap
+// (open, double-sided, 1 622 slabs; lambda_max auto) through its narrow exit and a UAV crossing the
+// corpus city (64 buildings; lambda_max auto).
 INSTANTIATE_TEST_SUITE_P(MeshWorlds, SolvesEnvironment,
                          ::testing::Values(PlanRun{"maze2d_mesh", "sst", 100000},
-                                           PlanRun{"uav3d_mesh_single", "sst", 5000}),
+                                           PlanRun{"uav3d_mesh_single", "sst", 5000},
+                                           PlanRun{"uav3d_trap", "sst", 3000}, PlanRun{"uav3d_city", "sst", 4000}),
                          [](const auto &info) { return info.param.scene + "_" + info.param.planner; });
 
 TEST(BeliefSSTTest, PruningKeepsTreeSmallerThanRRT)
