@@ -1,9 +1,9 @@
 #include "gbt/planning/RRBT.h"
 
 #include "gbt/belief/BeliefStateSpace.h"
+#include "gbt/geometry/CollisionWorld.h"
 #include "gbt/model/BeliefPropagator.h"
 #include "gbt/planning/PathLengthObjective.h"
-#include "gbt/risk/BeliefValidityChecker.h"
 
 #include <Eigen/Cholesky>
 #include <algorithm>
@@ -97,8 +97,6 @@ void RRBT::setup()
     propagator_ = dynamic_cast<const model::BeliefPropagator *>(siC_->getStatePropagator().get());
     if (propagator_ == nullptr)
         throw ompl::Exception(getName(), "needs a gbt::model::BeliefPropagator as the state propagator");
-    const auto *checker = dynamic_cast<const risk::BeliefValidityChecker *>(si_->getStateValidityChecker().get());
-    obstacles_ = checker != nullptr ? checker->checker()->obstacles().get() : nullptr;
     const model::LinearSystem &sys = propagator_->system();
     n_ = space->stateDim();
     d_ = space->workspaceDim();
@@ -283,32 +281,27 @@ bool RRBT::steer(const double *from, const double *to, Edge &edge) const
         }
         solveHorizon(hi);
     }
-    {
-        bool ok = true;
-        // The smallest feasible horizon decides: a mean path that enters an obstacle makes the edge
-        // fail (steering is local; for the single integrator every horizon gives the same line).
-        double length = 0.0;
+    // The smallest feasible horizon decides: a mean path that meets an obstacle part makes the edge
+    // fail (steering is local; for the single integrator every horizon gives the same line). The
+    // parts are the propagator's segment obstacles, fetched on every call (a world update replaces
+    // them): a belief's mean follows the nominal mean, and a mean step that meets a part ends every
+    // propagation along the edge (BeliefPropagator::propagate), so no belief can follow such an edge.
+    const std::shared_ptr<const geometry::CollisionWorld> world = propagator_->segmentObstacles();
+    double length = 0.0;
+    x = xa;
+    for (const EdgeControl &c : controls)
+        for (unsigned s = 0; s < c.steps; ++s)
         {
-            x = xa;
-            for (std::size_t q = 0; q < controls.size() && ok; ++q)
-                for (unsigned s = 0; s < controls[q].steps && ok; ++s)
-                {
-                    xNext.noalias() = A * x;
-                    xNext.noalias() += B * controls[q].u;
-                    length += (xNext.head(d_) - x.head(d_)).norm();
-                    // A mean inside an obstacle part fails the chance constraint for every belief
-                    // (the bound of that part is at least 1/2 > Delta), so such edges are dropped.
-                    if (obstacles_ != nullptr)
-                        ok = !obstacles_->containsPoint(xNext.data());
-                    x.swap(xNext);
-                }
+            xNext.noalias() = A * x;
+            xNext.noalias() += B * c.u;
+            length += (xNext.head(d_) - x.head(d_)).norm();
+            if (world && world->segmentHits(x.data(), xNext.data()))
+                return false;
+            x.swap(xNext);
         }
-        if (!ok)
-            return false;
-        edge.controls = std::move(controls);
-        edge.length = length;
-        return true;
-    }
+    edge.controls = std::move(controls);
+    edge.length = length;
+    return true;
 }
 
 bool RRBT::propagateAlong(const double *state, std::uint32_t e, std::vector<double> &result, double &length) const
@@ -318,13 +311,20 @@ bool RRBT::propagateAlong(const double *state, std::uint32_t e, std::vector<doub
     std::copy(state, state + stateSize_, cur.begin());
     length = 0.0;
     ++propagations_;
-    BeliefState view;
+    // One propagate() call per step of dt, then the validity check, exactly as OMPL's
+    // propagateWhileValid: propagate() also tests the mean segment of the step against the
+    // obstacle parts (a step across a thin wall gives a NaN mean, which the check rejects).
+    BeliefState from, view;
+    from.values = cur.data();
+    view.values = result.data();
+    ompl::control::RealVectorControlSpace::ControlType control;
     for (const EdgeControl &c : edges_[e].controls)
+    {
+        control.values = const_cast<double *>(c.u.data());
         for (unsigned s = 0; s < c.steps; ++s)
         {
-            propagator_->step(cur.data(), c.u.data(), result.data());
+            propagator_->propagate(&from, &control, propagator_->system().dt, &view);
             ++propagationSteps_;
-            view.values = result.data();
             if (!si_->isValid(&view))
                 return false;
             double s2 = 0.0;
@@ -333,6 +333,7 @@ bool RRBT::propagateAlong(const double *state, std::uint32_t e, std::vector<doub
             length += std::sqrt(s2);
             std::swap_ranges(cur.begin(), cur.end(), result.begin());
         }
+    }
     std::copy(cur.begin(), cur.end(), result.begin());
     return true;
 }

@@ -204,6 +204,47 @@ TEST_F(ReplannerTest, ColdReplanAndWorldEditing)
     EXPECT_THROW(replanner_->replanFrom(inside.get(), 0, 1.0), std::invalid_argument);
 }
 
+// RRBT re-planned cold after world updates: it must plan in the new world (it once kept a raw
+// pointer to the obstacles of its first setup(), freed by the first update). A wall that closes
+// the workspace is added (no plan may cross it), then removed again (the direct route is free).
+TEST(RRBTReplannerTest, ColdReplansUseTheUpdatedWorld)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    const io::Scene open = io::parseScene(R"(
+name: rrbt-replan
+workspace: {bounds: [[0, 20], [0, 20]]}
+robot: {radius: 0.0}
+system: {model: single_integrator, dt: 0.1, process_noise: 0.001, feedback_gain: 7.0,
+         control_bounds: [-10, 10], steps: [1, 10]}
+obstacles:
+  - {box: {min: [4, 0], max: [5, 3]}}
+start: {mean: [2, 10], covariance: 0.01}
+goal: {box: {min: [16, 8], max: [19, 12]}}
+chance: {p_safe: 0.95, checker: sum_of_bounds}
+planner: {name: rrbt, metric: wasserstein, time: 60, seed: 1, lambda_max: 1, lambda_low: 0.01}
+)");
+    io::ObstacleSpec wall = open.obstacles.front();
+    wall.region = geometry::Region::box(Eigen::Vector2d(9.0, 0.0), Eigen::Vector2d(11.0, 20.0));
+
+    reseedOmpl(5);
+    Replanner replanner(open);
+    ASSERT_EQ(replanner.problem().planner()->getName(), "RRBT");
+    const Plan first = replanner.plan(600.0, 400);
+    ASSERT_TRUE(first.exact);
+    const auto start = replanner.plannedBelief(0);
+
+    replanner.addObstacle(wall);
+    const ReplanResult closed = replanner.replanFrom(start.get(), 0, 600.0, false, 400);
+    EXPECT_FALSE(closed.warm);
+    EXPECT_FALSE(closed.plan.exact) << "the wall closes the workspace";
+    EXPECT_FALSE(replanner.problem().problemDefinition()->hasExactSolution());
+
+    replanner.removeObstacle(1);
+    const ReplanResult reopened = replanner.replanFrom(start.get(), 0, 600.0, false, 400);
+    ASSERT_TRUE(reopened.plan.exact) << "the wall is gone: the direct route is free again";
+    EXPECT_TRUE(reopened.plan.verified);
+}
+
 TEST(PathRiskTest, PathWisePlansBoundTheAnyStepRisk)
 {
     std::string text = sceneText("env1_open");

@@ -1,8 +1,10 @@
 // Thin walls: a wall much thinner than one propagation step's travel must never be jumped, neither
-// by a propagation (OMPL's propagateWhileValid, gbt's BeliefSST), nor by a plan's re-verification.
+// by a propagation (OMPL's propagateWhileValid, gbt's BeliefSST and RRBT), nor by a plan's
+// re-verification; every planner of the factory is run against it.
 #include "gbt/geometry/CollisionWorld.h"
 #include "gbt/io/Scene.h"
 #include "gbt/planning/BeliefProblem.h"
+#include "gbt/planning/PlannerFactory.h"
 
 #include <gtest/gtest.h>
 #include <ompl/base/PlannerData.h>
@@ -128,6 +130,8 @@ TEST_P(ThinWallPlanner, TreeStaysOnTheStartSide)
     BeliefProblem problem(s);
     const Plan plan = problem.solve(30.0, {}, 3000);
     EXPECT_FALSE(plan.exact);
+    EXPECT_FALSE(problem.problemDefinition()->hasExactSolution())
+        << "the planner itself must not claim a solution behind the wall";
     ompl::base::PlannerData data(problem.spaceInformation());
     problem.planner()->getPlannerData(data);
     ASSERT_GT(data.numVertices(), 10u);
@@ -160,7 +164,6 @@ TEST_P(ThinWallPlanner, WithoutTheSegmentTestTheTreeJumpsTheWall)
     EXPECT_GT(beyond, 0u);
 }
 
-INSTANTIATE_TEST_SUITE_P(Planners, ThinWallPlanner,
-                         ::testing::Values("sst", "rrt", "est", "kpiece1", "pdst", "ompl_sst"),
+INSTANTIATE_TEST_SUITE_P(Planners, ThinWallPlanner, ::testing::ValuesIn(plannerNames()),
                          [](const auto &info) { return info.param; });
 } // namespace gbt::planning

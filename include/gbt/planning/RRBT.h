@@ -23,10 +23,6 @@ namespace gbt::model
 {
 class BeliefPropagator;
 }
-namespace gbt::risk
-{
-class ObstacleSet;
-}
 
 namespace gbt::planning
 {
@@ -40,8 +36,10 @@ namespace gbt::planning
 /// vertex holds a set of belief nodes (Sigma, Lambda, cost, parent node, incoming edge), where
 /// Sigma and Lambda are the n x n state-frame covariances of BeliefStateSpace. Beliefs are
 /// propagated along an edge from a parent node with the problem's BeliefPropagator (Kalman filter
-/// and the model's feedback gain K, exactly as belief-A) and the problem's validity checker is
-/// applied after every propagation step (chance constraint, mean bounds). A new node is kept at a
+/// and the model's feedback gain K, exactly as belief-A), one BeliefPropagator::propagate() call per
+/// step of dt followed by the problem's validity check (chance constraint, mean bounds), exactly as
+/// OMPL's propagateWhileValid: so a step whose mean segment meets an obstacle part (a thin wall
+/// between two steps) fails like in every other planner. A new node is kept at a
 /// vertex only if no node there epsilon-dominates it; it removes the nodes it epsilon-dominates
 /// (see dominates()). A FIFO queue re-propagates every new node along all edges leaving its vertex.
 /// The cost is the workspace mean path length over every propagation step; the best solution is
@@ -177,8 +175,9 @@ public:
     /// piecewise-constant controls (segment lengths as equal as possible, energy sum_k s_k |u_k|^2)
     /// reaches \a to within the control bounds with every step's mean in the bounds. For the
     /// single integrator this is the straight line at the largest speed the
-    /// per-axis bounds allow. Edges whose nominal mean enters an obstacle part of the problem's BeliefValidityChecker
-    /// are rejected (no belief can follow them). Returns false if no horizon up to the maximum edge
+    /// per-axis bounds allow. Edges whose nominal mean path (the segment of some step) meets a segment
+    /// obstacle part of the propagator (BeliefPropagator::segmentObstacles(), read on every call)
+    /// are rejected: no belief can follow them. Returns false if no horizon up to the maximum edge
     /// steps works.
     bool steer(const double *from, const double *to, Edge &edge) const;
 
@@ -196,8 +195,8 @@ public:
     /// \brief The belief nodes currently held by vertex \a v.
     std::vector<BeliefInfo> beliefsAt(std::uint32_t v) const;
     /// \brief Propagates the belief \a state (n + 2 n^2 values) along edge \a e with the planner's
-    /// propagator, checking every step; writes the result and the added length. False if a step
-    /// fails the validity check.
+    /// propagator (propagate(), one step of dt at a time, with its segment test), checking every step; writes the
+    /// result and the added length. False if a step fails the validity check.
     bool propagateAlong(const double *state, std::uint32_t e, std::vector<double> &result, double &length) const;
 
     /// \brief Number of belief nodes held by the vertices.
@@ -234,7 +233,6 @@ private:
 
     const ompl::control::SpaceInformation *siC_;
     const model::BeliefPropagator *propagator_{nullptr};
-    const risk::ObstacleSet *obstacles_{nullptr}; // the validity checker's parts (mean-path pre-check)
     unsigned n_{0}, m_{0}, d_{0}, stateSize_{0};
     std::vector<double> A_, B_; // nominal dynamics, column-major (n x n, n x m)
     std::vector<double> uLow_, uHigh_;
