@@ -2,8 +2,12 @@
 
 #include "gbt/planning/BeliefProblem.h"
 
+#include "gbt/geometry/CollisionWorld.h"
+
 #include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <random>
@@ -23,6 +27,161 @@ double segmentDistance(const Eigen::Vector2d &p, const Eigen::Vector2d &a, const
     const Eigen::Vector2d ab = b - a;
     const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
     return (a + t * ab - p).norm();
+}
+
+/// The first d (2 or 3) values as a 3D point (z = 0 in 2D).
+Eigen::Vector3d point3(const double *x, Eigen::Index d)
+{
+    return Eigen::Vector3d(x[0], x[1], d > 2 ? x[2] : 0.0);
+}
+
+/// Squared distance between the segments [p0, p1] and [q0, q1], either possibly a point (the
+/// closest points of C. Ericson, Real-Time Collision Detection, section 5.1.9).
+double segmentSegmentDistance2(const Eigen::Vector3d &p0, const Eigen::Vector3d &p1, const Eigen::Vector3d &q0,
+                               const Eigen::Vector3d &q1)
+{
+    const Eigen::Vector3d d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+    const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+    double s = 0.0, t = 0.0;
+    if (a == 0.0)
+        t = e > 0.0 ? std::clamp(f / e, 0.0, 1.0) : 0.0;
+    else
+    {
+        const double c = d1.dot(r);
+        if (e == 0.0)
+            s = std::clamp(-c / a, 0.0, 1.0);
+        else
+        {
+            const double b = d1.dot(d2), denom = a * e - b * b;
+            s = denom > 0.0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+            t = (b * s + f) / e;
+            if (t < 0.0)
+            {
+                t = 0.0;
+                s = std::clamp(-c / a, 0.0, 1.0);
+            }
+            else if (t > 1.0)
+            {
+                t = 1.0;
+                s = std::clamp((b - c) / a, 0.0, 1.0);
+            }
+        }
+    }
+    return (p0 + s * d1 - q0 - t * d2).squaredNorm();
+}
+
+/// Twice the signed area of the triangle (a, b, c) in the plane.
+double orient(const Eigen::Vector2d &a, const Eigen::Vector2d &b, const Eigen::Vector2d &c)
+{
+    return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+}
+
+/// True if the closed segments [a, b] and [c, d] of the plane cross properly (touching is left to
+/// the distance test).
+bool segmentsCross(const Eigen::Vector2d &a, const Eigen::Vector2d &b, const Eigen::Vector2d &c,
+                   const Eigen::Vector2d &d)
+{
+    return orient(a, b, c) * orient(a, b, d) < 0.0 && orient(c, d, a) * orient(c, d, b) < 0.0;
+}
+
+/// Squared distance between the segment [a, b] and the axis-aligned box [lo, hi] (d values each).
+/// The squared distance of a + t (b - a) is convex and quadratic between the t where a coordinate
+/// meets a face plane: it is minimised exactly on each such interval.
+double segmentBoxDistance2(const double *a, const double *b, const double *lo, const double *hi, Eigen::Index d)
+{
+    std::array<double, 8> ts{};
+    std::size_t count = 0;
+    ts[count++] = 0.0;
+    ts[count++] = 1.0;
+    for (Eigen::Index i = 0; i < d; ++i)
+    {
+        const double dir = b[i] - a[i];
+        if (dir == 0.0)
+            continue;
+        for (const double plane : {lo[i], hi[i]})
+        {
+            const double t = (plane - a[i]) / dir;
+            if (t > 0.0 && t < 1.0)
+                ts[count++] = t;
+        }
+    }
+    for (std::size_t k = 1; k < count; ++k) // insertion sort of at most 8 values
+        for (std::size_t j = k; j > 0 && ts[j] < ts[j - 1]; --j)
+            std::swap(ts[j], ts[j - 1]);
+    auto distance2 = [&](double t)
+    {
+        double s = 0.0;
+        for (Eigen::Index i = 0; i < d; ++i)
+        {
+            const double x = a[i] + t * (b[i] - a[i]);
+            const double e = std::max({lo[i] - x, 0.0, x - hi[i]});
+            s += e * e;
+        }
+        return s;
+    };
+    double best = std::min(distance2(0.0), distance2(1.0));
+    for (std::size_t k = 0; k + 1 < count; ++k)
+    {
+        // On [t0, t1] every coordinate's excess is one affine function alpha + beta t (or 0).
+        const double t0 = ts[k], t1 = ts[k + 1], mid = 0.5 * (t0 + t1);
+        double bb = 0.0, ab = 0.0;
+        for (Eigen::Index i = 0; i < d; ++i)
+        {
+            const double dir = b[i] - a[i], x = a[i] + mid * dir;
+            if (x < lo[i])
+            {
+                bb += dir * dir;
+                ab += (a[i] - lo[i]) * dir;
+            }
+            else if (x > hi[i])
+            {
+                bb += dir * dir;
+                ab += (a[i] - hi[i]) * dir;
+            }
+        }
+        best = std::min(best, distance2(bb > 0.0 ? std::clamp(-ab / bb, t0, t1) : mid));
+    }
+    return best;
+}
+
+/// True if the closed segment [a, b] meets the closed triangle (v0, v1, v2) (Moeller-Trumbore
+/// with closed bounds; a segment in the triangle's plane is left to the distance test).
+bool segmentCrossesTriangle(const Eigen::Vector3d &a, const Eigen::Vector3d &b, const Eigen::Vector3d &v0,
+                            const Eigen::Vector3d &v1, const Eigen::Vector3d &v2)
+{
+    const Eigen::Vector3d dir = b - a, e1 = v1 - v0, e2 = v2 - v0;
+    const Eigen::Vector3d p = dir.cross(e2);
+    const double det = e1.dot(p);
+    if (det == 0.0)
+        return false;
+    const Eigen::Vector3d s = a - v0;
+    const double u = s.dot(p) / det;
+    if (u < 0.0 || u > 1.0)
+        return false;
+    const Eigen::Vector3d q = s.cross(e1);
+    const double v = dir.dot(q) / det, t = e2.dot(q) / det;
+    return v >= 0.0 && u + v <= 1.0 && t >= 0.0 && t <= 1.0;
+}
+
+/// True if the closed segment [a, b] (3D) meets the closed mesh's solid grown by its inflation:
+/// it meets the solid at an end point or where it crosses the surface, and comes within the
+/// inflation of the surface at an end point, across a triangle or at a triangle's edge (the
+/// closest points of a segment and a triangle that do not meet lie at one of these).
+bool segmentMeetsClosedMesh(const risk::ClosedMesh &mesh, const double *a, const double *b)
+{
+    if (mesh.contains(a) || mesh.contains(b))
+        return true;
+    const double r2 = mesh.inflation() * mesh.inflation();
+    const Eigen::Vector3d pa(a[0], a[1], a[2]), pb(b[0], b[1], b[2]);
+    const auto &v = mesh.surface().vertices;
+    for (const auto &t : mesh.surface().triangles)
+    {
+        const Eigen::Vector3d &v0 = v[t[0]], &v1 = v[t[1]], &v2 = v[t[2]];
+        if (segmentCrossesTriangle(pa, pb, v0, v1, v2) || segmentSegmentDistance2(pa, pb, v0, v1) <= r2 ||
+            segmentSegmentDistance2(pa, pb, v1, v2) <= r2 || segmentSegmentDistance2(pa, pb, v2, v0) <= r2)
+            return true;
+    }
+    return false;
 }
 
 /// splitmix64: independent seeds for each rollout from one seed.
@@ -77,6 +236,41 @@ bool robotTouches(const geometry::Region &region, const double *x, double r)
         for (std::size_t i = 0; i < v.size(); ++i)
             if (segmentDistance(p, v[i], v[(i + 1) % v.size()]) <= r)
                 return true;
+        return false;
+    }
+    }
+    return false;
+}
+
+bool robotSweepTouches(const geometry::Region &region, const double *a, const double *b, double r)
+{
+    const double r2 = r * r;
+    switch (region.kind)
+    {
+    case geometry::Region::Kind::Box:
+        return segmentBoxDistance2(a, b, region.min.data(), region.max.data(), region.min.size()) <= r2;
+    case geometry::Region::Kind::Ball:
+    {
+        const Eigen::Index d = region.center.size();
+        const Eigen::Vector3d c = point3(region.center.data(), d);
+        return segmentSegmentDistance2(point3(a, d), point3(b, d), c, c) <= (region.radius + r) * (region.radius + r);
+    }
+    case geometry::Region::Kind::Polygon:
+    {
+        if (region.contains(a) || region.contains(b))
+            return true;
+        // Both ends outside: the segment meets the grown polygon iff it crosses or comes within r
+        // of an edge.
+        const Eigen::Vector2d pa(a[0], a[1]), pb(b[0], b[1]);
+        const auto &v = region.vertices;
+        for (std::size_t i = 0; i < v.size(); ++i)
+        {
+            const Eigen::Vector2d &c = v[i], &e = v[(i + 1) % v.size()];
+            if (segmentsCross(pa, pb, c, e) ||
+                segmentSegmentDistance2(point3(a, 2), point3(b, 2), Eigen::Vector3d(c.x(), c.y(), 0.0),
+                                        Eigen::Vector3d(e.x(), e.y(), 0.0)) <= r2)
+                return true;
+        }
         return false;
     }
     }
@@ -155,6 +349,29 @@ SimulationReport ClosedLoopSimulator::run(const SimulationOptions &options) cons
                 return true;
         return meshObstacles_ && meshObstacles_->insideObstacle(x);
     };
+    // The segment between consecutive true positions, tested as the planner tests the segment
+    // between consecutive means: exactly, with the robot radius, so that no thin obstacle is
+    // jumped between steps.
+    auto sweepCollides = [&](const double *a, const double *b)
+    {
+        for (const auto &o : scene_.obstacles)
+            if (!o.isMesh && robotSweepTouches(o.region, a, b, scene_.robotRadius))
+                return true;
+        if (!meshObstacles_)
+            return false;
+        const geometry::CollisionWorld &world = meshObstacles_->world();
+        for (std::size_t j = 0; j < meshObstacles_->size(); ++j)
+            if (!meshObstacles_->coveredByClosedMesh(j) && world.segmentMeetsPart(j, a, b))
+                return true;
+        // A closed mesh's inflated parts contain its grown solid: the exact test only for
+        // segments that meet one of them.
+        for (const auto &m : meshObstacles_->closedMeshes())
+            if (std::any_of(m.parts().begin(), m.parts().end(),
+                            [&](std::size_t j) { return world.segmentMeetsPart(j, a, b); }) &&
+                segmentMeetsClosedMesh(m, a, b))
+                return true;
+        return false;
+    };
 
     const unsigned threads =
         std::max(1u, std::min<unsigned>(options.threads ? options.threads : std::thread::hardware_concurrency(),
@@ -169,7 +386,7 @@ SimulationReport ClosedLoopSimulator::run(const SimulationOptions &options) cons
         tally.stepHits.assign(T, 0);
         tally.sum = Vec::Zero(n);
         tally.outer = Mat::Zero(n, n);
-        Vec x(n), xhat(n), xnom(n), u(sys.controlDim()), z(n), w(n), innovation;
+        Vec x(n), xPrevious(n), xhat(n), xnom(n), u(sys.controlDim()), z(n), w(n), innovation;
         Mat S(n, n);
         for (std::size_t r = t; r < options.rollouts; r += threads)
         {
@@ -187,9 +404,10 @@ SimulationReport ClosedLoopSimulator::run(const SimulationOptions &options) cons
             x = xnom + L0 * gauss(n);
             S = scene_.startCovariance;
             bool hit = false;
+            // Step k collides if its true position does, or the segment from step k - 1's.
             auto record = [&](std::size_t k)
             {
-                if (collides(x.data()))
+                if (collides(x.data()) || (k > 0 && sweepCollides(xPrevious.data(), x.data())))
                 {
                     ++tally.stepHits[k];
                     hit = true;
@@ -203,6 +421,7 @@ SimulationReport ClosedLoopSimulator::run(const SimulationOptions &options) cons
                 for (unsigned j = 0; j < c.steps; ++j)
                 {
                     u = c.u - K * (xhat - xnom);
+                    xPrevious = x;
                     x = A * x + B * u + LQ * gauss(n);
                     xnom = A * xnom + B * c.u;
                     xhat = A * xhat + B * u;

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
+#include <random>
 
 namespace gbt::sim
 {
@@ -165,6 +166,135 @@ TEST(ClosedLoopSimulatorTest, RejectsMismatchedPlans)
     p.states.push_back(st);
     p.controls.push_back({Eigen::Vector2d(1, 0), 3});
     EXPECT_THROW(ClosedLoopSimulator(s, p), std::invalid_argument);
+}
+
+TEST(ClosedLoopSimulatorTest, CountsThinWallsCrossedBetweenSteps)
+{
+    // The mean moves 1 m per step along y = 10 past the end of a 4 cm wall x in [10.48, 10.52],
+    // y in [0, 10]: no true position comes near the wall (0.48 m is 4.8 sigma of the x error), but
+    // about half of the true trajectories cross it between steps 2 and 3. The expectation is derived
+    // independently from the kept true positions: clip each segment to the wall's slab in x; the
+    // segment meets the wall iff y at one end of the clipped part is <= 10 (y stays above 0).
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    const io::Scene s = io::parseScene(R"(
+name: thin-wall-sim
+workspace: {bounds: [[0, 20], [0, 20]]}
+robot: {radius: 0.0}
+system: {model: single_integrator, dt: 0.1, process_noise: 0.0001, feedback_gain: 7.0,
+         control_bounds: [-10, 10], steps: [1, 10]}
+obstacles:
+  - {box: {min: [10.48, 0], max: [10.52, 10]}}
+start: {mean: [8, 10], covariance: 0.01}
+goal: {box: {min: [13, 8], max: [15, 12]}}
+chance: {p_safe: 0.95, checker: sum_of_bounds}
+planner: {name: sst, metric: wasserstein, time: 1, seed: 1, lambda_max: 1, lambda_low: 0.01}
+)");
+    planning::Plan p;
+    planning::PlanState st;
+    st.sigma = s.startCovariance;
+    st.lambda = Eigen::Matrix2d::Zero();
+    const unsigned steps = 6;
+    for (unsigned k = 0; k <= steps; ++k)
+    {
+        st.mean = s.startMean + Eigen::Vector2d(k * 1.0, 0.0);
+        p.states.push_back(st);
+    }
+    p.controls.push_back({Eigen::Vector2d(10, 0), steps});
+
+    SimulationOptions options;
+    options.rollouts = 2000;
+    options.seed = 3;
+    options.keepTrajectories = options.rollouts;
+    const SimulationReport r = ClosedLoopSimulator(s, p).run(options);
+    ASSERT_EQ(r.trajectories.size(), options.rollouts);
+
+    const double x0 = 10.48, x1 = 10.52, yTop = 10.0;
+    auto inWall = [&](const Eigen::VectorXd &q) { return q[0] >= x0 && q[0] <= x1 && q[1] >= 0.0 && q[1] <= yTop; };
+    auto crossesWall = [&](const Eigen::VectorXd &a, const Eigen::VectorXd &b)
+    {
+        const double dx = b[0] - a[0];
+        if (dx == 0.0)
+            return false; // the x error never puts a whole step inside the slab here
+        const double ta = (x0 - a[0]) / dx, tb = (x1 - a[0]) / dx;
+        const double lo = std::max(0.0, std::min(ta, tb)), hi = std::min(1.0, std::max(ta, tb));
+        if (lo > hi)
+            return false;
+        return std::min(a[1] + lo * (b[1] - a[1]), a[1] + hi * (b[1] - a[1])) <= yTop;
+    };
+    std::vector<std::size_t> expected(steps + 1, 0);
+    std::size_t pointHits = 0, pathHits = 0;
+    for (const auto &traj : r.trajectories)
+    {
+        ASSERT_EQ(traj.size(), steps + 1);
+        bool hit = false;
+        for (unsigned k = 0; k <= steps; ++k)
+        {
+            pointHits += inWall(traj[k]) ? 1 : 0;
+            const bool h = inWall(traj[k]) || (k > 0 && crossesWall(traj[k - 1], traj[k]));
+            expected[k] += h ? 1 : 0;
+            hit = hit || h;
+        }
+        pathHits += hit ? 1 : 0;
+    }
+    EXPECT_EQ(pointHits, 0u) << "no true position lies in the wall: a per-step point test counts nothing";
+    EXPECT_GT(pathHits, options.rollouts / 4) << "the scene must cross the wall often";
+    for (unsigned k = 0; k <= steps; ++k)
+        EXPECT_EQ(r.steps[k].collision.hits, expected[k]) << "step " << k;
+    EXPECT_EQ(r.pathwise.hits, pathHits);
+}
+
+TEST(RobotSweepTouchesTest, MatchesAFineSamplingOfTheSegment)
+{
+    // For random segments near each kind of region, with and without a radius: if a point sampled
+    // on the segment touches (robotTouches), the sweep must touch; if the sweep touches, some sample
+    // must touch with the radius grown by half the sample spacing (the segment's closest point to
+    // the region is at most that far from a sample).
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> uniform(-1.0, 3.0);
+    const std::vector<geometry::Region> regions = {
+        geometry::Region::box(Eigen::Vector2d(0, 0), Eigen::Vector2d(2, 0.05)),
+        geometry::Region::box(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(2, 1, 0.05)),
+        geometry::Region::ball(Eigen::Vector2d(1, 1), 0.5),
+        geometry::Region::ball(Eigen::Vector3d(1, 1, 1), 0.5),
+        geometry::Region::polygon({{0, 0}, {2, 0}, {2, 2}, {1.9, 2}, {1.9, 0.1}, {0, 0.1}}), // an L, not convex
+    };
+    constexpr int kSamples = 2000;
+    for (const auto &region : regions)
+        for (const double radius : {0.0, 0.3})
+        {
+            const auto d = static_cast<std::size_t>(region.dimension());
+            std::size_t touched = 0, crossedBetweenEnds = 0;
+            for (int trial = 0; trial < 400; ++trial)
+            {
+                std::vector<double> a(d), b(d), x(d);
+                for (std::size_t i = 0; i < d; ++i)
+                {
+                    a[i] = uniform(rng);
+                    b[i] = uniform(rng);
+                }
+                const bool sweep = robotSweepTouches(region, a.data(), b.data(), radius);
+                double spacing = 0.0;
+                for (std::size_t i = 0; i < d; ++i)
+                    spacing += (b[i] - a[i]) * (b[i] - a[i]);
+                spacing = std::sqrt(spacing) / (kSamples - 1);
+                bool fine = false, fineGrown = false;
+                for (int k = 0; k < kSamples; ++k)
+                {
+                    const double t = static_cast<double>(k) / (kSamples - 1);
+                    for (std::size_t i = 0; i < d; ++i)
+                        x[i] = a[i] + t * (b[i] - a[i]);
+                    fine = fine || robotTouches(region, x.data(), radius);
+                    fineGrown = fineGrown || robotTouches(region, x.data(), radius + 0.5 * spacing + 1e-12);
+                }
+                EXPECT_TRUE(!fine || sweep) << region.describe() << " r " << radius << " trial " << trial;
+                EXPECT_TRUE(!sweep || fineGrown) << region.describe() << " r " << radius << " trial " << trial;
+                touched += sweep ? 1 : 0;
+                crossedBetweenEnds +=
+                    sweep && !robotTouches(region, a.data(), radius) && !robotTouches(region, b.data(), radius) ? 1 : 0;
+            }
+            EXPECT_GT(crossedBetweenEnds, 20u) << region.describe() << " r " << radius << " (test content)";
+            EXPECT_LT(touched, 400u) << region.describe() << " r " << radius << " (test content)";
+        }
 }
 
 TEST(RobotTouchesTest, BoxBallPolygonWithRadius)

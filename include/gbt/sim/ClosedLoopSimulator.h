@@ -65,10 +65,13 @@ struct SimulationReport
 /// from the start belief, true process noise w ~ N(0, Q), a measurement z = C x + v with
 /// v ~ N(0, R(x)) whenever the true state lies in a measurement region, a Kalman filter estimate
 /// x_hat, and the feedback law u = u_nominal - K (x_hat - x_nominal). Collisions are counted
-/// against the scene's obstacles themselves (boxes and polygons, with the robot radius), not
-/// against their convex parts (mesh obstacles: against their decomposed parts grown by the robot
-/// radius, which counts slightly more collisions than the mesh itself); the goal miss against
-/// the user's goal region, not the under-approximating polytope the planner used.
+/// against the scene's obstacles themselves (boxes, balls and polygons, with the robot radius), not
+/// against their convex parts (mesh obstacles: closed ones as their solids grown by the robot
+/// radius, open ones as their decomposed parts grown by it); the goal miss against the user's goal
+/// region, not the under-approximating polytope the planner used. Step k (k >= 1) collides if its
+/// true position does or the segment from step k - 1's true position does (robotSweepTouches(),
+/// exact): the planner tests the segment between consecutive means too, so a thin obstacle
+/// crossed between two steps counts, per step and path-wise.
 class ClosedLoopSimulator
 {
 public:
@@ -86,4 +89,8 @@ private:
 
 /// \brief True if the robot (a disc/sphere of radius r around x_W) touches the region.
 bool robotTouches(const geometry::Region &region, const double *x_W, double r);
+/// \brief True if the robot (a disc/sphere of radius r) moving along the closed segment from a_W to
+/// b_W touches the region: the segment's distance to the region is at most r (exact up to rounding;
+/// the region's dimension of values each).
+bool robotSweepTouches(const geometry::Region &region, const double *a_W, const double *b_W, double r);
 } // namespace gbt::sim
