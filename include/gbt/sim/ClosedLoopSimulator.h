@@ -33,7 +33,8 @@ struct StepStatistics
 {
     /// \brief Step index (0 = start).
     unsigned step{0};
-    /// \brief Empirical collision frequency with its confidence interval.
+    /// \brief Empirical collision frequency with its confidence interval (the true position at the
+    /// step, or for step k >= 1 the segment to it from step k - 1's, touches an obstacle).
     risk::MonteCarloEstimate collision;
     /// \brief The planner's bound at this step (from the plan).
     double plannedBound{0.0};
@@ -46,7 +47,7 @@ struct SimulationReport
     std::vector<StepStatistics> steps;
     /// \brief Index into steps of the largest per-step frequency.
     std::size_t worstStep{0};
-    /// \brief Fraction of rollouts that collide at some step.
+    /// \brief Fraction of rollouts that collide at some step or between two steps.
     risk::MonteCarloEstimate pathwise;
     /// \brief Fraction of rollouts whose final true position is outside the goal.
     risk::MonteCarloEstimate goalMiss;
