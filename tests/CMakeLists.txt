@@ -9,7 +9,8 @@ target_link_libraries(gbt_tests PRIVATE gbt GTest::gtest GTest::gtest_main yaml-
   assimp::assimp)
 target_compile_definitions(gbt_tests PRIVATE
   GBT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  GBT_CLI="$<TARGET_FILE:gbt_cli>")
+  GBT_CLI="$<TARGET_FILE:gbt_cli>"
+  GBT_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/decomposition-cache")
 add_dependencies(gbt_tests gbt_cli)
 gtest_discover_tests(gbt_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 

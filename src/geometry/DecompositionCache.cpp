@@ -10,6 +10,7 @@
 #include <ompl/util/Console.h>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 #include <unistd.h>
 
 namespace gbt::geometry
@@ -19,10 +20,11 @@ namespace
 namespace fs = std::filesystem;
 
 /// Bump whenever the file layout or the meaning of a decomposition changes.
-constexpr std::uint32_t kFormatVersion = 2;
+constexpr std::uint32_t kFormatVersion = 3;
 constexpr char kMagic[8] = {'G', 'B', 'T', 'D', 'C', 'A', 'C', 'H'};
 
-/// Two independent 64-bit hashes (FNV-1a and a multiply-rotate mix) over the same bytes.
+/// Two independent 64-bit hashes (FNV-1a and a multiply-rotate mix) over the
+/// same bytes.
 class Hasher
 {
 public:
@@ -48,36 +50,6 @@ public:
 private:
     std::uint64_t a_{0xcbf29ce484222325ULL}, b_{0x84222325cbf29ce4ULL};
 };
-
-void hashMesh(Hasher &h, const TriangleMesh &mesh)
-{
-    h.value(kFormatVersion);
-    h.value(static_cast<std::uint64_t>(mesh.vertices.size()));
-    for (const auto &v : mesh.vertices)
-        h.bytes(v.data(), 3 * sizeof(double));
-    h.value(static_cast<std::uint64_t>(mesh.triangles.size()));
-    for (const auto &t : mesh.triangles)
-        h.bytes(t.data(), 3 * sizeof(int));
-}
-
-std::string key3(const TriangleMesh &mesh, const DecompositionOptions &o)
-{
-    Hasher h;
-    h.value('3');
-    h.value(static_cast<int>(o.fallback));
-    h.value(o.minThickness);
-    hashMesh(h, mesh);
-    return h.hex();
-}
-
-std::string key2(const TriangleMesh &mesh, const FootprintOptions &o)
-{
-    Hasher h;
-    h.value('2');
-    h.value(o.minThickness);
-    hashMesh(h, mesh);
-    return h.hex();
-}
 
 /// Binary writer into a string.
 struct Writer
@@ -108,7 +80,69 @@ struct Writer
     }
 };
 
-/// Bounds-checked binary reader; throws std::runtime_error on any overrun or bad value.
+/// \brief The exact identity of a cached result: every byte it depends on
+/// (format version, kind, options, placed mesh). A cache file stores it in full
+/// and a load compares it in full, so a file whose name (a 128-bit hash of the
+/// fingerprint) collides never yields another mesh's parts. A new option that
+/// changes the result must be added with field() in fingerprint() below.
+class Fingerprint
+{
+public:
+    explicit Fingerprint(char kind)
+    {
+        field(kFormatVersion);
+        field(kind);
+    }
+    /// Appends a trivially copyable value (its object bytes).
+    template <class T> Fingerprint &field(const T &v)
+    {
+        static_assert(std::is_trivially_copyable_v<T>, "fingerprint fields are raw bytes");
+        w_.value(v);
+        return *this;
+    }
+    /// Appends the placed mesh: vertex positions and triangles, with their
+    /// counts.
+    Fingerprint &mesh(const TriangleMesh &m)
+    {
+        field(static_cast<std::uint64_t>(m.vertices.size()));
+        for (const auto &v : m.vertices)
+            w_.doubles(v.data(), 3);
+        field(static_cast<std::uint64_t>(m.triangles.size()));
+        for (const auto &t : m.triangles)
+            w_.buf.append(reinterpret_cast<const char *>(t.data()), sizeof(t));
+        return *this;
+    }
+    const std::string &bytes() const { return w_.buf; }
+    /// The file name stem: a hash of bytes().
+    std::string key() const
+    {
+        Hasher h;
+        h.bytes(w_.buf.data(), w_.buf.size());
+        return h.hex();
+    }
+
+private:
+    Writer w_;
+};
+
+Fingerprint fingerprint(const TriangleMesh &mesh, const DecompositionOptions &o)
+{
+    Fingerprint f('3');
+    f.field(static_cast<int>(o.fallback)).field(o.minThickness);
+    f.mesh(mesh);
+    return f;
+}
+
+Fingerprint fingerprint(const TriangleMesh &mesh, const FootprintOptions &o)
+{
+    Fingerprint f('2');
+    f.field(o.minThickness);
+    f.mesh(mesh);
+    return f;
+}
+
+/// Bounds-checked binary reader; throws std::runtime_error on any overrun or
+/// bad value.
 struct Reader
 {
     const std::string &buf;
@@ -161,7 +195,8 @@ struct Reader
             for (auto &x : v)
                 for (unsigned j = 0; j < d; ++j)
                     x[j] = value<double>();
-            p = ConvexPolytope(std::move(N), std::move(b), std::move(v)); // validates (finite, non-zero normals)
+            p = ConvexPolytope(std::move(N), std::move(b),
+                               std::move(v)); // validates (finite, non-zero normals)
         }
         return out;
     }
@@ -174,8 +209,9 @@ std::uint64_t checksum(const std::string &payload)
     return h.first();
 }
 
-/// The payload of a cache file, or throws std::runtime_error if it is missing or corrupted.
-bool readPayload(const std::string &file, const std::string &key, std::string &payload)
+/// The payload of a cache file, or throws std::runtime_error if it is missing
+/// or corrupted.
+bool readPayload(const std::string &file, const std::string &fingerprint, std::string &payload)
 {
     std::ifstream in(file, std::ios::binary);
     if (!in)
@@ -188,23 +224,24 @@ bool readPayload(const std::string &file, const std::string &key, std::string &p
     r.pos = sizeof(kMagic);
     if (r.value<std::uint32_t>() != kFormatVersion)
         throw std::runtime_error("other format version");
-    if (r.text() != key)
-        throw std::runtime_error("key mismatch");
+    if (r.text() != fingerprint)
+        throw std::runtime_error("fingerprint mismatch: the file holds another mesh or other options");
     payload = r.text();
     if (r.value<std::uint64_t>() != checksum(payload) || r.pos != all.size())
         throw std::runtime_error("checksum mismatch");
     return true;
 }
 
-void writeFile(const std::string &file, const std::string &key, const std::string &payload)
+void writeFile(const std::string &file, const std::string &fingerprint, const std::string &payload)
 {
     Writer w;
     w.buf.append(kMagic, sizeof(kMagic));
     w.value(kFormatVersion);
-    w.text(key);
+    w.text(fingerprint);
     w.text(payload);
     w.value(checksum(payload));
-    // Write next to the target and rename, so that a concurrent reader never sees half a file.
+    // Write next to the target and rename, so that a concurrent reader never sees
+    // half a file.
     static std::atomic<unsigned> counter{0};
     const std::string tmp = file + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
     {
@@ -286,19 +323,20 @@ Footprint decode2(const std::string &payload)
     return f;
 }
 
-/// Loads from the cache or computes and stores; \a decode and \a compute return the same type.
+/// Loads from the cache or computes and stores; \a decode and \a compute return
+/// the same type.
 template <class Result, class Decode, class Compute>
-Result cached(const std::string &directory, const std::string &key, bool *hit, Decode decode, Compute compute)
+Result cached(const std::string &directory, const Fingerprint &id, bool *hit, Decode decode, Compute compute)
 {
     if (hit != nullptr)
         *hit = false;
     if (directory.empty())
         return compute();
-    const std::string file = (fs::path(directory) / (key + ".gbtdc")).string();
+    const std::string file = (fs::path(directory) / (id.key() + ".gbtdc")).string();
     try
     {
         std::string payload;
-        if (readPayload(file, key, payload))
+        if (readPayload(file, id.bytes(), payload))
         {
             Result r = decode(payload);
             if (hit != nullptr)
@@ -313,7 +351,7 @@ Result cached(const std::string &directory, const std::string &key, bool *hit, D
     Result r = compute();
     try
     {
-        writeFile(file, key, encode(r));
+        writeFile(file, id.bytes(), encode(r));
     }
     catch (const std::exception &e)
     {
@@ -343,14 +381,17 @@ DecompositionCache::DecompositionCache(const CacheSettings &settings)
         return;
     std::error_code ec;
     fs::create_directories(dir, ec);
-    // Probe that the directory can be written, once, so that an unusable cache warns only here.
+    // Probe that the directory can be written, once, so that an unusable cache
+    // warns only here.
     const fs::path probe = fs::path(dir) / ".gbt_write_probe";
     {
         std::ofstream out(probe, std::ios::trunc);
         out << "gbt";
         if (ec || !out)
         {
-            OMPL_WARN("gbt: decomposition cache directory '%s' is not writable; continuing without cache", dir.c_str());
+            OMPL_WARN("gbt: decomposition cache directory '%s' is not writable; "
+                      "continuing without cache",
+                      dir.c_str());
             return;
         }
     }
@@ -360,23 +401,23 @@ DecompositionCache::DecompositionCache(const CacheSettings &settings)
 
 std::string DecompositionCache::fileFor(const TriangleMesh &mesh, const DecompositionOptions &options) const
 {
-    return directory_.empty() ? "" : (fs::path(directory_) / (key3(mesh, options) + ".gbtdc")).string();
+    return directory_.empty() ? "" : (fs::path(directory_) / (fingerprint(mesh, options).key() + ".gbtdc")).string();
 }
 
 std::string DecompositionCache::fileFor(const TriangleMesh &mesh, const FootprintOptions &options) const
 {
-    return directory_.empty() ? "" : (fs::path(directory_) / (key2(mesh, options) + ".gbtdc")).string();
+    return directory_.empty() ? "" : (fs::path(directory_) / (fingerprint(mesh, options).key() + ".gbtdc")).string();
 }
 
 Decomposition DecompositionCache::decompose(const TriangleMesh &mesh, const DecompositionOptions &options, bool *hit)
 {
-    return cached<Decomposition>(directory_, key3(mesh, options), hit, decode3,
+    return cached<Decomposition>(directory_, fingerprint(mesh, options), hit, decode3,
                                  [&] { return decomposeMesh(mesh, options); });
 }
 
 Footprint DecompositionCache::footprint(const TriangleMesh &mesh, const FootprintOptions &options, bool *hit)
 {
-    return cached<Footprint>(directory_, key2(mesh, options), hit, decode2,
+    return cached<Footprint>(directory_, fingerprint(mesh, options), hit, decode2,
                              [&] { return footprintPartition(mesh, options); });
 }
 } // namespace gbt::geometry

@@ -1,13 +1,17 @@
 // The decomposition cache: a second decomposition comes from the cache and equals the first, a
-// changed option or mesh misses, a corrupted file is recomputed, an unusable directory is bypassed.
+// changed option or mesh misses, a corrupted file or one whose name collides with another mesh's is
+// recomputed, an unusable directory is bypassed, and the test run never touches the user's cache.
 #include "gbt/geometry/DecompositionCache.h"
 #include "gbt/geometry/MeshLoader.h"
+#include "support/CacheEnv.h"
+#include "support/Cli.h"
 #include "support/TempDir.h"
 
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
 #include <ompl/util/Console.h>
+#include <sstream>
 
 namespace gbt::geometry
 {
@@ -41,6 +45,29 @@ void expectSameParts(const std::vector<ConvexPolytope> &a, const std::vector<Con
         for (std::size_t k = 0; k < a[i].vertices().size(); ++k)
             EXPECT_EQ(a[i].vertices()[k], b[i].vertices()[k]);
     }
+}
+
+/// A hash collision, forged: \a from's bytes written to \a to, with every copy of \a from's key (the
+/// file name's stem) in them replaced by \a to's, as if the two inputs had the same 128-bit key.
+void forgeCollision(const fs::path &from, const fs::path &to)
+{
+    std::ifstream in(from, std::ios::binary);
+    std::stringstream all;
+    all << in.rdbuf();
+    std::string bytes = all.str();
+    const std::string fromKey = from.stem().string(), toKey = to.stem().string();
+    ASSERT_EQ(fromKey.size(), toKey.size());
+    for (std::size_t at = bytes.find(fromKey); at != std::string::npos; at = bytes.find(fromKey, at))
+        bytes.replace(at, fromKey.size(), toKey);
+    std::ofstream(to, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+/// \a path's existence and modification time ("" if absent).
+std::string stamp(const fs::path &path)
+{
+    std::error_code ec;
+    const auto t = fs::last_write_time(path, ec);
+    return ec ? "" : std::to_string(t.time_since_epoch().count());
 }
 } // namespace
 
@@ -138,6 +165,71 @@ TEST(DecompositionCacheTest, CorruptedFileIsRecomputed)
         cache.decompose(mesh, {}, &hit);
         EXPECT_TRUE(hit) << how;
     }
+}
+
+TEST(DecompositionCacheTest, CollidingFileOfAnotherMeshIsRecomputed)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    CacheSettings settings;
+    settings.directory = freshDir("collision").string();
+    DecompositionCache cache(settings);
+    MeshPlacement moved;
+    moved.translation.x() = 5.0;
+
+    // 3D: the file of the moved building under the name of the building.
+    const TriangleMesh building = loadMesh(meshPath("l_building.obj"));
+    const TriangleMesh other = loadMesh(meshPath("l_building.obj"), moved);
+    const Decomposition reference = decomposeMesh(building, {});
+    cache.decompose(other, {});
+    forgeCollision(cache.fileFor(other, DecompositionOptions{}), cache.fileFor(building, DecompositionOptions{}));
+    bool hit = true;
+    const Decomposition loaded = cache.decompose(building, {}, &hit);
+    EXPECT_FALSE(hit);
+    expectSameParts(reference.parts, loaded.parts);
+    cache.decompose(building, {}, &hit);
+    EXPECT_TRUE(hit) << "the recomputed result is written back";
+
+    // 2D: the same with footprints, and with the options: a thicker partition of the same mesh.
+    const TriangleMesh floor = loadMesh(meshPath("maze_floor.obj"));
+    const Footprint reference2 = footprintPartition(floor, {});
+    FootprintOptions thicker;
+    thicker.minThickness = 0.3;
+    for (const auto &[mesh, options] :
+         {std::pair{loadMesh(meshPath("maze_floor.obj"), moved), FootprintOptions{}}, std::pair{floor, thicker}})
+    {
+        fs::remove(cache.fileFor(floor, FootprintOptions{}));
+        cache.footprint(mesh, options);
+        forgeCollision(cache.fileFor(mesh, options), cache.fileFor(floor, FootprintOptions{}));
+        const Footprint loaded2 = cache.footprint(floor, {}, &hit);
+        EXPECT_FALSE(hit);
+        expectSameParts(reference2.parts, loaded2.parts);
+    }
+}
+
+TEST(DecompositionCacheTest, TestRunDoesNotTouchTheUsersCache)
+{
+    // support/CacheEnv points GBT_CACHE_DIR at the build tree for the whole test process and the
+    // CLI runs it starts; a mesh decomposed with the default directory lands there, and the file
+    // of the same name in ~/.cache/gbt is neither created nor rewritten.
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    ASSERT_EQ(defaultCacheDirectory(), gbt::test::testCacheDirectory());
+    const TriangleMesh mesh = loadMesh(meshPath("l_building.obj"));
+    CacheSettings settings;
+    settings.directory = gbt::test::testCacheDirectory();
+    const fs::path testFile = DecompositionCache(settings).fileFor(mesh, DecompositionOptions{});
+    fs::remove(testFile);
+    const char *home = std::getenv("HOME");
+    const fs::path userFile =
+        fs::path(home != nullptr ? home : "/nonexistent") / ".cache" / "gbt" / testFile.filename();
+    const std::string before = stamp(userFile);
+
+    DecompositionCache().decompose(mesh, {});
+    EXPECT_TRUE(fs::exists(testFile));
+    fs::remove(testFile);
+    const auto r = gbt::test::runCli("decompose " + meshPath("l_building.obj"));
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_TRUE(fs::exists(testFile)) << r.output;
+    EXPECT_EQ(stamp(userFile), before);
 }
 
 TEST(DecompositionCacheTest, DisabledOrUnwritableCacheIsBypassed)

@@ -1,6 +1,6 @@
 /// \file DecompositionCache.h
 /// \brief On-disk cache of mesh decompositions (3D convex decompositions and 2D footprint
-/// partitions), keyed by a content hash of the placed mesh, the options and a format version.
+/// partitions), identified by the placed mesh, the options and a format version.
 #pragma once
 
 #include "gbt/geometry/ConvexDecomposition.h"
@@ -24,8 +24,11 @@ struct CacheSettings
 /// $HOME/.cache/gbt, else "" (no cache).
 std::string defaultCacheDirectory();
 
-/// \brief Decompositions cached in a directory, one binary file per key (\c <hash>.gbtdc) holding
-/// the parts (halfspaces and vertices) and the report, with a checksum. A missing, corrupted or
+/// \brief Decompositions cached in a directory, one binary file per input (\c <hash>.gbtdc, a 128-bit
+/// non-cryptographic hash of the input's fingerprint) holding the fingerprint itself in full (format
+/// version, options, the placed mesh's vertices and triangles), the parts (halfspaces and vertices)
+/// and the report, with a checksum. A load compares the stored fingerprint byte for byte with the
+/// requested one, so a hash collision can never load another mesh's parts. A missing, corrupted or
 /// mismatching file is a miss (the result is recomputed and the file rewritten); a directory that
 /// cannot be written gives one warning (OMPL_WARN) and the cache is bypassed.
 class DecompositionCache
