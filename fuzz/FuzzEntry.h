@@ -1,0 +1,31 @@
+/// \file FuzzEntry.h
+/// \brief The fuzzed entry points (scene parser, plan reader, mesh loader) and what counts as a
+/// correct answer to any input: the libFuzzer targets and the regression replay (a ctest test)
+/// call the same functions.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace gbt::fuzz
+{
+/// \brief parseScene() on \a data as YAML text. Correct: a SceneError naming the scene and the key,
+/// or a scene whose numbers are finite, whose bounds are ordered and whose system validates.
+/// \return "" if the answer was correct, else what was wrong.
+std::string checkScene(const std::uint8_t *data, std::size_t size);
+
+/// \brief planFromJson() on \a data. Correct: a std::runtime_error starting "plan file:", or a
+/// plan that writes back (planToJson) to a text that reads back to the same text.
+/// \return "" if the answer was correct, else what was wrong.
+std::string checkPlan(const std::uint8_t *data, std::size_t size);
+
+/// \brief loadMesh() on data[1..] written to a file whose extension data[0] selects (obj, stl,
+/// ply, dae, gltf, glb; see meshExtension()). Correct: a MeshError naming the file, or a mesh
+/// with triangles, finite vertices and in-range indices.
+/// \return "" if the answer was correct, else what was wrong.
+std::string checkMesh(const std::uint8_t *data, std::size_t size);
+
+/// \brief The file extension (with the dot) that a mesh input's first byte \a selector selects.
+std::string meshExtension(std::uint8_t selector);
+} // namespace gbt::fuzz

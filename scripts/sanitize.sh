@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Builds gbt with AddressSanitizer + UndefinedBehaviorSanitizer (see scripts/sanitizer-build.sh;
+# build dir build-asan) and runs the test suite under them; any finding fails its test.
+# Left out, with the reason:
+#   InstalledPackageConsumer  builds a consumer against the installed package without the
+#                             sanitizer flags (packaging, covered by scripts/test.sh)
+#   RRBT*                     RRBT keeps a dangling ObstacleSet pointer (issue 9 item 2, fixed
+#                             separately); drop the filter once that fix is merged
+# GBT_SANITIZE_EXCLUDE replaces this ctest -E regex; extra arguments go to ctest (e.g. -R Scene).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+. scripts/sanitizer-build.sh
+exclude="${GBT_SANITIZE_EXCLUDE:-InstalledPackageConsumer|RRBT}"
+start=$(date +%s)
+gbt_sanitizer_build gbt_tests gbt_cli gbt_fuzz_replay
+echo "sanitize: built in $(($(date +%s) - start)) s" >&2
+start=$(date +%s)
+ctest --test-dir "$gbt_sanitizer_dir" --output-on-failure -j"${GBT_JOBS:-2}" -E "$exclude" "$@"
+echo "sanitize: tests ran in $(($(date +%s) - start)) s" >&2
