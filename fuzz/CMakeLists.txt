@@ -1,7 +1,7 @@
 # Fuzzing (README "Testing"). The checks live in one small library that two kinds of programs use:
 # gbt_fuzz_replay, always built with the tests, replays the inputs kept under fuzz/regressions as a
 # ctest test; with GBT_BUILD_FUZZERS (clang only) one libFuzzer target per entry point.
-add_library(gbt_fuzz_entry STATIC FuzzEntry.cpp)
+add_library(gbt_fuzz_entry STATIC FuzzScene.cpp FuzzPlan.cpp FuzzMesh.cpp)
 target_link_libraries(gbt_fuzz_entry PUBLIC gbt)
 target_compile_definitions(gbt_fuzz_entry PRIVATE GBT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

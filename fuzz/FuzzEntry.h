@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 
 namespace gbt::fuzz
@@ -25,6 +26,12 @@ std::string checkPlan(const std::uint8_t *data, std::size_t size);
 /// with triangles, finite vertices and in-range indices.
 /// \return "" if the answer was correct, else what was wrong.
 std::string checkMesh(const std::uint8_t *data, std::size_t size);
+
+/// \brief The answer "\a e escaped": an exception of a type the entry point does not document.
+inline std::string unexpected(const std::exception &e)
+{
+    return std::string("unexpected exception: ") + e.what();
+}
 
 /// \brief The file extension (with the dot) that a mesh input's first byte \a selector selects.
 std::string meshExtension(std::uint8_t selector);
