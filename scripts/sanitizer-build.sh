@@ -15,6 +15,7 @@ gbt_sanitizer_build()
     cmake --build "$gbt_sanitizer_dir" -j"${GBT_JOBS:-2}" --target "$@"
 }
 
-# Leaks are findings too; UBSan prints where and stops.
+# Leaks are findings too (except third-party ones listed in fuzz/lsan.supp); UBSan prints where and stops.
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:halt_on_error=1:detect_stack_use_after_return=1}"
+export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$PWD/fuzz/lsan.supp}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
