@@ -64,10 +64,33 @@ TriangleMesh loadMesh(const std::string &path, const MeshPlacement &placement)
     std::string ext = fs::path(path).extension().string();
     if (ext.size() > 1 && !importer.IsExtensionSupported(ext))
         throw MeshError(path, "unsupported mesh format '" + ext + "'");
-    // Triangulate polygons; keep vertices as written (welding is done by gbt with a tolerance).
-    const aiScene *scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_SortByPType);
+    // Validate before any other step: a malformed file can give faces that index missing vertices.
+    const aiScene *scene = importer.ReadFile(path, aiProcess_ValidateDataStructure);
     if (scene == nullptr || scene->mRootNode == nullptr)
         throw MeshError(path, std::string("cannot read mesh: ") + importer.GetErrorString());
+    // A malformed file (e.g. PLY with a cut face list) can give faces without indices, or primitive
+    // type flags the faces do not match, on which assimp's triangulation aborts the process
+    // (ai_assert): refuse the first, set the flags from the faces.
+    for (unsigned m = 0; m < scene->mNumMeshes; ++m)
+    {
+        aiMesh *mesh = scene->mMeshes[m];
+        mesh->mPrimitiveTypes = 0;
+        for (unsigned f = 0; f < mesh->mNumFaces; ++f)
+        {
+            const unsigned n = mesh->mFaces[f].mNumIndices;
+            if (n == 0)
+                throw MeshError(path,
+                                "face " + std::to_string(f) + " of mesh '" + mesh->mName.C_Str() + "' has no vertices");
+            mesh->mPrimitiveTypes |= n == 1   ? aiPrimitiveType_POINT
+                                     : n == 2 ? aiPrimitiveType_LINE
+                                     : n == 3 ? aiPrimitiveType_TRIANGLE
+                                              : aiPrimitiveType_POLYGON;
+        }
+    }
+    // Triangulate polygons; keep vertices as written (welding is done by gbt with a tolerance).
+    scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_SortByPType);
+    if (scene == nullptr || scene->mRootNode == nullptr)
+        throw MeshError(path, std::string("cannot triangulate mesh: ") + importer.GetErrorString());
 
     TriangleMesh mesh;
     collect(scene, scene->mRootNode, Eigen::Matrix4d::Identity(), mesh, path);
