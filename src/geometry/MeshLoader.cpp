@@ -6,6 +6,9 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
 
 namespace gbt::geometry
 {
@@ -48,6 +51,44 @@ void collect(const aiScene *scene, const aiNode *node, const Eigen::Matrix4d &pa
     for (unsigned c = 0; c < node->mNumChildren; ++c)
         collect(scene, node->mChildren[c], T, out, path);
 }
+/// Throws MeshError unless \a path starts with a well-formed PLY header: assimp 5.2's PLY reader
+/// loops forever on some malformed header lines (e.g. an unknown keyword where "property" belongs).
+void checkPlyHeader(const std::string &path)
+{
+    static const std::set<std::string> types{"char",  "uchar",  "short",   "ushort", "int",   "uint",
+                                             "float", "double", "int8",    "uint8",  "int16", "uint16",
+                                             "int32", "uint32", "float32", "float64"};
+    std::ifstream in(path, std::ios::binary);
+    std::string line;
+    for (unsigned n = 1; std::getline(in, line); ++n)
+    {
+        if (!line.empty() && line.back() == '\r')
+            line.pop_back();
+        std::istringstream words(line);
+        std::string keyword, a, b, c, extra;
+        words >> keyword >> a >> b >> c;
+        const bool more = static_cast<bool>(words >> extra);
+        bool ok = false;
+        if (n == 1)
+            ok = line == "ply";
+        else if (keyword == "format")
+            ok = (a == "ascii" || a == "binary_little_endian" || a == "binary_big_endian") && !b.empty() && c.empty();
+        else if (keyword == "comment" || keyword == "obj_info")
+            ok = true;
+        else if (keyword == "element")
+            ok = !a.empty() && !b.empty() && b.find_first_not_of("0123456789") == std::string::npos && c.empty();
+        else if (keyword == "property" && a == "list")
+            ok = types.count(b) == 1 && types.count(c) == 1 && !extra.empty();
+        else if (keyword == "property")
+            ok = types.count(a) == 1 && !b.empty() && c.empty();
+        else if (keyword == "end_header")
+            return;
+        if (!ok || (keyword == "property" && a == "list" && more && words >> extra))
+            throw MeshError(path,
+                            "malformed PLY header at line " + std::to_string(n) + ": '" + line.substr(0, 80) + "'");
+    }
+    throw MeshError(path, "PLY header without end_header");
+}
 } // namespace
 
 TriangleMesh loadMesh(const std::string &path, const MeshPlacement &placement)
@@ -64,6 +105,8 @@ TriangleMesh loadMesh(const std::string &path, const MeshPlacement &placement)
     std::string ext = fs::path(path).extension().string();
     if (ext.size() > 1 && !importer.IsExtensionSupported(ext))
         throw MeshError(path, "unsupported mesh format '" + ext + "'");
+    if (ext == ".ply" || ext == ".PLY")
+        checkPlyHeader(path);
     // Validate before any other step: a malformed file can give faces that index missing vertices.
     const aiScene *scene = importer.ReadFile(path, aiProcess_ValidateDataStructure);
     if (scene == nullptr || scene->mRootNode == nullptr)
