@@ -27,6 +27,9 @@ void collect(const aiScene *scene, const aiNode *node, const Eigen::Matrix4d &pa
     const Eigen::Matrix4d T = parent * toEigen(node->mTransformation);
     for (unsigned k = 0; k < node->mNumMeshes; ++k)
     {
+        if (node->mMeshes[k] >= scene->mNumMeshes)
+            throw MeshError(path, "a node names mesh " + std::to_string(node->mMeshes[k]) + " of " +
+                                      std::to_string(scene->mNumMeshes));
         const aiMesh *mesh = scene->mMeshes[node->mMeshes[k]];
         const int base = static_cast<int>(out.vertices.size());
         for (unsigned v = 0; v < mesh->mNumVertices; ++v)
@@ -107,28 +110,35 @@ TriangleMesh loadMesh(const std::string &path, const MeshPlacement &placement)
         throw MeshError(path, "unsupported mesh format '" + ext + "'");
     if (ext == ".ply" || ext == ".PLY")
         checkPlyHeader(path);
-    // Validate before any other step: a malformed file can give faces that index missing vertices.
-    const aiScene *scene = importer.ReadFile(path, aiProcess_ValidateDataStructure);
+    const aiScene *scene = importer.ReadFile(path, 0);
     if (scene == nullptr || scene->mRootNode == nullptr)
         throw MeshError(path, std::string("cannot read mesh: ") + importer.GetErrorString());
-    // A malformed file (e.g. PLY with a cut face list) can give faces without indices, or primitive
-    // type flags the faces do not match, on which assimp's triangulation aborts the process
-    // (ai_assert): refuse the first, set the flags from the faces.
+    // A malformed file (e.g. PLY with a cut face list) can give faces without indices or with
+    // missing vertices, or primitive type flags the faces do not match, on which assimp's
+    // triangulation aborts the process (ai_assert) or reads out of bounds: refuse the first two,
+    // set the flags from the faces.
     for (unsigned m = 0; m < scene->mNumMeshes; ++m)
     {
         aiMesh *mesh = scene->mMeshes[m];
-        mesh->mPrimitiveTypes = 0;
+        unsigned types = 0;
         for (unsigned f = 0; f < mesh->mNumFaces; ++f)
         {
             const unsigned n = mesh->mFaces[f].mNumIndices;
             if (n == 0)
                 throw MeshError(path,
                                 "face " + std::to_string(f) + " of mesh '" + mesh->mName.C_Str() + "' has no vertices");
-            mesh->mPrimitiveTypes |= n == 1   ? aiPrimitiveType_POINT
-                                     : n == 2 ? aiPrimitiveType_LINE
-                                     : n == 3 ? aiPrimitiveType_TRIANGLE
-                                              : aiPrimitiveType_POLYGON;
+            for (unsigned i = 0; i < n; ++i)
+                if (mesh->mFaces[f].mIndices[i] >= mesh->mNumVertices)
+                    throw MeshError(path, "face " + std::to_string(f) + " of mesh '" + mesh->mName.C_Str() +
+                                              "' names vertex " + std::to_string(mesh->mFaces[f].mIndices[i]) + " of " +
+                                              std::to_string(mesh->mNumVertices));
+            types |= n == 1   ? aiPrimitiveType_POINT
+                     : n == 2 ? aiPrimitiveType_LINE
+                     : n == 3 ? aiPrimitiveType_TRIANGLE
+                              : aiPrimitiveType_POLYGON;
         }
+        if (types != 0) // a mesh without faces keeps its flags (assimp refuses a mesh of no type)
+            mesh->mPrimitiveTypes = types;
     }
     // Triangulate polygons; keep vertices as written (welding is done by gbt with a tolerance).
     scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_SortByPType);

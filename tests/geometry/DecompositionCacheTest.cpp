@@ -62,6 +62,19 @@ void forgeCollision(const fs::path &from, const fs::path &to)
     std::ofstream(to, std::ios::binary | std::ios::trunc) << bytes;
 }
 
+/// The corners of the bounding box of every vertex of \a parts.
+std::pair<Eigen::VectorXd, Eigen::VectorXd> bounds(const std::vector<ConvexPolytope> &parts)
+{
+    Eigen::VectorXd lo = parts.at(0).vertices().at(0), hi = lo;
+    for (const auto &p : parts)
+        for (const auto &v : p.vertices())
+        {
+            lo = lo.cwiseMin(v);
+            hi = hi.cwiseMax(v);
+        }
+    return {lo, hi};
+}
+
 /// \a path's existence and modification time ("" if absent).
 std::string stamp(const fs::path &path)
 {
@@ -202,7 +215,10 @@ TEST(DecompositionCacheTest, CollidingFileOfAnotherMeshIsRecomputed)
         forgeCollision(cache.fileFor(mesh, options), cache.fileFor(floor, FootprintOptions{}));
         const Footprint loaded2 = cache.footprint(floor, {}, &hit);
         EXPECT_FALSE(hit);
-        expectSameParts(reference2.parts, loaded2.parts);
+        // The floor's parts, not the other input's (the order of the parts may differ between
+        // two partitions in one process): the same number and the same bounding box.
+        EXPECT_EQ(loaded2.parts.size(), reference2.parts.size());
+        EXPECT_EQ(bounds(loaded2.parts), bounds(reference2.parts));
     }
 }
 
