@@ -6,6 +6,9 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
 
 namespace gbt::geometry
 {
@@ -24,6 +27,9 @@ void collect(const aiScene *scene, const aiNode *node, const Eigen::Matrix4d &pa
     const Eigen::Matrix4d T = parent * toEigen(node->mTransformation);
     for (unsigned k = 0; k < node->mNumMeshes; ++k)
     {
+        if (node->mMeshes[k] >= scene->mNumMeshes)
+            throw MeshError(path, "a node names mesh " + std::to_string(node->mMeshes[k]) + " of " +
+                                      std::to_string(scene->mNumMeshes));
         const aiMesh *mesh = scene->mMeshes[node->mMeshes[k]];
         const int base = static_cast<int>(out.vertices.size());
         for (unsigned v = 0; v < mesh->mNumVertices; ++v)
@@ -48,6 +54,44 @@ void collect(const aiScene *scene, const aiNode *node, const Eigen::Matrix4d &pa
     for (unsigned c = 0; c < node->mNumChildren; ++c)
         collect(scene, node->mChildren[c], T, out, path);
 }
+/// Throws MeshError unless \a path starts with a well-formed PLY header: assimp 5.2's PLY reader
+/// loops forever on some malformed header lines (e.g. an unknown keyword where "property" belongs).
+void checkPlyHeader(const std::string &path)
+{
+    static const std::set<std::string> types{"char",  "uchar",  "short",   "ushort", "int",   "uint",
+                                             "float", "double", "int8",    "uint8",  "int16", "uint16",
+                                             "int32", "uint32", "float32", "float64"};
+    std::ifstream in(path, std::ios::binary);
+    std::string line;
+    for (unsigned n = 1; std::getline(in, line); ++n)
+    {
+        if (!line.empty() && line.back() == '\r')
+            line.pop_back();
+        std::istringstream words(line);
+        std::string keyword, a, b, c, extra;
+        words >> keyword >> a >> b >> c;
+        const bool more = static_cast<bool>(words >> extra);
+        bool ok = false;
+        if (n == 1)
+            ok = line == "ply";
+        else if (keyword == "format")
+            ok = (a == "ascii" || a == "binary_little_endian" || a == "binary_big_endian") && !b.empty() && c.empty();
+        else if (keyword == "comment" || keyword == "obj_info")
+            ok = true;
+        else if (keyword == "element")
+            ok = !a.empty() && !b.empty() && b.find_first_not_of("0123456789") == std::string::npos && c.empty();
+        else if (keyword == "property" && a == "list")
+            ok = types.count(b) == 1 && types.count(c) == 1 && !extra.empty();
+        else if (keyword == "property")
+            ok = types.count(a) == 1 && !b.empty() && c.empty();
+        else if (keyword == "end_header")
+            return;
+        if (!ok || (keyword == "property" && a == "list" && more && words >> extra))
+            throw MeshError(path,
+                            "malformed PLY header at line " + std::to_string(n) + ": '" + line.substr(0, 80) + "'");
+    }
+    throw MeshError(path, "PLY header without end_header");
+}
 } // namespace
 
 TriangleMesh loadMesh(const std::string &path, const MeshPlacement &placement)
@@ -64,10 +108,42 @@ TriangleMesh loadMesh(const std::string &path, const MeshPlacement &placement)
     std::string ext = fs::path(path).extension().string();
     if (ext.size() > 1 && !importer.IsExtensionSupported(ext))
         throw MeshError(path, "unsupported mesh format '" + ext + "'");
-    // Triangulate polygons; keep vertices as written (welding is done by gbt with a tolerance).
-    const aiScene *scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_SortByPType);
+    if (ext == ".ply" || ext == ".PLY")
+        checkPlyHeader(path);
+    const aiScene *scene = importer.ReadFile(path, 0);
     if (scene == nullptr || scene->mRootNode == nullptr)
         throw MeshError(path, std::string("cannot read mesh: ") + importer.GetErrorString());
+    // A malformed file (e.g. PLY with a cut face list) can give faces without indices or with
+    // missing vertices, or primitive type flags the faces do not match, on which assimp's
+    // triangulation aborts the process (ai_assert) or reads out of bounds: refuse the first two,
+    // set the flags from the faces.
+    for (unsigned m = 0; m < scene->mNumMeshes; ++m)
+    {
+        aiMesh *mesh = scene->mMeshes[m];
+        unsigned types = 0;
+        for (unsigned f = 0; f < mesh->mNumFaces; ++f)
+        {
+            const unsigned n = mesh->mFaces[f].mNumIndices;
+            if (n == 0)
+                throw MeshError(path,
+                                "face " + std::to_string(f) + " of mesh '" + mesh->mName.C_Str() + "' has no vertices");
+            for (unsigned i = 0; i < n; ++i)
+                if (mesh->mFaces[f].mIndices[i] >= mesh->mNumVertices)
+                    throw MeshError(path, "face " + std::to_string(f) + " of mesh '" + mesh->mName.C_Str() +
+                                              "' names vertex " + std::to_string(mesh->mFaces[f].mIndices[i]) + " of " +
+                                              std::to_string(mesh->mNumVertices));
+            types |= n == 1   ? aiPrimitiveType_POINT
+                     : n == 2 ? aiPrimitiveType_LINE
+                     : n == 3 ? aiPrimitiveType_TRIANGLE
+                              : aiPrimitiveType_POLYGON;
+        }
+        if (types != 0) // a mesh without faces keeps its flags (assimp refuses a mesh of no type)
+            mesh->mPrimitiveTypes = types;
+    }
+    // Triangulate polygons; keep vertices as written (welding is done by gbt with a tolerance).
+    scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_SortByPType);
+    if (scene == nullptr || scene->mRootNode == nullptr)
+        throw MeshError(path, std::string("cannot triangulate mesh: ") + importer.GetErrorString());
 
     TriangleMesh mesh;
     collect(scene, scene->mRootNode, Eigen::Matrix4d::Identity(), mesh, path);
