@@ -21,7 +21,8 @@ find_package(Threads REQUIRED)
 # -frounding-math to whatever links it, which breaks Boost.Math's erf_inv in Release builds.
 # The library below links it PRIVATE and gbt links the library PRIVATE, so the flag never
 # reaches the risk code.
-add_library(gbt_cgal STATIC src/geometry/cgal/PolygonPartition.cpp src/geometry/cgal/ConvexDecomposition3.cpp)
+add_library(gbt_cgal STATIC src/geometry/cgal/PolygonPartition.cpp src/geometry/cgal/ConvexDecomposition3.cpp
+  src/geometry/cgal/MeshRepair.cpp)
 target_include_directories(gbt_cgal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(gbt_cgal PRIVATE CGAL::CGAL Eigen3::Eigen)
 set_target_properties(gbt_cgal PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -6,6 +6,7 @@
 #include "gbt/geometry/MeshLoader.h"
 #include "gbt/io/SceneExport.h"
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <memory>
@@ -18,11 +19,14 @@ struct DecomposeArgs
 {
     std::string mesh;
     std::string out;
-    std::string fallback{"hull"};
+    std::string fallback{"slabs"};
     double scale{1.0};
-    double thickness{0.1};
+    geometry::DecompositionOptions decomposition;
+    geometry::RepairOptions repair;
+    bool noRepair{false};
     bool planar{false};
     bool noCache{false};
+    bool quiet{false};
     std::string cacheDir;
 };
 
@@ -31,10 +35,19 @@ int runDecompose(const DecomposeArgs &args)
     using Clock = std::chrono::steady_clock;
     geometry::MeshPlacement placement;
     placement.scale = args.scale;
+    const util::ProgressSink progress = [quiet = args.quiet](const std::string &line)
+    {
+        if (!quiet)
+            std::cerr << "gbt: " << line << '\n';
+    };
+    geometry::RepairOptions repair = args.repair;
+    repair.enabled = !args.noRepair;
+    repair.progress = progress;
+    geometry::RepairReport repairs;
     geometry::TriangleMesh mesh;
     try
     {
-        mesh = geometry::loadMesh(args.mesh, placement);
+        mesh = geometry::loadMesh(args.mesh, placement, repair, &repairs);
     }
     catch (const geometry::MeshError &e)
     {
@@ -51,11 +64,15 @@ int runDecompose(const DecomposeArgs &args)
     std::vector<geometry::ConvexPolytope> parts;
     double computeSeconds = 0.0;
     std::cout << "mesh " << args.mesh << ": " << mesh.vertices.size() << " vertices, " << mesh.triangles.size()
-              << " triangles\n";
+              << " triangles after repair (" << repairs.seconds << " s, snapping tolerance " << repairs.tolerance
+              << " m, surface moved by at most " << repairs.maxDisplacement << " m";
+    if (repairs.isolatedSlivers > 0)
+        std::cout << ", " << repairs.isolatedSlivers << " collapsed triangles kept apart";
+    std::cout << ")\n";
     if (args.planar)
     {
         geometry::FootprintOptions options;
-        options.minThickness = args.thickness;
+        options.minThickness = args.decomposition.minThickness;
         const geometry::Footprint f = cache.footprint(mesh, options, &hit);
         std::cout << "footprint (2D): " << f.report.summary() << '\n';
         parts = f.parts;
@@ -63,9 +80,10 @@ int runDecompose(const DecomposeArgs &args)
     }
     else
     {
-        geometry::DecompositionOptions options;
-        options.fallback = args.fallback == "slabs" ? geometry::MeshFallback::Slabs : geometry::MeshFallback::Hull;
-        options.minThickness = args.thickness;
+        geometry::DecompositionOptions options = args.decomposition;
+        options.fallback = args.fallback == "hull" ? geometry::MeshFallback::Hull : geometry::MeshFallback::Slabs;
+        options.margin = std::max(options.margin, repairs.maxDisplacement);
+        options.progress = progress;
         const geometry::Decomposition d = cache.decompose(mesh, options, &hit);
         const auto components = mesh.components();
         for (std::size_t c = 0; c < d.components.size(); ++c)
@@ -77,6 +95,8 @@ int runDecompose(const DecomposeArgs &args)
                 std::cout << ", volume " << components[c].signedVolume() << " m^3";
             if (r.droppedSlivers > 0)
                 std::cout << ", " << r.droppedSlivers << " zero-volume slivers dropped";
+            if (c < repairs.components.size())
+                std::cout << "; repairs: " << repairs.components[c].summary();
             std::cout << '\n';
         }
         parts = d.parts;
@@ -106,12 +126,36 @@ Command addDecomposeCommand(CLI::App &app)
     CLI::App *cmd = app.add_subcommand("decompose", "Decompose a mesh into convex parts and report what was done");
     cmd->add_option("mesh", args->mesh, "Mesh file (OBJ, STL, PLY, DAE, glTF)")->required();
     cmd->add_option("--out", args->out, "Write the parts as a mesh (.obj, .ply, .gltf, .glb, .stl, .dae)");
-    cmd->add_option("--fallback", args->fallback, "Fallback for open components: hull or slabs (3D)")
-        ->check(CLI::IsMember({"hull", "slabs"}));
+    cmd->add_option("--fallback", args->fallback, "Cover of open components: slabs (thin shell) or hull (3D)")
+        ->check(CLI::IsMember({"hull", "slabs"}))
+        ->capture_default_str();
     cmd->add_option("--scale", args->scale, "Uniform scale applied to the mesh (e.g. 0.01 for centimetres)")
         ->check(CLI::PositiveNumber);
-    cmd->add_option("--thickness", args->thickness, "Slab thickness (3D) or width of edge-on triangles (2D), m")
-        ->check(CLI::PositiveNumber);
+    geometry::DecompositionOptions &d = args->decomposition;
+    geometry::RepairOptions &r = args->repair;
+    cmd->add_option("--thickness", d.minThickness, "Shell thickness (3D) or width of edge-on triangles (2D), m")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    cmd->add_option("--max-exact-faces", d.maxExactFaces, "Closed components of more faces get the fast cover (3D)")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    cmd->add_option("--exact-seconds", d.exactSeconds, "Time budget for exact decompositions, s (3D)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    cmd->add_option("--cover-resolution", d.coverResolution, "Cells along the longest side in the fast cover (3D)")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    cmd->add_option("--threads", d.threads, "Worker threads (0: one per core)")->capture_default_str();
+    cmd->add_flag("--no-repair", args->noRepair, "Do not repair the mesh (weld exact duplicates only)");
+    cmd->add_option("--weld-tolerance", r.weldTolerance, "Snapping grid relative to the mesh diagonal")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    cmd->add_option("--max-hole-edges", r.maxHoleEdges, "Close holes of at most this many edges")
+        ->capture_default_str();
+    cmd->add_option("--max-hole-size", r.maxHoleSize, "...that fit in a box of this diagonal relative to the mesh's")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    cmd->add_flag("-q,--quiet", args->quiet, "No progress lines");
     cmd->add_flag("--2d", args->planar, "Partition the footprint on the plane z = 0 (2D worlds)");
     cmd->add_flag("--no-cache", args->noCache, "Do not read or write the decomposition cache");
     cmd->add_option("--cache-dir", args->cacheDir, "Cache directory (default: $GBT_CACHE_DIR or ~/.cache/gbt)");

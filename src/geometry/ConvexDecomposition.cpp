@@ -1,50 +1,155 @@
 #include "gbt/geometry/ConvexDecomposition.h"
 
+#include "gbt/geometry/SolidCover.h"
+#include "gbt/geometry/SurfaceShell.h"
+
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <exception>
+#include <mutex>
+#include <numeric>
 #include <stdexcept>
+#include <thread>
 
 namespace gbt::geometry
 {
 // Defined in cgal/ConvexDecomposition3.cpp (the internal CGAL library).
 std::vector<std::vector<Eigen::Vector3d>> convexDecompositionCgal(const TriangleMesh &mesh);
-void convexHullCgal(const std::vector<Eigen::Vector3d> &points, std::vector<Eigen::Vector3d> &normals,
-                    std::vector<double> &offsets, std::vector<Eigen::Vector3d> &vertices);
 
 namespace
 {
-/// The hull of points with every face pushed out by eps; offsets are the largest n^T v over the
-/// points, so every point satisfies every face whatever the rounding of the normals.
-ConvexPolytope hullWithMargin(const std::vector<Eigen::Vector3d> &points, double eps)
+using Clock = std::chrono::steady_clock;
+
+/// True if every vertex lies on the inner side of every face plane (within \a tol): the solid is
+/// its hull. (The hull covers the solid in any case; the test only decides whether it is tight.)
+bool isConvex(const TriangleMesh &c, double tol)
 {
-    std::vector<Eigen::Vector3d> normals, vertices;
-    std::vector<double> offsets;
-    convexHullCgal(points, normals, offsets, vertices);
-    // Merge coplanar triangles of the hull (same normal).
-    std::vector<Eigen::Vector3d> unique;
-    for (const auto &n : normals)
+    for (const auto &t : c.triangles)
     {
-        bool seen = false;
-        for (const auto &u : unique)
-            seen = seen || (u - n).norm() < 1e-12;
-        if (!seen)
-            unique.push_back(n);
+        const Eigen::Vector3d a = c.vertices[static_cast<std::size_t>(t[0])];
+        const Eigen::Vector3d n =
+            (c.vertices[static_cast<std::size_t>(t[1])] - a).cross(c.vertices[static_cast<std::size_t>(t[2])] - a);
+        const double len = n.norm();
+        if (!(len > 0.0))
+            continue;
+        for (const auto &v : c.vertices)
+            if (n.dot(v - a) > tol * len)
+                return false;
     }
-    Eigen::MatrixXd N(unique.size(), 3);
-    Eigen::VectorXd b(unique.size());
-    for (std::size_t i = 0; i < unique.size(); ++i)
-    {
-        N.row(static_cast<Eigen::Index>(i)) = unique[i].transpose();
-        double m = -std::numeric_limits<double>::infinity();
-        for (const auto &p : points)
-            m = std::max(m, unique[i].dot(p));
-        b[static_cast<Eigen::Index>(i)] = m + eps;
-    }
-    std::vector<Eigen::VectorXd> verts(vertices.begin(), vertices.end());
-    return ConvexPolytope(std::move(N), std::move(b), std::move(verts));
+    return true;
 }
 
+struct ComponentResult
+{
+    std::vector<ConvexPolytope> parts;
+    ComponentReport report;
+};
+
+/// Shared state of one decomposeMesh() call.
+struct Context
+{
+    const DecompositionOptions &options;
+    double eps;
+    Clock::time_point start;
+    /// Serialises the Nef decompositions: Nef_polyhedron_3 is not documented as thread-safe.
+    std::mutex exact;
+};
+
+ComponentResult decomposeComponent(const TriangleMesh &c, Context &ctx)
+{
+    const DecompositionOptions &o = ctx.options;
+    ComponentResult out;
+    ComponentReport &report = out.report;
+    report.triangles = c.triangles.size();
+    report.closed = c.isClosed() && c.signedVolume() > 0.0;
+    if (report.closed)
+    {
+        Eigen::Vector3d lo, hi;
+        c.bounds(lo, hi);
+        if (isConvex(c, 1e-9 * std::max(1.0, (hi - lo).norm())))
+        {
+            try
+            {
+                out.parts.push_back(hullWithMargin(c.vertices, ctx.eps));
+                report.method = "convex";
+                report.parts = 1;
+                return out;
+            }
+            catch (const std::invalid_argument &)
+            {
+                // flat (no volume): decomposed below like any other solid
+            }
+        }
+        std::string why;
+        if (c.triangles.size() > o.maxExactFaces)
+            why = std::to_string(c.triangles.size()) + " faces > max_exact_faces " + std::to_string(o.maxExactFaces);
+        else if (std::chrono::duration<double>(Clock::now() - ctx.start).count() > o.exactSeconds)
+            why = "exact_seconds budget of " + std::to_string(o.exactSeconds) + " s spent";
+        else
+        {
+            try
+            {
+                std::vector<std::vector<Eigen::Vector3d>> pieces;
+                {
+                    std::lock_guard<std::mutex> lock(ctx.exact);
+                    pieces = convexDecompositionCgal(c);
+                }
+                for (const auto &pts : pieces)
+                {
+                    try
+                    {
+                        out.parts.push_back(hullWithMargin(pts, ctx.eps));
+                    }
+                    catch (const std::invalid_argument &)
+                    {
+                        ++report.droppedSlivers; // flat part: zero volume, no probability mass
+                    }
+                }
+                report.method = "exact";
+                report.parts = out.parts.size();
+                return out;
+            }
+            catch (const std::exception &e)
+            {
+                out.parts.clear();
+                report.droppedSlivers = 0;
+                why = std::string("exact failed: ") + e.what();
+            }
+        }
+        SolidCoverOptions cover;
+        cover.resolution = o.coverResolution;
+        cover.margin = ctx.eps;
+        out.parts = solidCover(c, cover);
+        report.method = "cover (" + why + ")";
+        report.parts = out.parts.size();
+        return out;
+    }
+    report.method = "not closed, ";
+    bool slabs = o.fallback == MeshFallback::Slabs;
+    if (!slabs)
+    {
+        try
+        {
+            out.parts.push_back(hullWithMargin(c.vertices, ctx.eps));
+            report.method += "hull";
+        }
+        catch (const std::invalid_argument &)
+        {
+            slabs = true; // a planar component has no volume to hull
+            report.method += "planar, ";
+        }
+    }
+    if (slabs)
+    {
+        report.method += "slabs";
+        out.parts = surfaceShell(c, o.minThickness, ctx.eps);
+    }
+    report.parts = out.parts.size();
+    return out;
+}
 } // namespace
 
 ConvexPolytope convexHull3(const std::vector<Eigen::Vector3d> &points)
@@ -54,89 +159,69 @@ ConvexPolytope convexHull3(const std::vector<Eigen::Vector3d> &points)
 
 Decomposition decomposeMesh(const TriangleMesh &mesh, const DecompositionOptions &options)
 {
-    if (!(options.minThickness > 0.0))
+    if (!(options.minThickness > 0.0) || !std::isfinite(options.minThickness))
         throw std::invalid_argument("decomposeMesh: minThickness must be positive");
-    const auto t0 = std::chrono::steady_clock::now();
+    if (!(options.margin >= 0.0) || !std::isfinite(options.margin))
+        throw std::invalid_argument("decomposeMesh: margin must be non-negative");
+    if (options.coverResolution == 0)
+        throw std::invalid_argument("decomposeMesh: coverResolution must be positive");
+    if (!(options.exactSeconds >= 0.0))
+        throw std::invalid_argument("decomposeMesh: exactSeconds must be non-negative");
     Eigen::Vector3d lo, hi;
     mesh.bounds(lo, hi);
-    const double eps = 1e-9 * std::max(1.0, (hi - lo).norm());
+    Context ctx{options, std::max(options.margin, 1e-9 * std::max(1.0, (hi - lo).norm())), Clock::now(), {}};
 
-    Decomposition out;
-    for (const TriangleMesh &c : mesh.components())
+    const std::vector<TriangleMesh> components = mesh.components();
+    const std::size_t K = components.size();
+    std::vector<ComponentResult> results(K);
+    // Largest first (better load balance), results stored by component index.
+    std::vector<std::size_t> order(K);
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b)
+                     { return components[a].triangles.size() > components[b].triangles.size(); });
+    util::Progress progress("decompose", mesh.triangles.size(), options.progress, "triangles");
+    std::atomic<std::size_t> next{0};
+    std::exception_ptr failure;
+    std::mutex failureMutex;
+    auto worker = [&]
     {
-        ComponentReport report;
-        report.triangles = c.triangles.size();
-        report.closed = c.isClosed() && c.signedVolume() > 0.0;
-        const std::size_t before = out.parts.size();
-        bool done = false;
-        if (report.closed)
+        for (std::size_t i = next++; i < K; i = next++)
         {
+            const std::size_t c = order[i];
             try
             {
-                for (const auto &pts : convexDecompositionCgal(c))
-                {
-                    try
-                    {
-                        out.parts.push_back(hullWithMargin(pts, eps));
-                    }
-                    catch (const std::invalid_argument &)
-                    {
-                        ++report.droppedSlivers; // flat part: zero volume, no probability mass
-                    }
-                }
-                report.method = "exact";
-                done = true;
+                results[c] = decomposeComponent(components[c], ctx);
             }
-            catch (const std::exception &e)
+            catch (...)
             {
-                out.parts.resize(before);
-                report.droppedSlivers = 0;
-                report.method = std::string("exact failed (") + e.what() + "), ";
+                std::lock_guard<std::mutex> lock(failureMutex);
+                if (!failure)
+                    failure = std::current_exception();
             }
+            progress.advance(components[c].triangles.size());
         }
-        else
-            report.method = "not closed, ";
-        if (!done)
-        {
-            bool slabs = options.fallback == MeshFallback::Slabs;
-            if (!slabs)
-            {
-                try
-                {
-                    out.parts.push_back(hullWithMargin(c.vertices, eps));
-                    report.method += "hull";
-                }
-                catch (const std::invalid_argument &)
-                {
-                    slabs = true; // a planar component has no volume to hull
-                    report.method += "planar, ";
-                }
-            }
-            if (slabs)
-            {
-                report.method += "slabs";
-                const double h = 0.5 * options.minThickness;
-                for (const auto &t : c.triangles)
-                {
-                    const Eigen::Vector3d a = c.vertices[static_cast<std::size_t>(t[0])];
-                    const Eigen::Vector3d b = c.vertices[static_cast<std::size_t>(t[1])];
-                    const Eigen::Vector3d d = c.vertices[static_cast<std::size_t>(t[2])];
-                    const Eigen::Vector3d cr = (b - a).cross(d - a);
-                    if (!(cr.norm() > 0.0))
-                    {
-                        ++report.droppedSlivers; // a degenerate triangle has no area
-                        continue;
-                    }
-                    const Eigen::Vector3d n = cr.normalized();
-                    out.parts.push_back(
-                        hullWithMargin({a + h * n, b + h * n, d + h * n, a - h * n, b - h * n, d - h * n}, eps));
-                }
-            }
-        }
-        report.parts = out.parts.size() - before;
-        out.components.push_back(report);
+    };
+    unsigned threads = options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+    threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(K, 1)));
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < threads; ++t)
+        pool.emplace_back(worker);
+    worker();
+    for (auto &t : pool)
+        t.join();
+    progress.finish();
+    if (failure)
+        std::rethrow_exception(failure);
+
+    Decomposition out;
+    for (auto &r : results)
+    {
+        out.parts.insert(out.parts.end(), std::make_move_iterator(r.parts.begin()),
+                         std::make_move_iterator(r.parts.end()));
+        out.components.push_back(std::move(r.report));
     }
-    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    out.seconds = std::chrono::duration<double>(Clock::now() - ctx.start).count();
     return out;
 }
 } // namespace gbt::geometry

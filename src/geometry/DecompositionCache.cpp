@@ -66,6 +66,10 @@ std::string key3(const TriangleMesh &mesh, const DecompositionOptions &o)
     h.value('3');
     h.value(static_cast<int>(o.fallback));
     h.value(o.minThickness);
+    h.value(static_cast<std::uint64_t>(o.maxExactFaces));
+    h.value(o.exactSeconds);
+    h.value(static_cast<std::uint64_t>(o.coverResolution));
+    h.value(o.margin);
     hashMesh(h, mesh);
     return h.hex();
 }

@@ -2,7 +2,9 @@
 #include "gbt/geometry/MeshLoader.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <assimp/Importer.hpp>
+#include <assimp/ProgressHandler.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <filesystem>
@@ -17,6 +19,26 @@ Eigen::Matrix4d toEigen(const aiMatrix4x4 &m)
     out << m.a1, m.a2, m.a3, m.a4, m.b1, m.b2, m.b3, m.b4, m.c1, m.c2, m.c3, m.c4, m.d1, m.d2, m.d3, m.d4;
     return out;
 }
+
+/// Forwards assimp's reading progress (percent) to a gbt progress sink.
+class ReadProgress : public Assimp::ProgressHandler
+{
+public:
+    ReadProgress(const std::string &path, util::ProgressSink sink)
+      : progress_("load " + path, 100, std::move(sink), "%")
+    {
+    }
+    ~ReadProgress() override { progress_.finish(); }
+    bool Update(float percentage) override
+    {
+        if (percentage >= 0.0f)
+            progress_.set(static_cast<std::size_t>(std::min(100.0f, percentage * 100.0f)));
+        return true;
+    }
+
+private:
+    util::Progress progress_;
+};
 
 void collect(const aiScene *scene, const aiNode *node, const Eigen::Matrix4d &parent, TriangleMesh &out,
              const std::string &path)
@@ -50,7 +72,8 @@ void collect(const aiScene *scene, const aiNode *node, const Eigen::Matrix4d &pa
 }
 } // namespace
 
-TriangleMesh loadMesh(const std::string &path, const MeshPlacement &placement)
+TriangleMesh loadMesh(const std::string &path, const MeshPlacement &placement, const RepairOptions &repair,
+                      RepairReport *report)
 {
     namespace fs = std::filesystem;
     std::error_code ec;
@@ -64,6 +87,8 @@ TriangleMesh loadMesh(const std::string &path, const MeshPlacement &placement)
     std::string ext = fs::path(path).extension().string();
     if (ext.size() > 1 && !importer.IsExtensionSupported(ext))
         throw MeshError(path, "unsupported mesh format '" + ext + "'");
+    if (repair.progress)
+        importer.SetProgressHandler(new ReadProgress(path, repair.progress)); // the importer owns it
     // Triangulate polygons; keep vertices as written (welding is done by gbt with a tolerance).
     const aiScene *scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_SortByPType);
     if (scene == nullptr || scene->mRootNode == nullptr)
@@ -80,9 +105,16 @@ TriangleMesh loadMesh(const std::string &path, const MeshPlacement &placement)
                                   .toRotationMatrix();
     for (auto &v : mesh.vertices)
         v = R * (placement.scale * v) + placement.translation;
-    Eigen::Vector3d lo, hi;
-    mesh.bounds(lo, hi);
-    mesh.weld(1e-9 * std::max(1.0, (hi - lo).norm()));
+    try
+    {
+        RepairReport r = repairMesh(mesh, repair);
+        if (report != nullptr)
+            *report = std::move(r);
+    }
+    catch (const std::invalid_argument &e)
+    {
+        throw MeshError(path, e.what());
+    }
     if (mesh.triangles.empty())
         throw MeshError(path, "every triangle is degenerate");
     return mesh;

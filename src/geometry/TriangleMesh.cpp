@@ -3,11 +3,13 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <numeric>
 #include <set>
 #include <tuple>
+#include <unordered_set>
 
 namespace gbt::geometry
 {
@@ -50,7 +52,7 @@ void TriangleMesh::weld(double tolerance)
     triangles = std::move(kept);
 }
 
-std::vector<TriangleMesh> TriangleMesh::components() const
+std::vector<int> TriangleMesh::componentLabels() const
 {
     std::vector<int> parent(vertices.size());
     std::iota(parent.begin(), parent.end(), 0);
@@ -64,31 +66,40 @@ std::vector<TriangleMesh> TriangleMesh::components() const
     for (const auto &t : triangles)
         for (int k = 1; k < 3; ++k)
             parent[static_cast<std::size_t>(find(t[0]))] = find(t[k]);
-    std::map<int, std::size_t> index;
-    std::vector<TriangleMesh> out;
-    std::vector<std::map<int, int>> local;
+    std::vector<int> rootLabel(vertices.size(), -1), label(vertices.size(), -1);
+    int next = 0;
     for (const auto &t : triangles)
     {
-        const int root = find(t[0]);
-        auto it = index.find(root);
-        if (it == index.end())
-        {
-            it = index.emplace(root, out.size()).first;
-            out.emplace_back();
-            local.emplace_back();
-        }
-        TriangleMesh &m = out[it->second];
-        auto &map = local[it->second];
+        int &l = rootLabel[static_cast<std::size_t>(find(t[0]))];
+        if (l < 0)
+            l = next++;
+        for (int v : t)
+            label[static_cast<std::size_t>(v)] = l;
+    }
+    return label;
+}
+
+std::vector<TriangleMesh> TriangleMesh::components() const
+{
+    const std::vector<int> label = componentLabels();
+    int count = 0;
+    for (int l : label)
+        count = std::max(count, l + 1);
+    std::vector<TriangleMesh> out(static_cast<std::size_t>(count));
+    std::vector<int> local(vertices.size(), -1);
+    for (const auto &t : triangles)
+    {
+        TriangleMesh &m = out[static_cast<std::size_t>(label[static_cast<std::size_t>(t[0])])];
         std::array<int, 3> nt{};
-        for (int k = 0; k < 3; ++k)
+        for (std::size_t k = 0; k < 3; ++k)
         {
-            auto v = map.find(t[static_cast<std::size_t>(k)]);
-            if (v == map.end())
+            int &v = local[static_cast<std::size_t>(t[k])];
+            if (v < 0)
             {
-                v = map.emplace(t[static_cast<std::size_t>(k)], static_cast<int>(m.vertices.size())).first;
-                m.vertices.push_back(vertices[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])]);
+                v = static_cast<int>(m.vertices.size());
+                m.vertices.push_back(vertices[static_cast<std::size_t>(t[k])]);
             }
-            nt[static_cast<std::size_t>(k)] = v->second;
+            nt[k] = v;
         }
         m.triangles.push_back(nt);
     }
@@ -99,14 +110,19 @@ bool TriangleMesh::isClosed() const
 {
     if (triangles.empty())
         return false;
-    std::map<std::pair<int, int>, int> directed;
+    // Directed edges as 64-bit keys: each must occur once, and its reverse too.
+    auto key = [](int a, int b)
+    { return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b); };
+    std::unordered_set<std::uint64_t> directed;
+    directed.reserve(3 * triangles.size());
     for (const auto &t : triangles)
-        for (int k = 0; k < 3; ++k)
-            if (++directed[{t[static_cast<std::size_t>(k)], t[static_cast<std::size_t>((k + 1) % 3)]}] > 1)
+        for (std::size_t k = 0; k < 3; ++k)
+            if (!directed.insert(key(t[k], t[(k + 1) % 3])).second)
                 return false; // an edge used twice in the same direction: inconsistent or non-manifold
-    for (const auto &[edge, count] : directed)
-        if (directed.find({edge.second, edge.first}) == directed.end())
-            return false; // a boundary edge
+    for (const auto &t : triangles)
+        for (std::size_t k = 0; k < 3; ++k)
+            if (directed.count(key(t[(k + 1) % 3], t[k])) == 0)
+                return false; // a boundary edge
     return true;
 }
 

@@ -650,10 +650,11 @@ private:
         // 2D scenes use the mesh's footprint (geometry::footprintPartition): no fallback there.
         if (d_ == 2 && node["fallback"].IsDefined())
             fail(join(path, "fallback"), "a 2D scene uses the mesh's footprint, which needs no fallback");
-        if (d_ == 2)
-            checkKeys(node, path, {"file", "scale", "translation", "rotation_rpy"});
-        else
-            checkKeys(node, path, {"file", "scale", "translation", "rotation_rpy", "fallback"});
+        std::set<std::string> keys{"file",           "scale",          "translation",   "rotation_rpy", "repair",
+                                   "weld_tolerance", "max_hole_edges", "max_hole_size", "thickness"};
+        if (d_ == 3)
+            keys.insert({"fallback", "max_exact_faces", "exact_seconds", "cover_resolution"});
+        checkKeys(node, path, keys);
         ObstacleSpec o;
         o.isMesh = true;
         o.footprint = d_ == 2;
@@ -685,13 +686,52 @@ private:
         {
             const std::string f = string(node["fallback"], join(path, "fallback"));
             if (f == "hull")
-                o.fallback = geometry::MeshFallback::Hull;
+                o.decomposition.fallback = geometry::MeshFallback::Hull;
             else if (f == "slabs")
-                o.fallback = geometry::MeshFallback::Slabs;
+                o.decomposition.fallback = geometry::MeshFallback::Slabs;
             else
                 fail(join(path, "fallback"), "unknown fallback '" + f + "' (expected hull or slabs)");
         }
+        meshOptions(node, path, o);
         return o;
+    }
+
+    /// \brief The repair and decomposition keys of a mesh obstacle.
+    void meshOptions(const YAML::Node &node, const std::string &path, ObstacleSpec &o) const
+    {
+        const auto count = [&](const char *key, std::size_t &out)
+        {
+            if (!node[key].IsDefined())
+                return;
+            const long long v = integer(node[key], join(path, key));
+            if (v < 1)
+                fail(join(path, key), "must be a positive integer (got " + std::to_string(v) + ")");
+            out = static_cast<std::size_t>(v);
+        };
+        if (node["repair"].IsDefined())
+        {
+            const std::string r = string(node["repair"], join(path, "repair"));
+            if (r != "true" && r != "false")
+                fail(join(path, "repair"), "expected true or false (got '" + r + "')");
+            o.repair.enabled = r == "true";
+        }
+        if (node["weld_tolerance"].IsDefined())
+            o.repair.weldTolerance = nonNegative(node["weld_tolerance"], join(path, "weld_tolerance"));
+        if (node["max_hole_size"].IsDefined())
+            o.repair.maxHoleSize = nonNegative(node["max_hole_size"], join(path, "max_hole_size"));
+        if (node["max_hole_edges"].IsDefined())
+        {
+            const long long v = integer(node["max_hole_edges"], join(path, "max_hole_edges"));
+            if (v < 0)
+                fail(join(path, "max_hole_edges"), "must not be negative (got " + std::to_string(v) + ")");
+            o.repair.maxHoleEdges = static_cast<std::size_t>(v);
+        }
+        if (node["thickness"].IsDefined())
+            o.decomposition.minThickness = positive(node["thickness"], join(path, "thickness"));
+        count("max_exact_faces", o.decomposition.maxExactFaces);
+        count("cover_resolution", o.decomposition.coverResolution);
+        if (node["exact_seconds"].IsDefined())
+            o.decomposition.exactSeconds = nonNegative(node["exact_seconds"], join(path, "exact_seconds"));
     }
 
     void parseStart(const YAML::Node &node, Scene &scene) const

@@ -4,6 +4,7 @@
 #include "gbt/planning/PathLengthObjective.h"
 #include "gbt/planning/PlannerFactory.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ompl/base/PlannerData.h>
@@ -18,25 +19,52 @@ namespace gbt::planning
 namespace
 {
 using Clock = std::chrono::steady_clock;
+
+/// The obstacle's mesh, loaded and repaired with progress on the console, and the decomposition
+/// options that make its parts cover the surface before repair.
+geometry::TriangleMesh loadObstacleMesh(const io::ObstacleSpec &obstacle, geometry::DecompositionOptions &options)
+{
+    geometry::RepairOptions repair = obstacle.repair;
+    repair.progress = util::omplProgressSink();
+    geometry::RepairReport report;
+    geometry::TriangleMesh mesh = geometry::loadMesh(obstacle.meshFile, obstacle.placement, repair, &report);
+    std::size_t repaired = 0, closed = 0;
+    for (std::size_t c = 0; c < report.components.size(); ++c)
+    {
+        const geometry::ComponentRepair &r = report.components[c];
+        repaired += r.summary() != "none" ? 1 : 0;
+        closed += r.closed ? 1 : 0;
+        if (r.summary() != "none")
+            OMPL_DEBUG("gbt: %s component %zu repaired: %s", obstacle.meshFile.c_str(), c, r.summary().c_str());
+    }
+    OMPL_INFORM("gbt: %s: %zu triangles, %zu components (%zu closed, %zu repaired) in %.3f s",
+                obstacle.meshFile.c_str(), mesh.triangles.size(), report.components.size(), closed, repaired,
+                report.seconds);
+    options = obstacle.decomposition;
+    options.margin = std::max(options.margin, report.maxDisplacement);
+    options.progress = util::omplProgressSink();
+    return mesh;
 }
+} // namespace
 
 std::vector<geometry::ConvexPolytope> obstacleParts(const io::ObstacleSpec &obstacle,
                                                     const geometry::CacheSettings &cache)
 {
     if (!obstacle.isMesh)
         return geometry::convexParts(obstacle.region, true);
-    const geometry::TriangleMesh mesh = geometry::loadMesh(obstacle.meshFile, obstacle.placement);
+    geometry::DecompositionOptions options;
+    const geometry::TriangleMesh mesh = loadObstacleMesh(obstacle, options);
     geometry::DecompositionCache store(cache);
     bool hit = false;
     if (obstacle.footprint)
     {
-        const geometry::Footprint f = store.footprint(mesh, geometry::FootprintOptions{}, &hit);
+        geometry::FootprintOptions footprint;
+        footprint.minThickness = options.minThickness;
+        const geometry::Footprint f = store.footprint(mesh, footprint, &hit);
         OMPL_INFORM("gbt: %s: footprint %s%s", obstacle.meshFile.c_str(), f.report.summary().c_str(),
                     hit ? " (cached)" : "");
         return f.parts;
     }
-    geometry::DecompositionOptions options;
-    options.fallback = obstacle.fallback;
     const geometry::Decomposition d = store.decompose(mesh, options, &hit);
     for (std::size_t c = 0; c < d.components.size(); ++c)
         OMPL_DEBUG("gbt: %s component %zu: %zu triangles, %s, %zu parts", obstacle.meshFile.c_str(), c,
@@ -91,8 +119,7 @@ risk::ObstacleSetPtr sceneObstacles(const io::Scene &scene)
                 continue;
             }
             geometry::DecompositionOptions options;
-            options.fallback = obstacle.fallback;
-            const geometry::TriangleMesh mesh = geometry::loadMesh(obstacle.meshFile, obstacle.placement);
+            const geometry::TriangleMesh mesh = loadObstacleMesh(obstacle, options);
             bool hit = false;
             const geometry::Decomposition d = geometry::DecompositionCache().decompose(mesh, options, &hit);
             const std::vector<geometry::TriangleMesh> components = mesh.components();

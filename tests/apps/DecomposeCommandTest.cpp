@@ -1,5 +1,6 @@
 // gbt decompose: report per component, cache hits, the parts file, and exit code 2 on broken meshes.
 #include "support/Cli.h"
+#include "support/SyntheticMeshes.h"
 #include "support/TempDir.h"
 #include <assimp/Importer.hpp>
 #include <assimp/scene.h>
@@ -50,9 +51,12 @@ TEST(DecomposeCommandTest, ReportsComputesCachesAndWritesParts)
     ASSERT_EQ(r.code, 0) << r.output;
     EXPECT_NE(r.output.find("cache hit"), std::string::npos) << r.output;
 
-    r = runCli("decompose " + mesh("open_box.obj") + " --fallback slabs --no-cache");
+    r = runCli("decompose " + mesh("open_box.obj") + " --no-cache");
     ASSERT_EQ(r.code, 0) << r.output;
-    EXPECT_NE(r.output.find("open, not closed, slabs, 10 parts"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("open, not closed, slabs, 5 parts"), std::string::npos) << r.output;
+    r = runCli("decompose " + mesh("open_box.obj") + " --fallback hull --no-cache");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("open, not closed, hull, 1 parts"), std::string::npos) << r.output;
 
     r = runCli("decompose " + mesh("maze_floor.obj") + " --2d --no-cache --out " + (dir / "maze.ply").string());
     ASSERT_EQ(r.code, 0) << r.output;
@@ -81,4 +85,36 @@ TEST(DecomposeCommandTest, BrokenMeshesExitWithTwo)
     EXPECT_EQ(bad.code, 2) << bad.output;
     const Result out = runCli("decompose " + mesh("forest.obj") + " --no-cache --out " + (dir / "p.xyz").string());
     EXPECT_EQ(out.code, 2) << out.output;
+}
+
+TEST(DecomposeCommandTest, RepairsAndBudgetsAreReportedPerComponent)
+{
+    const fs::path dir = freshDir();
+    const std::string trap = (dir / "trap.obj").string();
+    gbt::test::writeObj(gbt::test::doubleSidedTrap(10.0, 11), trap);
+    Result r = runCli("decompose " + trap + " --no-cache");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("1450 triangles after repair"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("component 0: 1450 triangles, open, not closed, slabs"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("1450 duplicates removed"), std::string::npos) << r.output;
+
+    const std::string cracked = (dir / "cracked.obj").string();
+    gbt::test::writeObj(gbt::test::crackedCube(1e-10, 3), cracked);
+    r = runCli("decompose " + cracked + " --no-cache");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("closed, convex, 1 parts"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("4 T-junctions split"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("closed by repair"), std::string::npos) << r.output;
+    r = runCli("decompose " + cracked + " --no-cache --no-repair");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(r.output.find("closed,"), std::string::npos) << r.output;
+
+    r = runCli("decompose " + mesh("l_building.obj") + " --no-cache --max-exact-faces 5 --cover-resolution 8");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("closed, cover (20 faces > max_exact_faces 5)"), std::string::npos) << r.output;
+    for (const std::string bad : {"--max-exact-faces 0", "--thickness -1", "--weld-tolerance -1", "--exact-seconds x"})
+    {
+        r = runCli("decompose " + mesh("l_building.obj") + " --no-cache " + bad);
+        EXPECT_EQ(r.code, 2) << bad << ": " << r.output;
+    }
 }

@@ -2,6 +2,10 @@
 // over-approximate.
 #include "gbt/geometry/ConvexDecomposition.h"
 #include "gbt/geometry/MeshLoader.h"
+#include "gbt/geometry/MeshRepair.h"
+#include "gbt/geometry/SolidCover.h"
+#include "gbt/risk/ChanceChecker.h"
+#include "support/SyntheticMeshes.h"
 
 #include <gtest/gtest.h>
 #include <random>
@@ -74,7 +78,7 @@ TEST(ConvexDecompositionTest, ForestComponentsAreConvexAlready)
     ASSERT_EQ(d.components.size(), 12u);
     for (const auto &c : d.components)
     {
-        EXPECT_EQ(c.method, "exact");
+        EXPECT_EQ(c.method, "convex");
         EXPECT_EQ(c.parts, 1u); // boxes and octahedra are convex
     }
 }
@@ -118,6 +122,117 @@ TEST(ConvexDecompositionTest, PlanarMeshFallsBackToSlabs)
     EXPECT_TRUE(inSomePart(d.parts, Eigen::Vector3d(21, 35, 0.0)));
     EXPECT_TRUE(inSomePart(d.parts, Eigen::Vector3d(21, 35, 0.04)));
     EXPECT_FALSE(inSomePart(d.parts, Eigen::Vector3d(21, 35, 0.06))); // half of the 0.1 m thickness
+}
+
+TEST(ConvexDecompositionTest, OpenBoxShellMergesCoplanarTriangles)
+{
+    const Decomposition d = decomposeMesh(loadMesh(meshPath("open_box.obj")));
+    ASSERT_EQ(d.components.size(), 1u);
+    EXPECT_EQ(d.components[0].method, "not closed, slabs");
+    EXPECT_EQ(d.parts.size(), 5u);                                 // one slab per wall and floor
+    EXPECT_FALSE(inSomePart(d.parts, Eigen::Vector3d(50, 50, 5))); // the inside stays free
+}
+
+TEST(ConvexDecompositionTest, DoubleSidedTrapKeepsItsInteriorFreeAndItsSurfaceCovered)
+{
+    const TriangleMesh original = test::doubleSidedTrap(10.0, 11);
+    TriangleMesh m = original;
+    const RepairReport r = repairMesh(m);
+    DecompositionOptions o;
+    o.margin = r.maxDisplacement;
+    const Decomposition d = decomposeMesh(m, o);
+    ASSERT_EQ(d.components.size(), 1u);
+    EXPECT_FALSE(d.components[0].closed);
+    EXPECT_EQ(d.components[0].method, "not closed, slabs");
+    // Slabs of 0.1 m: the inside (0.05 m and more from the walls) and the exit are free.
+    for (const Eigen::Vector3d &x : {Eigen::Vector3d(5, 5, 5), Eigen::Vector3d(0.06, 5, 5),
+                                     Eigen::Vector3d(9.94, 9.94, 9.94), Eigen::Vector3d(10, 5, 5)})
+        EXPECT_FALSE(inSomePart(d.parts, x)) << x.transpose();
+    std::mt19937 rng(2);
+    for (std::size_t t = 0; t < original.triangles.size(); ++t)
+        for (int k = 0; k < 10; ++k)
+        {
+            const Eigen::Vector3d x = test::pointOnTriangle(original, t, rng);
+            ASSERT_TRUE(inSomePart(d.parts, x)) << x.transpose();
+        }
+    // The hull (the former default) fills the trap.
+    o.fallback = MeshFallback::Hull;
+    EXPECT_TRUE(inSomePart(decomposeMesh(m, o).parts, Eigen::Vector3d(5, 5, 5)));
+}
+
+TEST(ConvexDecompositionTest, LargeNonConvexSolidGetsASoundCover)
+{
+    const TriangleMesh star = test::twistedStar(8, 60, 4.0, 1.5);
+    ASSERT_TRUE(star.isClosed());
+    ASSERT_GT(star.triangles.size(), DecompositionOptions{}.maxExactFaces);
+    const Decomposition d = decomposeMesh(star);
+    ASSERT_EQ(d.components.size(), 1u);
+    EXPECT_TRUE(d.components[0].closed);
+    EXPECT_NE(d.components[0].method.find("cover (1920 faces > max_exact_faces 1000)"), std::string::npos)
+        << d.components[0].method;
+    const risk::ClosedMesh solid(star, 0.0, {});
+    // Every point of the solid is covered; points farther than a cell diagonal are not.
+    const double cell = 4.0 / 64.0;
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> u(0, 1);
+    int inside = 0, outsideCovered = 0;
+    for (int k = 0; k < 20000; ++k)
+    {
+        const Eigen::Vector3d x(-1.2 + 2.4 * u(rng), -1.2 + 2.4 * u(rng), -0.2 + 4.4 * u(rng));
+        const bool covered = inSomePart(d.parts, x);
+        if (solid.solidContains(x.data()))
+        {
+            ++inside;
+            ASSERT_TRUE(covered) << x.transpose();
+        }
+        else if (covered)
+        {
+            // Outside the solid, a covered cell touches the surface (its box grown by 1e-6):
+            // x lies within one (grown) cell diagonal of it, plus the 1e-9 face margin.
+            ++outsideCovered;
+            EXPECT_LE(test::distanceToSurface(star, x), std::sqrt(3.0) * cell * (1.0 + 1e-6) + 1e-8) << x.transpose();
+        }
+    }
+    EXPECT_GT(inside, 1000);
+    EXPECT_GT(outsideCovered, 0); // the cover over-approximates
+    for (std::size_t t = 0; t < star.triangles.size(); ++t)
+        EXPECT_TRUE(inSomePart(d.parts, test::pointOnTriangle(star, t, rng)));
+}
+
+TEST(ConvexDecompositionTest, ExactBudgetInSecondsFallsBackToTheCover)
+{
+    DecompositionOptions o;
+    o.exactSeconds = 0.0;
+    const Decomposition d = decomposeMesh(loadMesh(meshPath("l_building.obj")), o);
+    ASSERT_EQ(d.components.size(), 1u);
+    // No time left at all: the cover (the budget is checked before the component starts, and
+    // some time has always passed).
+    EXPECT_NE(d.components[0].method.find("exact_seconds"), std::string::npos) << d.components[0].method;
+    EXPECT_TRUE(inSomePart(d.parts, Eigen::Vector3d(4, 25, 10)));
+}
+
+TEST(ConvexDecompositionTest, ParallelOutputDoesNotDependOnTheThreads)
+{
+    TriangleMesh m = loadMesh(meshPath("forest.obj"));
+    const TriangleMesh trap = test::doubleSidedTrap(10.0, 5);
+    const int base = static_cast<int>(m.vertices.size());
+    m.vertices.insert(m.vertices.end(), trap.vertices.begin(), trap.vertices.end());
+    for (const auto &t : trap.triangles)
+        m.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+    repairMesh(m);
+    DecompositionOptions one, many;
+    one.threads = 1;
+    many.threads = 4;
+    const Decomposition a = decomposeMesh(m, one), b = decomposeMesh(m, many);
+    ASSERT_EQ(a.parts.size(), b.parts.size());
+    ASSERT_EQ(a.components.size(), b.components.size());
+    for (std::size_t i = 0; i < a.parts.size(); ++i)
+    {
+        EXPECT_EQ(a.parts[i].normals(), b.parts[i].normals());
+        EXPECT_EQ(a.parts[i].offsets(), b.parts[i].offsets());
+    }
+    for (std::size_t c = 0; c < a.components.size(); ++c)
+        EXPECT_EQ(a.components[c].method, b.components[c].method);
 }
 
 TEST(ConvexDecompositionTest, HullOfPoints)

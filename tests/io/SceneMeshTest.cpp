@@ -49,7 +49,7 @@ TEST(SceneMeshTest, MeshObstacleIsResolvedAndDecomposed)
                                origin);
     ASSERT_EQ(s.obstacles.size(), 1u);
     EXPECT_TRUE(s.obstacles[0].isMesh);
-    EXPECT_EQ(s.obstacles[0].fallback, geometry::MeshFallback::Slabs);
+    EXPECT_EQ(s.obstacles[0].decomposition.fallback, geometry::MeshFallback::Slabs);
     EXPECT_EQ(planning::obstacleParts(s.obstacles[0]).size(), 12u);
     const planning::BeliefProblem problem(s);
     EXPECT_EQ(problem.obstacles()->size(), 12u);
@@ -93,6 +93,35 @@ obstacles:
 )";
     EXPECT_NE(keyOf(withFallback, origin).find("obstacles[0].mesh.fallback"), std::string::npos)
         << keyOf(withFallback, origin);
+}
+
+TEST(SceneMeshTest, RepairAndDecompositionKeys)
+{
+    const std::string origin = std::string(GBT_SOURCE_DIR) + "/examples/scenes/inline.yaml";
+    const Scene s = parseScene(kHeader + "obstacles:\n  - {mesh: {file: ../../meshes/forest.obj, thickness: 0.2, "
+                                         "max_exact_faces: 50, exact_seconds: 5, cover_resolution: 32, repair: false, "
+                                         "weld_tolerance: 1e-5, max_hole_edges: 4, max_hole_size: 0.01}}\n",
+                               origin);
+    ASSERT_EQ(s.obstacles.size(), 1u);
+    const io::ObstacleSpec &o = s.obstacles[0];
+    EXPECT_EQ(o.decomposition.fallback, geometry::MeshFallback::Slabs); // the default
+    EXPECT_EQ(o.decomposition.minThickness, 0.2);
+    EXPECT_EQ(o.decomposition.maxExactFaces, 50u);
+    EXPECT_EQ(o.decomposition.exactSeconds, 5.0);
+    EXPECT_EQ(o.decomposition.coverResolution, 32u);
+    EXPECT_FALSE(o.repair.enabled);
+    EXPECT_EQ(o.repair.weldTolerance, 1e-5);
+    EXPECT_EQ(o.repair.maxHoleEdges, 4u);
+    EXPECT_EQ(o.repair.maxHoleSize, 0.01);
+    for (const std::string bad : {"thickness: 0", "max_exact_faces: 0", "exact_seconds: -1", "cover_resolution: 1.5",
+                                  "repair: maybe", "weld_tolerance: -1", "max_hole_edges: -2", "max_hole_size: x"})
+    {
+        const std::string key = "obstacles[0].mesh." + bad.substr(0, bad.find(':'));
+        EXPECT_NE(
+            keyOf(kHeader + "obstacles:\n  - {mesh: {file: ../../meshes/forest.obj, " + bad + "}}\n", origin).find(key),
+            std::string::npos)
+            << bad;
+    }
 }
 
 TEST(SceneMeshTest, BrokenMeshFileIsABadScene)

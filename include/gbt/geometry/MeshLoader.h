@@ -2,6 +2,7 @@
 /// \brief Loading obstacle meshes (OBJ, STL, PLY, COLLADA, glTF) into the workspace frame.
 #pragma once
 
+#include "gbt/geometry/MeshRepair.h"
 #include "gbt/geometry/TriangleMesh.h"
 
 #include <Eigen/Core>
@@ -22,9 +23,12 @@ struct MeshPlacement
 };
 
 /// \brief Loads every triangle of every mesh of the file's node hierarchy, with node transforms
-/// applied, placed by \a placement, welded (see TriangleMesh::weld). Uses assimp; the formats
-/// are those assimp reads (OBJ, STL, PLY, DAE, glTF 2 among them).
+/// applied, placed by \a placement, and repaired by repairMesh(mesh, \a repair) (with
+/// repair.enabled false: welded at 1e-9 of the diagonal only). Uses assimp; the formats are
+/// those assimp reads (OBJ, STL, PLY, DAE, glTF 2 among them). Reading reports its progress to
+/// repair.progress. \a report (if given) receives what the repair did.
 /// \throws MeshError for a missing or unreadable file, an unsupported format, a file without
 /// triangles, or non-finite vertices.
-TriangleMesh loadMesh(const std::string &path, const MeshPlacement &placement = {});
+TriangleMesh loadMesh(const std::string &path, const MeshPlacement &placement = {}, const RepairOptions &repair = {},
+                      RepairReport *report = nullptr);
 } // namespace gbt::geometry

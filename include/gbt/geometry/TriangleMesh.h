@@ -21,8 +21,12 @@ struct TriangleMesh
     /// \brief Merges vertices closer than \a tolerance, drops degenerate triangles and triangles
     /// that repeat another (with either orientation: COLLADA exports often hold both faces).
     void weld(double tolerance = 1e-9);
-    /// \brief Splits into connected components (triangles sharing a vertex).
+    /// \brief Splits into connected components (triangles sharing a vertex), ordered by their
+    /// first triangle.
     std::vector<TriangleMesh> components() const;
+    /// \brief The component (index into components()) of each vertex; -1 for a vertex no
+    /// triangle uses.
+    std::vector<int> componentLabels() const;
     /// \brief True if every edge is shared by exactly two triangles that use it in opposite
     /// directions (a closed, consistently oriented 2-manifold surface).
     bool isClosed() const;

@@ -73,8 +73,12 @@ struct ObstacleSpec
     geometry::MeshPlacement placement;
     /// \brief True in a 2D scene: the mesh stands for its footprint on the plane z = 0.
     bool footprint{false};
-    /// \brief Fallback for open or broken components of the mesh (3D scenes).
-    geometry::MeshFallback fallback{geometry::MeshFallback::Hull};
+    /// \brief Repair of the mesh on loading (scene keys repair, weld_tolerance, max_hole_edges,
+    /// max_hole_size).
+    geometry::RepairOptions repair;
+    /// \brief Decomposition of the repaired mesh (3D: fallback, thickness, max_exact_faces,
+    /// exact_seconds, cover_resolution; 2D: thickness, the width of edge-on triangles).
+    geometry::DecompositionOptions decomposition;
 };
 
 /// \brief A parsed and validated scene.

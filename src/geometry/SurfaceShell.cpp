@@ -1,0 +1,197 @@
+#include "gbt/geometry/SurfaceShell.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <map>
+#include <stdexcept>
+
+namespace gbt::geometry
+{
+// Defined in cgal/ConvexDecomposition3.cpp (the internal CGAL library).
+void convexHullCgal(const std::vector<Eigen::Vector3d> &points, std::vector<Eigen::Vector3d> &normals,
+                    std::vector<double> &offsets, std::vector<Eigen::Vector3d> &vertices);
+
+ConvexPolytope hullWithMargin(const std::vector<Eigen::Vector3d> &points, double margin)
+{
+    std::vector<Eigen::Vector3d> normals, vertices;
+    std::vector<double> offsets;
+    convexHullCgal(points, normals, offsets, vertices);
+    // Merge coplanar triangles of the hull (same normal).
+    std::vector<Eigen::Vector3d> unique;
+    for (const auto &n : normals)
+    {
+        bool seen = false;
+        for (const auto &u : unique)
+            seen = seen || (u - n).norm() < 1e-12;
+        if (!seen)
+            unique.push_back(n);
+    }
+    Eigen::MatrixXd N(unique.size(), 3);
+    Eigen::VectorXd b(unique.size());
+    for (std::size_t i = 0; i < unique.size(); ++i)
+    {
+        N.row(static_cast<Eigen::Index>(i)) = unique[i].transpose();
+        double m = -std::numeric_limits<double>::infinity();
+        for (const auto &p : points)
+            m = std::max(m, unique[i].dot(p));
+        b[static_cast<Eigen::Index>(i)] = m + margin;
+    }
+    std::vector<Eigen::VectorXd> verts(vertices.begin(), vertices.end());
+    return ConvexPolytope(std::move(N), std::move(b), std::move(verts));
+}
+
+namespace
+{
+/// Area of the convex hull of 2D points (Andrew's monotone chain).
+double hullArea(std::vector<Eigen::Vector2d> p)
+{
+    std::sort(p.begin(), p.end(),
+              [](const Eigen::Vector2d &a, const Eigen::Vector2d &b)
+              { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+    if (p.size() < 3)
+        return 0.0;
+    auto cross = [](const Eigen::Vector2d &o, const Eigen::Vector2d &a, const Eigen::Vector2d &b)
+    { return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x()); };
+    std::vector<Eigen::Vector2d> h(2 * p.size());
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+    {
+        while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0.0)
+            --k;
+        h[k++] = p[i];
+    }
+    for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i)
+    {
+        while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0.0)
+            --k;
+        h[k++] = p[i - 1];
+    }
+    double area = 0.0;
+    for (std::size_t i = 0; i + 1 < k; ++i)
+        area += h[i].x() * h[i + 1].y() - h[i + 1].x() * h[i].y();
+    return 0.5 * area;
+}
+} // namespace
+
+std::vector<ConvexPolytope> surfaceShell(const TriangleMesh &surface, double thickness, double margin,
+                                         std::size_t *degenerate)
+{
+    if (!(thickness > 0.0) || !std::isfinite(thickness))
+        throw std::invalid_argument("surfaceShell: the thickness must be positive");
+    const std::size_t T = surface.triangles.size();
+    Eigen::Vector3d lo, hi;
+    surface.bounds(lo, hi);
+    const double planeTol = 1e-9 * std::max(1.0, (hi - lo).norm());
+    auto corner = [&surface](std::size_t t, std::size_t k)
+    { return surface.vertices[static_cast<std::size_t>(surface.triangles[t][k])]; };
+    std::vector<Eigen::Vector3d> normal(T);
+    std::vector<double> area(T);
+    for (std::size_t t = 0; t < T; ++t)
+    {
+        const Eigen::Vector3d c = (corner(t, 1) - corner(t, 0)).cross(corner(t, 2) - corner(t, 0));
+        area[t] = 0.5 * c.norm();
+        normal[t] = area[t] > 0.0 ? Eigen::Vector3d(c.normalized()) : Eigen::Vector3d::Zero();
+    }
+    std::map<std::pair<int, int>, std::vector<std::size_t>> byEdge;
+    for (std::size_t t = 0; t < T; ++t)
+        for (std::size_t k = 0; k < 3; ++k)
+        {
+            const int a = surface.triangles[t][k], b = surface.triangles[t][(k + 1) % 3];
+            byEdge[{std::min(a, b), std::max(a, b)}].push_back(t);
+        }
+    constexpr std::size_t kMaxPatch = 256;
+    std::vector<char> assigned(T, 0);
+    std::vector<ConvexPolytope> out;
+    std::size_t skipped = 0;
+    const double h = 0.5 * thickness;
+    for (std::size_t seed = 0; seed < T; ++seed)
+    {
+        if (assigned[seed])
+            continue;
+        assigned[seed] = 1;
+        if (!(area[seed] > 0.0))
+        {
+            // A segment or a point: a prism of square section 2h around it.
+            ++skipped;
+            Eigen::Vector3d d = corner(seed, 1) - corner(seed, 0);
+            if ((corner(seed, 2) - corner(seed, 0)).norm() > d.norm())
+                d = corner(seed, 2) - corner(seed, 0);
+            const Eigen::Vector3d u = d.norm() > 0.0 ? Eigen::Vector3d(d.unitOrthogonal()) : Eigen::Vector3d::UnitX();
+            const Eigen::Vector3d w =
+                d.norm() > 0.0 ? Eigen::Vector3d(d.normalized().cross(u)) : Eigen::Vector3d::UnitY();
+            const Eigen::Vector3d z = d.norm() > 0.0 ? Eigen::Vector3d(d.normalized()) : Eigen::Vector3d::UnitZ();
+            std::vector<Eigen::Vector3d> box;
+            for (std::size_t k = 0; k < 3; ++k)
+                for (int m = 0; m < 8; ++m)
+                    box.push_back(corner(seed, k) +
+                                  h * (((m & 1) != 0 ? 1.0 : -1.0) * u + ((m & 2) != 0 ? 1.0 : -1.0) * w +
+                                       ((m & 4) != 0 ? 1.0 : -1.0) * z));
+            out.push_back(hullWithMargin(box, margin));
+            continue;
+        }
+        const Eigen::Vector3d n = normal[seed];
+        const Eigen::Vector3d u = n.unitOrthogonal(), w = n.cross(u);
+        const Eigen::Vector3d origin = corner(seed, 0);
+        std::vector<Eigen::Vector2d> flat;
+        std::vector<Eigen::Vector3d> corners;
+        auto add = [&](std::size_t t)
+        {
+            for (std::size_t k = 0; k < 3; ++k)
+            {
+                corners.push_back(corner(t, k));
+                flat.emplace_back((corner(t, k) - origin).dot(u), (corner(t, k) - origin).dot(w));
+            }
+        };
+        add(seed);
+        double patchArea = area[seed];
+        std::deque<std::size_t> frontier{seed};
+        std::size_t members = 1;
+        while (!frontier.empty() && members < kMaxPatch)
+        {
+            const std::size_t t = frontier.front();
+            frontier.pop_front();
+            for (std::size_t k = 0; k < 3 && members < kMaxPatch; ++k)
+            {
+                const int a = surface.triangles[t][k], b = surface.triangles[t][(k + 1) % 3];
+                for (std::size_t o : byEdge[{std::min(a, b), std::max(a, b)}])
+                {
+                    if (assigned[o] || !(area[o] > 0.0) || std::abs(normal[o].dot(n)) < 1.0 - 1e-12)
+                        continue;
+                    bool coplanar = true;
+                    for (std::size_t q = 0; q < 3; ++q)
+                        coplanar = coplanar && std::abs((corner(o, q) - origin).dot(n)) <= planeTol;
+                    if (!coplanar)
+                        continue;
+                    std::vector<Eigen::Vector2d> test = flat;
+                    for (std::size_t q = 0; q < 3; ++q)
+                        test.emplace_back((corner(o, q) - origin).dot(u), (corner(o, q) - origin).dot(w));
+                    const double merged = patchArea + area[o];
+                    if (std::abs(hullArea(test) - merged) > 1e-9 * merged)
+                        continue; // the union would not be convex
+                    assigned[o] = 1;
+                    add(o);
+                    patchArea = merged;
+                    frontier.push_back(o);
+                    ++members;
+                    if (members >= kMaxPatch)
+                        break;
+                }
+            }
+        }
+        std::vector<Eigen::Vector3d> slab;
+        slab.reserve(2 * corners.size());
+        for (const auto &c : corners)
+        {
+            slab.push_back(c + h * n);
+            slab.push_back(c - h * n);
+        }
+        out.push_back(hullWithMargin(slab, margin));
+    }
+    if (degenerate != nullptr)
+        *degenerate = skipped;
+    return out;
+}
+} // namespace gbt::geometry

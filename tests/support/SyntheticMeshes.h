@@ -1,0 +1,34 @@
+// Small synthetic meshes for the repair and decomposition tests (generated in code, no assets).
+#pragma once
+
+#include "gbt/geometry/TriangleMesh.h"
+
+#include <random>
+#include <string>
+
+namespace gbt::test
+{
+/// A double-sided open box "trap" [0, side]^3: each face a grid of n x n quads, every triangle
+/// present twice (front and back, the back with its own copies of the vertices), one quad of the
+/// +x face left out (the narrow exit, side / n wide). 24 n^2 - 4 triangles.
+geometry::TriangleMesh doubleSidedTrap(double side, int n);
+
+/// The closed unit cube [0, 1]^3 as users' exports break it: each face with its own vertices
+/// (moved by up to \a jitter), the -y face split into four quads whose midpoints make
+/// T-junctions on the neighbouring faces, and every face of the +z side stored twice.
+geometry::TriangleMesh crackedCube(double jitter, unsigned seed);
+
+/// A closed, non-convex twisted star prism: a star of \a points tips (outer radius 1, inner 0.5)
+/// swept along z in [0, height] over \a rings rings with a total twist of \a twist radians;
+/// 4 points (rings - 1) side triangles plus two caps of 2 points triangles each.
+geometry::TriangleMesh twistedStar(int points, int rings, double height, double twist);
+
+/// A uniformly random point of triangle \a t of \a mesh.
+Eigen::Vector3d pointOnTriangle(const geometry::TriangleMesh &mesh, std::size_t t, std::mt19937 &rng);
+
+/// Distance from \a x to the nearest point of any triangle of \a mesh (brute force).
+double distanceToSurface(const geometry::TriangleMesh &mesh, const Eigen::Vector3d &x);
+
+/// Writes \a mesh as an OBJ file.
+void writeObj(const geometry::TriangleMesh &mesh, const std::string &path);
+} // namespace gbt::test
