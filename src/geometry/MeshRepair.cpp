@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <map>
 #include <set>
 #include <sstream>
@@ -129,26 +130,36 @@ double splitTJunctions(const std::vector<Eigen::Vector3d> &points, std::vector<s
     double worst = 0.0;
     for (int pass = 0; pass < 4; ++pass)
     {
-        std::unordered_map<std::pair<int, int>, std::vector<std::size_t>, PairHash> owners;
-        owners.reserve(3 * triangles.size());
+        // (edge, triangle) sorted by edge: an edge that occurs once is a border edge.
+        std::vector<std::pair<std::pair<int, int>, std::size_t>> edges;
+        edges.reserve(3 * triangles.size());
         for (std::size_t i = 0; i < triangles.size(); ++i)
             for (std::size_t k = 0; k < 3; ++k)
-                owners[undirected(triangles[i][k], triangles[i][(k + 1) % 3])].push_back(i);
+                edges.push_back({undirected(triangles[i][k], triangles[i][(k + 1) % 3]), i});
+        std::sort(edges.begin(), edges.end());
         std::vector<std::pair<int, int>> border;
+        std::map<std::pair<int, int>, std::size_t> owner;
         std::set<int> borderVertices;
         double length = 0.0;
-        for (const auto &[e, tris] : owners)
-            if (tris.size() == 1)
+        for (std::size_t i = 0; i < edges.size();)
+        {
+            std::size_t j = i + 1;
+            while (j < edges.size() && edges[j].first == edges[i].first)
+                ++j;
+            if (j == i + 1)
             {
+                const auto e = edges[i].first;
                 border.push_back(e);
+                owner[e] = edges[i].second;
                 borderVertices.insert(e.first);
                 borderVertices.insert(e.second);
                 length +=
                     (points[static_cast<std::size_t>(e.first)] - points[static_cast<std::size_t>(e.second)]).norm();
             }
+            i = j;
+        }
         if (border.empty())
             return worst;
-        std::sort(border.begin(), border.end()); // the hash map's order must not matter
         const double size = std::max(tol, length / static_cast<double>(border.size()));
         std::unordered_map<Cell, std::vector<int>, CellHash> grid;
         for (int v : borderVertices)
@@ -170,7 +181,7 @@ double splitTJunctions(const std::vector<Eigen::Vector3d> &points, std::vector<s
                                  static_cast<double>(std::get<2>(hi) - std::get<2>(lo) + 1);
             if (cells > 1e5)
                 continue; // a very long edge among short ones: left as it is (no surface is lost)
-            const std::size_t tri = owners[e].front();
+            const std::size_t tri = owner.at(e);
             const auto &t = triangles[tri];
             std::size_t slot = 0;
             for (std::size_t k = 0; k < 3; ++k)
@@ -300,13 +311,30 @@ RepairReport repairMesh(TriangleMesh &mesh, const RepairOptions &options)
     for (const auto &t : mesh.triangles)
         for (int v : t)
             used[static_cast<std::size_t>(v)] = 1;
-    std::vector<std::size_t> sources; // referenced original points per merged point
+    std::vector<std::size_t> sources; // referenced points moved onto each kept point
     double moved = 0.0;
+    // Exact copies first (formats and importers repeat a point per face): one search per
+    // distinct point.
+    std::unordered_map<Cell, std::size_t, CellHash> exactCopies;
+    exactCopies.reserve(mesh.vertices.size());
+    auto bits = [](double x)
+    {
+        std::int64_t b = 0;
+        x = x == 0.0 ? 0.0 : x; // -0 == +0
+        std::memcpy(&b, &x, sizeof b);
+        return static_cast<long long>(b);
+    };
     for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
     {
         const Eigen::Vector3d &p = mesh.vertices[i];
-        const Cell c = cellOf(p, tol);
+        const auto [copy, fresh] = exactCopies.emplace(Cell{bits(p.x()), bits(p.y()), bits(p.z())}, i);
+        if (!fresh)
+        {
+            remap[i] = remap[copy->second];
+            continue;
+        }
         int found = -1;
+        const Cell c = cellOf(p, tol);
         for (long long dx = -1; dx <= 1 && found < 0; ++dx)
             for (long long dy = -1; dy <= 1 && found < 0; ++dy)
                 for (long long dz = -1; dz <= 1 && found < 0; ++dz)
@@ -329,12 +357,14 @@ RepairReport repairMesh(TriangleMesh &mesh, const RepairOptions &options)
             cells[c].push_back(found);
         }
         remap[i] = found;
-        moved = std::max(moved, (p - points[static_cast<std::size_t>(found)]).norm());
-        sources[static_cast<std::size_t>(found)] += used[i];
+        const double d = (p - points[static_cast<std::size_t>(found)]).norm();
+        moved = std::max(moved, d);
+        // Exact copies (formats and importers repeat a point per face) are not repairs.
+        sources[static_cast<std::size_t>(found)] += d > 0.0 && used[i] ? 1 : 0;
     }
     VertexCounts counts(points.size());
     for (std::size_t v = 0; v < points.size(); ++v)
-        counts.merged[v] = sources[v] > 1 ? sources[v] - 1 : 0;
+        counts.merged[v] = sources[v];
     std::vector<std::array<int, 3>> snapped;
     snapped.reserve(mesh.triangles.size());
     for (const auto &t : mesh.triangles)

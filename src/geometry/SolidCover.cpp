@@ -1,5 +1,7 @@
 #include "gbt/geometry/SolidCover.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <array>
 #include <cmath>

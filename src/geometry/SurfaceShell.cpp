@@ -45,34 +45,84 @@ ConvexPolytope hullWithMargin(const std::vector<Eigen::Vector3d> &points, double
 
 namespace
 {
-/// Area of the convex hull of 2D points (Andrew's monotone chain).
-double hullArea(std::vector<Eigen::Vector2d> p)
+/// Indices of the convex hull of 2D points, counter-clockwise, without collinear points
+/// (Andrew's monotone chain).
+std::vector<std::size_t> hull2(const std::vector<Eigen::Vector2d> &p)
 {
-    std::sort(p.begin(), p.end(),
-              [](const Eigen::Vector2d &a, const Eigen::Vector2d &b)
-              { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
-    if (p.size() < 3)
-        return 0.0;
-    auto cross = [](const Eigen::Vector2d &o, const Eigen::Vector2d &a, const Eigen::Vector2d &b)
-    { return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x()); };
-    std::vector<Eigen::Vector2d> h(2 * p.size());
-    std::size_t k = 0;
+    std::vector<std::size_t> order(p.size());
     for (std::size_t i = 0; i < p.size(); ++i)
+        order[i] = i;
+    std::sort(order.begin(), order.end(),
+              [&p](std::size_t a, std::size_t b)
+              { return p[a].x() < p[b].x() || (p[a].x() == p[b].x() && p[a].y() < p[b].y()); });
+    if (p.size() < 3)
+        return order;
+    auto cross = [&p](std::size_t o, std::size_t a, std::size_t b)
+    { return (p[a].x() - p[o].x()) * (p[b].y() - p[o].y()) - (p[a].y() - p[o].y()) * (p[b].x() - p[o].x()); };
+    std::vector<std::size_t> h(2 * p.size());
+    std::size_t k = 0;
+    for (std::size_t i : order)
     {
-        while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0.0)
+        while (k >= 2 && cross(h[k - 2], h[k - 1], i) <= 0.0)
             --k;
-        h[k++] = p[i];
+        h[k++] = i;
     }
-    for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i)
+    for (std::size_t r = order.size() - 1, t = k + 1; r > 0; --r)
     {
-        while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0.0)
+        const std::size_t i = order[r - 1];
+        while (k >= t && cross(h[k - 2], h[k - 1], i) <= 0.0)
             --k;
-        h[k++] = p[i - 1];
+        h[k++] = i;
     }
-    double area = 0.0;
-    for (std::size_t i = 0; i + 1 < k; ++i)
-        area += h[i].x() * h[i + 1].y() - h[i + 1].x() * h[i].y();
-    return 0.5 * area;
+    h.resize(k - 1); // the last point repeats the first
+    return h;
+}
+
+/// Area of a counter-clockwise polygon given by indices into \a p.
+double area2(const std::vector<Eigen::Vector2d> &p, const std::vector<std::size_t> &poly)
+{
+    double a = 0.0;
+    for (std::size_t i = 0; i < poly.size(); ++i)
+    {
+        const Eigen::Vector2d &x = p[poly[i]], &y = p[poly[(i + 1) % poly.size()]];
+        a += x.x() * y.y() - y.x() * x.y();
+    }
+    return 0.5 * a;
+}
+
+/// The slab around a planar convex patch: the prism over the hull of its corners (plane basis
+/// u, w, normal n = u x w), half-thickness h. Every offset is the largest over the prism's
+/// corners plus the margin, so the corners (and the patch) satisfy every face whatever the
+/// rounding; built directly, without a 3D hull.
+ConvexPolytope slab(const std::vector<Eigen::Vector3d> &corners, const std::vector<Eigen::Vector2d> &flat,
+                    const Eigen::Vector3d &u, const Eigen::Vector3d &w, const Eigen::Vector3d &n, double h,
+                    double margin)
+{
+    const std::vector<std::size_t> hull = hull2(flat);
+    std::vector<Eigen::Vector3d> normals{n, -n};
+    for (std::size_t i = 0; i < hull.size(); ++i)
+    {
+        const Eigen::Vector2d e = flat[hull[(i + 1) % hull.size()]] - flat[hull[i]];
+        const Eigen::Vector2d out = Eigen::Vector2d(e.y(), -e.x()).normalized();
+        normals.push_back((out.x() * u + out.y() * w).normalized());
+    }
+    std::vector<Eigen::VectorXd> vertices;
+    for (std::size_t i : hull)
+    {
+        vertices.emplace_back(Eigen::Vector3d(corners[i] + h * n));
+        vertices.emplace_back(Eigen::Vector3d(corners[i] - h * n));
+    }
+    Eigen::MatrixXd N(normals.size(), 3);
+    Eigen::VectorXd b(normals.size());
+    for (std::size_t f = 0; f < normals.size(); ++f)
+    {
+        double m = -std::numeric_limits<double>::infinity();
+        for (const auto &c : corners)
+            m = std::max({m, normals[f].dot(c + h * n), normals[f].dot(c - h * n)});
+        N.row(static_cast<Eigen::Index>(f)) = normals[f].transpose();
+        b[static_cast<Eigen::Index>(f)] = m + margin;
+    }
+    return ConvexPolytope(std::move(N), std::move(b), std::move(vertices));
 }
 } // namespace
 
@@ -169,7 +219,7 @@ std::vector<ConvexPolytope> surfaceShell(const TriangleMesh &surface, double thi
                     for (std::size_t q = 0; q < 3; ++q)
                         test.emplace_back((corner(o, q) - origin).dot(u), (corner(o, q) - origin).dot(w));
                     const double merged = patchArea + area[o];
-                    if (std::abs(hullArea(test) - merged) > 1e-9 * merged)
+                    if (std::abs(area2(test, hull2(test)) - merged) > 1e-9 * merged)
                         continue; // the union would not be convex
                     assigned[o] = 1;
                     add(o);
@@ -181,14 +231,7 @@ std::vector<ConvexPolytope> surfaceShell(const TriangleMesh &surface, double thi
                 }
             }
         }
-        std::vector<Eigen::Vector3d> slab;
-        slab.reserve(2 * corners.size());
-        for (const auto &c : corners)
-        {
-            slab.push_back(c + h * n);
-            slab.push_back(c - h * n);
-        }
-        out.push_back(hullWithMargin(slab, margin));
+        out.push_back(slab(corners, flat, u, w, n, h, margin));
     }
     if (degenerate != nullptr)
         *degenerate = skipped;

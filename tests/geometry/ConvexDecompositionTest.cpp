@@ -19,13 +19,7 @@ std::string meshPath(const std::string &name)
     return std::string(GBT_SOURCE_DIR) + "/meshes/" + name;
 }
 
-bool inSomePart(const std::vector<ConvexPolytope> &parts, const Eigen::Vector3d &x)
-{
-    for (const auto &p : parts)
-        if (p.contains(x))
-            return true;
-    return false;
-}
+using test::inSomePart;
 
 /// Samples the box [lo, hi]: every point of the solid must lie in a part (cover); counts the
 /// points that lie in a part but not in the solid (the over-approximation). Returns the fraction
@@ -87,8 +81,6 @@ TEST(ConvexDecompositionTest, OpenMeshFallbacksOverApproximate)
 {
     const TriangleMesh open = loadMesh(meshPath("open_box.obj"));
     // Points on the open box's surface must lie in some part, for both fallbacks.
-    std::mt19937 rng(8);
-    std::uniform_real_distribution<double> u(0, 1);
     for (MeshFallback f : {MeshFallback::Hull, MeshFallback::Slabs})
     {
         DecompositionOptions o;
@@ -97,20 +89,7 @@ TEST(ConvexDecompositionTest, OpenMeshFallbacksOverApproximate)
         ASSERT_EQ(d.components.size(), 1u);
         EXPECT_FALSE(d.components[0].closed);
         EXPECT_NE(d.components[0].method.find(f == MeshFallback::Hull ? "hull" : "slabs"), std::string::npos);
-        for (const auto &t : open.triangles)
-            for (int k = 0; k < 50; ++k)
-            {
-                double a = u(rng), b = u(rng);
-                if (a + b > 1)
-                {
-                    a = 1 - a;
-                    b = 1 - b;
-                }
-                const Eigen::Vector3d &p0 = open.vertices[static_cast<std::size_t>(t[0])];
-                const Eigen::Vector3d x = p0 + a * (open.vertices[static_cast<std::size_t>(t[1])] - p0) +
-                                          b * (open.vertices[static_cast<std::size_t>(t[2])] - p0);
-                EXPECT_TRUE(inSomePart(d.parts, x)) << x.transpose();
-            }
+        EXPECT_EQ(test::uncoveredSurfaceSamples(open, d.parts, 50, 8), 0u);
     }
 }
 
@@ -148,13 +127,7 @@ TEST(ConvexDecompositionTest, DoubleSidedTrapKeepsItsInteriorFreeAndItsSurfaceCo
     for (const Eigen::Vector3d &x : {Eigen::Vector3d(5, 5, 5), Eigen::Vector3d(0.06, 5, 5),
                                      Eigen::Vector3d(9.94, 9.94, 9.94), Eigen::Vector3d(10, 5, 5)})
         EXPECT_FALSE(inSomePart(d.parts, x)) << x.transpose();
-    std::mt19937 rng(2);
-    for (std::size_t t = 0; t < original.triangles.size(); ++t)
-        for (int k = 0; k < 10; ++k)
-        {
-            const Eigen::Vector3d x = test::pointOnTriangle(original, t, rng);
-            ASSERT_TRUE(inSomePart(d.parts, x)) << x.transpose();
-        }
+    EXPECT_EQ(test::uncoveredSurfaceSamples(original, d.parts, 10, 2), 0u);
     // The hull (the former default) fills the trap.
     o.fallback = MeshFallback::Hull;
     EXPECT_TRUE(inSomePart(decomposeMesh(m, o).parts, Eigen::Vector3d(5, 5, 5)));
@@ -195,8 +168,7 @@ TEST(ConvexDecompositionTest, LargeNonConvexSolidGetsASoundCover)
     }
     EXPECT_GT(inside, 1000);
     EXPECT_GT(outsideCovered, 0); // the cover over-approximates
-    for (std::size_t t = 0; t < star.triangles.size(); ++t)
-        EXPECT_TRUE(inSomePart(d.parts, test::pointOnTriangle(star, t, rng)));
+    EXPECT_EQ(test::uncoveredSurfaceSamples(star, d.parts, 2, 10), 0u);
 }
 
 TEST(ConvexDecompositionTest, ExactBudgetInSecondsFallsBackToTheCover)

@@ -8,16 +8,7 @@
 
 namespace gbt::geometry
 {
-namespace
-{
-bool inSomePart(const std::vector<ConvexPolytope> &parts, const Eigen::Vector3d &x)
-{
-    for (const auto &p : parts)
-        if (p.contains(x))
-            return true;
-    return false;
-}
-} // namespace
+using test::inSomePart;
 
 TEST(MeshRepairTest, CrackedCubeWithTJunctionsAndDuplicatesIsClosed)
 {
@@ -46,13 +37,7 @@ TEST(MeshRepairTest, CrackedCubeWithTJunctionsAndDuplicatesIsClosed)
     ASSERT_EQ(d.components.size(), 1u);
     EXPECT_TRUE(d.components[0].closed);
     EXPECT_EQ(d.components[0].method, "convex");
-    std::mt19937 rng(5);
-    for (std::size_t t = 0; t < original.triangles.size(); ++t)
-        for (int k = 0; k < 100; ++k)
-        {
-            const Eigen::Vector3d x = test::pointOnTriangle(original, t, rng);
-            EXPECT_TRUE(inSomePart(d.parts, x)) << x.transpose();
-        }
+    EXPECT_EQ(test::uncoveredSurfaceSamples(original, d.parts, 100, 5), 0u);
     EXPECT_TRUE(inSomePart(d.parts, Eigen::Vector3d(0.5, 0.5, 0.5)));
 }
 

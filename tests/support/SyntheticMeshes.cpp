@@ -142,6 +142,25 @@ Eigen::Vector3d pointOnTriangle(const TriangleMesh &mesh, std::size_t t, std::mt
            b * (mesh.vertices[static_cast<std::size_t>(tri[2])] - p0);
 }
 
+bool inSomePart(const std::vector<geometry::ConvexPolytope> &parts, const Eigen::Vector3d &x)
+{
+    for (const auto &p : parts)
+        if (p.contains(x))
+            return true;
+    return false;
+}
+
+std::size_t uncoveredSurfaceSamples(const TriangleMesh &mesh, const std::vector<geometry::ConvexPolytope> &parts,
+                                    int perTriangle, unsigned seed)
+{
+    std::mt19937 rng(seed);
+    std::size_t missed = 0;
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+        for (int k = 0; k < perTriangle; ++k)
+            missed += inSomePart(parts, pointOnTriangle(mesh, t, rng)) ? 0 : 1;
+    return missed;
+}
+
 namespace
 {
 /// Closest point of triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).

@@ -1,10 +1,12 @@
 // Small synthetic meshes for the repair and decomposition tests (generated in code, no assets).
 #pragma once
 
+#include "gbt/geometry/ConvexPolytope.h"
 #include "gbt/geometry/TriangleMesh.h"
 
 #include <random>
 #include <string>
+#include <vector>
 
 namespace gbt::test
 {
@@ -25,6 +27,14 @@ geometry::TriangleMesh twistedStar(int points, int rings, double height, double 
 
 /// A uniformly random point of triangle \a t of \a mesh.
 Eigen::Vector3d pointOnTriangle(const geometry::TriangleMesh &mesh, std::size_t t, std::mt19937 &rng);
+
+/// True if \a x lies in some part.
+bool inSomePart(const std::vector<geometry::ConvexPolytope> &parts, const Eigen::Vector3d &x);
+
+/// Samples \a perTriangle uniform points on every triangle of \a mesh (seeded by \a seed) and
+/// returns how many lie in no part (0 for a cover of the surface).
+std::size_t uncoveredSurfaceSamples(const geometry::TriangleMesh &mesh,
+                                    const std::vector<geometry::ConvexPolytope> &parts, int perTriangle, unsigned seed);
 
 /// Distance from \a x to the nearest point of any triangle of \a mesh (brute force).
 double distanceToSurface(const geometry::TriangleMesh &mesh, const Eigen::Vector3d &x);

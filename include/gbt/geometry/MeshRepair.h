@@ -37,7 +37,8 @@ struct RepairOptions
 /// \brief What repairMesh() did to one connected component of the repaired mesh.
 struct ComponentRepair
 {
-    /// \brief Points merged into another point of the component (snapping).
+    /// \brief Points merged into a different point of the component (exact copies, which
+    /// formats and importers make per face, are not counted).
     std::size_t mergedPoints{0};
     /// \brief Triangles that collapsed to a segment or a point (removed; see repairMesh()).
     std::size_t degenerate{0};
