@@ -466,6 +466,11 @@ RepairReport repairMesh(TriangleMesh &mesh, const RepairOptions &options)
     for (std::size_t i : isolated)
     {
         const auto &t = original.triangles[i];
+        const Eigen::Vector3d &a = original.vertices[static_cast<std::size_t>(t[0])];
+        if (!((original.vertices[static_cast<std::size_t>(t[1])] - a)
+                  .cross(original.vertices[static_cast<std::size_t>(t[2])] - a)
+                  .norm() > 0.0))
+            continue; // no area even as given: a segment or a point, of measure zero
         append({original.vertices[static_cast<std::size_t>(t[0])], original.vertices[static_cast<std::size_t>(t[1])],
                 original.vertices[static_cast<std::size_t>(t[2])]},
                {{0, 1, 2}}, comps.size());

@@ -107,7 +107,7 @@ TEST(DecomposeCommandTest, RepairsAndBudgetsAreReportedPerComponent)
     EXPECT_NE(r.output.find("closed by repair"), std::string::npos) << r.output;
     r = runCli("decompose " + cracked + " --no-cache --no-repair");
     ASSERT_EQ(r.code, 0) << r.output;
-    EXPECT_EQ(r.output.find("closed,"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("triangles, closed"), std::string::npos) << r.output;
 
     r = runCli("decompose " + mesh("l_building.obj") + " --no-cache --max-exact-faces 5 --cover-resolution 8");
     ASSERT_EQ(r.code, 0) << r.output;

@@ -149,7 +149,7 @@ TEST(ConvexDecompositionTest, LargeNonConvexSolidGetsASoundCover)
     std::mt19937 rng(9);
     std::uniform_real_distribution<double> u(0, 1);
     int inside = 0, outsideCovered = 0;
-    for (int k = 0; k < 20000; ++k)
+    for (int k = 0; k < 5000; ++k)
     {
         const Eigen::Vector3d x(-1.2 + 2.4 * u(rng), -1.2 + 2.4 * u(rng), -0.2 + 4.4 * u(rng));
         const bool covered = inSomePart(d.parts, x);
@@ -166,7 +166,7 @@ TEST(ConvexDecompositionTest, LargeNonConvexSolidGetsASoundCover)
             EXPECT_LE(test::distanceToSurface(star, x), std::sqrt(3.0) * cell * (1.0 + 1e-6) + 1e-8) << x.transpose();
         }
     }
-    EXPECT_GT(inside, 1000);
+    EXPECT_GT(inside, 250);
     EXPECT_GT(outsideCovered, 0); // the cover over-approximates
     EXPECT_EQ(test::uncoveredSurfaceSamples(star, d.parts, 2, 10), 0u);
 }

@@ -71,7 +71,7 @@ TEST(DecompositionCacheTest, SecondDecompositionIsLoadedAndEqual)
     EXPECT_EQ(first.seconds, second.seconds);
 
     // A changed option, or a moved mesh, is another key.
-    options.fallback = MeshFallback::Slabs;
+    options.fallback = MeshFallback::Hull;
     cache.decompose(mesh, options, &hit);
     EXPECT_FALSE(hit);
     MeshPlacement moved;

@@ -61,8 +61,9 @@ TEST(MeshLoaderTest, OpenAndPlanarMeshesAreNotClosed)
     EXPECT_FALSE(loadMesh(meshPath("open_box.obj")).isClosed());
     const TriangleMesh floor = loadMesh(meshPath("maze_floor.obj"));
     EXPECT_FALSE(floor.isClosed());
-    // Five walls; two of them share the corner (60, 70), so four connected components.
-    EXPECT_EQ(floor.components().size(), 4u);
+    // Five walls; two of them share the corner (60, 70), a non-manifold vertex that the repair
+    // (orient_polygon_soup) splits: five connected components.
+    EXPECT_EQ(floor.components().size(), 5u);
     Eigen::Vector3d lo, hi;
     floor.bounds(lo, hi);
     EXPECT_EQ(lo.z(), 0.0);
