@@ -24,12 +24,20 @@ using Cell = std::tuple<long long, long long, long long>;
 
 struct CellHash
 {
+    static std::uint64_t mix(std::uint64_t x)
+    {
+        // splitmix64 finaliser: every input bit reaches every output bit (raw double bits of
+        // round coordinates end in long runs of zeros).
+        x += 0x9e3779b97f4a7c15ULL;
+        x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+        x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+        return x ^ (x >> 31);
+    }
     std::size_t operator()(const Cell &c) const
     {
-        const auto h = static_cast<std::size_t>(std::get<0>(c)) * 73856093u ^
-                       static_cast<std::size_t>(std::get<1>(c)) * 19349663u ^
-                       static_cast<std::size_t>(std::get<2>(c)) * 83492791u;
-        return h;
+        return static_cast<std::size_t>(
+            mix(static_cast<std::uint64_t>(std::get<0>(c)) ^
+                mix(static_cast<std::uint64_t>(std::get<1>(c)) ^ mix(static_cast<std::uint64_t>(std::get<2>(c))))));
     }
 };
 
