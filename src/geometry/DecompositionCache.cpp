@@ -129,6 +129,8 @@ Fingerprint fingerprint(const TriangleMesh &mesh, const DecompositionOptions &o)
 {
     Fingerprint f('3');
     f.field(static_cast<int>(o.fallback)).field(o.minThickness);
+    f.field(static_cast<std::uint64_t>(o.maxExactFaces)).field(o.exactSeconds);
+    f.field(static_cast<std::uint64_t>(o.coverResolution)).field(o.margin);
     f.mesh(mesh);
     return f;
 }
