@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 #include <stdexcept>
 #include <system_error>
@@ -60,6 +61,8 @@ struct PlanArgs
 
 int runPlan(const PlanArgs &args)
 {
+    if (args.quiet && ompl::msg::getLogLevel() < ompl::msg::LOG_ERROR)
+        ompl::msg::setLogLevel(ompl::msg::LOG_ERROR); // no progress lines from loading and preprocessing
     gbt::io::Scene scene = gbt::io::loadScene(args.scene.empty() ? defaultScene() : args.scene);
     if (!args.planner.empty())
         scene.planner.name = args.planner;

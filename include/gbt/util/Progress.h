@@ -19,7 +19,8 @@ namespace gbt::util
 /// ETA 22 s". Must be callable from any thread (Progress serialises its calls).
 using ProgressSink = std::function<void(const std::string &line)>;
 
-/// \brief A sink that logs through OMPL's console (OMPL_INFORM, so `-q` silences it).
+/// \brief A sink that logs through OMPL's console: OMPL_INFORM at LOG_INFO, a plain stderr line at
+/// LOG_WARN (the CLI's default), nothing at LOG_ERROR or above (`-q`).
 ProgressSink omplProgressSink();
 
 /// \brief Counts the units of work of one task and reports through a sink at most once per
