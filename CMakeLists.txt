@@ -18,7 +18,7 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GbtDependencies)
 find_package(Threads REQUIRED)
 
-# --- CGAL lives in its own internal static library (DESIGN.md section 8): CGAL::CGAL adds
+# --- CGAL lives in its own internal static library (docs/dependencies.md): CGAL::CGAL adds
 # -frounding-math to whatever links it, which breaks Boost.Math's erf_inv in Release builds.
 # The library below links it PRIVATE and gbt links the library PRIVATE, so the flag never
 # reaches the risk code.

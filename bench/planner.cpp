@@ -123,8 +123,8 @@ BENCHMARK(BM_BeliefSST_NarrowPassage_CountDistances)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 
-/// OMPL 1.5.2's own control SST on the same belief problem. It never prunes (DESIGN.md
-/// section 8), so its tree only grows: compare iteration rates with that in mind.
+/// OMPL 1.5.2's own control SST on the same belief problem. It never prunes
+/// (docs/dependencies.md), so its tree only grows: compare iteration rates with that in mind.
 void BM_OmplSST_BeliefNarrowPassage(benchmark::State &state)
 {
     runBeliefPlanner(state, "ompl_sst");

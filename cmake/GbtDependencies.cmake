@@ -10,7 +10,7 @@ find_package(assimp REQUIRED)
 find_package(fcl 0.7 REQUIRED)
 
 # OMPL 1.5.2's omplConfig.cmake sets variables only (no imported target), and its
-# OMPL_LIBRARIES names Boost's filesystem/serialization/system libraries (DESIGN.md section 8).
+# OMPL_LIBRARIES names Boost's filesystem/serialization/system libraries (docs/dependencies.md).
 find_package(ompl REQUIRED)
 if(NOT TARGET gbt::ompl)
   add_library(gbt::ompl INTERFACE IMPORTED)

@@ -4,13 +4,11 @@
 # Left out, with the reason:
 #   InstalledPackageConsumer  builds a consumer against the installed package without the
 #                             sanitizer flags (packaging, covered by scripts/test.sh)
-#   RRBT*, *rrbt*             RRBT keeps a dangling ObstacleSet pointer (issue 9 item 2, fixed
-#                             separately); drop the filter once that fix is merged
 # GBT_SANITIZE_EXCLUDE replaces this ctest -E regex; extra arguments go to ctest (e.g. -R Scene).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 . scripts/sanitizer-build.sh
-exclude="${GBT_SANITIZE_EXCLUDE:-InstalledPackageConsumer|RRBT|rrbt}"
+exclude="${GBT_SANITIZE_EXCLUDE:-InstalledPackageConsumer}"
 start=$(date +%s)
 gbt_sanitizer_build gbt_tests gbt_cli gbt_fuzz_replay
 echo "sanitize: built in $(($(date +%s) - start)) s" >&2

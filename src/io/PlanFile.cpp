@@ -1,5 +1,5 @@
 /// \file PlanFile.cpp
-/// \brief Plan files (DESIGN.md section 6) with nlohmann::json.
+/// \brief Plan files (format: docs/plan-format.md) with nlohmann::json.
 ///
 /// Keys are written in the documented order. Containers of numbers (vectors, matrices as lists
 /// of rows, the cost history) are written on one line, everything else one key per line, and
@@ -8,7 +8,7 @@
 /// written as null; "cost": null reads back as +infinity, "time_to_first_solution": null as -1,
 /// any other null summary number as NaN. Non-finite values inside states or controls are refused
 /// on writing (a plan like that is broken and JSON cannot hold them). Unknown keys are ignored
-/// on reading; "cost_history" may be missing (DESIGN.md section 6 does not list it). Every plan
+/// on reading; "cost_history" may be missing (older plans lack it). Every plan
 /// starts with "format_version" (docs/plan-format.md); plans written before it existed have none
 /// and read as version 1, and a plan of a newer version than kFormatVersion is refused.
 #include "gbt/io/PlanFile.h"

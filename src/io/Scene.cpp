@@ -1,5 +1,5 @@
 /// \file Scene.cpp
-/// \brief The scene file parser (DESIGN.md section 5): yaml-cpp in, a validated Scene out.
+/// \brief The scene file parser (format: docs/scene-format.md): yaml-cpp in, a validated Scene out.
 #include "gbt/io/Scene.h"
 #include "gbt/planning/PlannerFactory.h"
 

@@ -238,7 +238,7 @@ void writeMeshes(const std::vector<ExportMesh> &input, const std::string &path)
         meshes = {all};
     }
     // Every mesh has its own material: assimp 5.2 fails (and then crashes) exporting a scene
-    // without one (DESIGN.md section 8).
+    // without one (docs/dependencies.md).
     auto scene = std::make_unique<aiScene>();
     scene->mNumMeshes = static_cast<unsigned>(meshes.size());
     scene->mMeshes = new aiMesh *[meshes.size()];

@@ -202,7 +202,7 @@ BeliefProblem::BeliefProblem(const io::Scene &scene) : scene_(scene)
     si_ = std::make_shared<ompl::control::SpaceInformation>(space_, cspace);
     auto measurements = std::make_shared<model::MeasurementModel>(scene_.measurementRegions, scene_.measurementMargin);
     propagator_ = std::make_shared<model::BeliefPropagator>(si_, sys, measurements);
-    // Thin walls: the mean segment of every step must not cross a part (DESIGN.md section 3).
+    // Thin walls: the mean segment of every step must not cross a part (docs/math.md, "Between time steps").
     if (obstacles_->size() > 0)
         propagator_->setSegmentObstacles(obstacles_->worldPtr());
     si_->setStatePropagator(propagator_);

@@ -18,7 +18,7 @@ double sqrt2ErfInv(double x)
     if (!(x > -1.0 && x < 1.0))
         throw std::domain_error("erf_inv argument " + std::to_string(x) + " outside (-1, 1)");
     const double v = M_SQRT2 * boost::math::erf_inv(x);
-    // A NaN here means Boost.Math was compiled with -frounding-math (DESIGN.md section 8).
+    // A NaN here means Boost.Math was compiled with -frounding-math (docs/dependencies.md).
     if (!std::isfinite(v))
         throw std::domain_error("erf_inv returned a non-finite value: is Boost.Math built with -frounding-math?");
     return v;

@@ -76,7 +76,7 @@ TEST(MeshLoaderTest, EveryFormatLoadsTheSameSolid)
     Assimp::Importer importer;
     const aiScene *scene = importer.ReadFile(meshPath("l_building.obj"), 0);
     ASSERT_NE(scene, nullptr);
-    ASSERT_GT(scene->mNumMaterials, 0u) << "assimp exports need a material (DESIGN.md section 8)";
+    ASSERT_GT(scene->mNumMaterials, 0u) << "assimp exports need a material (docs/dependencies.md)";
     Assimp::Exporter exporter;
     for (const auto &[format, ext] : std::vector<std::pair<std::string, std::string>>{{"stl", ".stl"},
                                                                                       {"stlb", ".stl"},

@@ -1,5 +1,5 @@
 /// \file BeliefPropagatorTest.cpp
-/// \brief Tests of Kalman + feedback belief propagation against the DESIGN.md section 2 equations
+/// \brief Tests of Kalman + feedback belief propagation against the equations of docs/math.md section 2
 /// written out with dynamic Eigen matrices, for every fixed-size kernel and the dynamic fallback,
 /// plus long-run properties (contraction, Riccati fixed point, SPD over 10000 steps), multi-step
 /// propagate(), where R is evaluated, and overlapping measurement regions.
@@ -95,7 +95,7 @@ Belief unpack(const std::vector<double> &v, unsigned n)
                   Eigen::Map<const MatrixXd>(v.data() + n + n * n, n, n)};
 }
 
-/// \brief DESIGN.md section 2, written out directly (no Joseph form, no symmetrisation):
+/// \brief The equations of docs/math.md section 2, written out directly (no Joseph form, no symmetrisation):
 ///     Sigma- = A Sigma A^T + Q
 ///     L      = Sigma- C^T (C Sigma- C^T + R)^-1        (L = 0 where R == nullptr)
 ///     Sigma+ = (I - L C) Sigma-

@@ -1,5 +1,5 @@
 // Boost.Math's erf_inv and chi-square quantile return NaN when compiled with -frounding-math
-// at -O2 -DNDEBUG (DESIGN.md section 8: CGAL adds that flag). These values are checked in the
+// at -O2 -DNDEBUG (docs/dependencies.md: CGAL adds that flag). These values are checked in the
 // build type the suite is built with, which is Release by default (see .ci/run).
 #include "gbt/risk/Gaussian.h"
 

@@ -1,6 +1,6 @@
 /// \file CollisionWorld.h
 /// \brief Convex obstacle parts in an FCL dynamic AABB tree: broadphase box queries and exact
-/// segment tests (DESIGN.md section 3). FCL stays behind a pimpl.
+/// segment tests (docs/math.md, "Between time steps"). FCL stays behind a pimpl.
 #pragma once
 
 #include "gbt/geometry/ConvexPolytope.h"

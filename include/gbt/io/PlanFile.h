@@ -1,5 +1,5 @@
 /// \file PlanFile.h
-/// \brief Reading and writing plan files (JSON, DESIGN.md section 6).
+/// \brief Reading and writing plan files (JSON, format: docs/plan-format.md).
 #pragma once
 
 #include "gbt/planning/Plan.h"

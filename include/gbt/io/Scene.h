@@ -1,5 +1,5 @@
 /// \file Scene.h
-/// \brief The scene file (DESIGN.md section 5): workspace, robot, system, regions, start, goal, planner.
+/// \brief The scene file (format: docs/scene-format.md): workspace, robot, system, regions, start, goal, planner.
 #pragma once
 
 #include "gbt/geometry/ConvexDecomposition.h"

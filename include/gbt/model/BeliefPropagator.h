@@ -16,7 +16,7 @@ class CollisionWorld;
 
 namespace gbt::model
 {
-/// \brief Propagates beliefs of a LinearSystem, one step of dt at a time (DESIGN.md section 2):
+/// \brief Propagates beliefs of a LinearSystem, one step of dt at a time (docs/math.md):
 ///
 ///     x_nominal+ = A x_nominal + B u
 ///     Sigma-     = A Sigma A^T + Q

@@ -1,5 +1,5 @@
 /// \file Plan.h
-/// \brief A planning result with every propagation step (DESIGN.md section 6).
+/// \brief A planning result with every propagation step (format: docs/plan-format.md).
 #pragma once
 
 #include <Eigen/Core>

@@ -44,7 +44,7 @@ public:
     bool isSafe(const WorkspaceBelief &belief) const override;
 };
 
-/// \brief The sum of bounds with broadphase culling (DESIGN.md section 2). With the ellipsoid
+/// \brief The sum of bounds with broadphase culling (docs/math.md). With the ellipsoid
 /// E = {x : (x - mu)^T P^-1 (x - mu) <= k^2}, k^2 the chi-square quantile (d dof) of 1 - alpha,
 /// so that P(x outside E) = alpha = tailShare Delta:
 ///
