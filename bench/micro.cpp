@@ -4,6 +4,7 @@
 #include "common.h"
 
 #include "gbt/belief/BeliefMetric.h"
+#include "gbt/belief/BeliefNeighbors.h"
 #include "gbt/belief/BeliefStateSpace.h"
 #include "gbt/belief/CovarianceSampler.h"
 #include "gbt/geometry/ConvexPolytope.h"
@@ -13,6 +14,8 @@
 #include "gbt/risk/BeliefValidityChecker.h"
 #include "gbt/risk/Checkers.h"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <benchmark/benchmark.h>
 #include <map>
 #include <memory>
@@ -92,7 +95,46 @@ void BM_W2TraceSqrtGeneral(benchmark::State &state)
     }
     state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
-BENCHMARK(BM_W2TraceSqrtGeneral)->ArgName("n")->Arg(2)->Arg(3);
+BENCHMARK(BM_W2TraceSqrtGeneral)->ArgName("n")->Arg(2)->Arg(3)->Arg(6);
+
+/// tr((P1^1/2 P2 P1^1/2)^1/2) for n = 3 as gbt computed it before the invariant form (fixed-size
+/// Cholesky and Eigen's iterative 3x3 self-adjoint eigen solver), for comparison in one run with
+/// BM_W2TraceSqrt3 (the invariants of P1 P2 and a monotone Newton iteration).
+void BM_W2TraceSqrt3_EigenSolver(benchmark::State &state)
+{
+    const BeliefPairs pairs(3, 14);
+    std::size_t i = 0;
+    for (auto _ : state)
+    {
+        const std::size_t k = i++ & kMask;
+        const Eigen::Map<const Eigen::Matrix3d> A(pairs.P1(k)), B(pairs.P2(k));
+        const Eigen::LLT<Eigen::Matrix3d> llt(A);
+        const Eigen::Matrix3d L = llt.matrixL();
+        const Eigen::Matrix3d M = L.transpose() * B * L;
+        const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(M, Eigen::EigenvaluesOnly).eigenvalues();
+        double t = std::sqrt(std::max(0.0, ev[0])) + std::sqrt(std::max(0.0, ev[1])) + std::sqrt(std::max(0.0, ev[2]));
+        benchmark::DoNotOptimize(t);
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK(BM_W2TraceSqrt3_EigenSolver);
+
+/// WassersteinMetric::traceSqrtProduct for n = 3 (invariants and Newton) and n = 6 (fixed-size
+/// eigen solver): compare with BM_W2TraceSqrt3_EigenSolver and BM_W2TraceSqrtGeneral/n:6.
+void BM_W2TraceSqrt(benchmark::State &state)
+{
+    const auto n = static_cast<unsigned>(state.range(0));
+    const BeliefPairs pairs(n, 11 + n);
+    std::size_t i = 0;
+    for (auto _ : state)
+    {
+        const std::size_t k = i++ & kMask;
+        double t = belief::WassersteinMetric::traceSqrtProduct(pairs.P1(k), pairs.P2(k), n);
+        benchmark::DoNotOptimize(t);
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK(BM_W2TraceSqrt)->ArgName("n")->Arg(3)->Arg(6);
 
 /// BeliefStateSpace::distance: Sigma + Lambda of both states, then W2 (what GNAT calls).
 void BM_BeliefSpaceDistance(benchmark::State &state)
@@ -558,4 +600,41 @@ BENCHMARK_TEMPLATE(BM_NearestBelief, ompl::NearestNeighborsLinear<ompl::base::St
     ->ArgName("nodes")
     ->Arg(10000)
     ->Arg(100000);
+
+/// belief::BeliefNeighbors (grid over the means, W2 lower-bound keys, exact) on the same beliefs and
+/// queries as BM_NearestBelief_GNAT: nearest() and, as belief-SST's witness search does,
+/// nearestWithin(1) (state.range(1) = 1).
+void BM_NearestBelief_Grid(benchmark::State &state)
+{
+    const auto nodes = static_cast<std::size_t>(state.range(0));
+    const bool withinOne = state.range(1) == 1;
+    const auto &space = bench::narrowPassageProblem().beliefSpace();
+    static std::map<std::size_t, std::vector<ompl::base::State *>> cache;
+    auto &states = cache[nodes];
+    if (states.empty())
+        states = sampledBeliefs(nodes, 71);
+    belief::BeliefNeighbors<ompl::base::State *> index(space.get(), withinOne ? 1.0 : 5.0);
+    for (auto *s : states)
+        index.add(s, s);
+    const auto queries = sampledBeliefs(kInputs, 73);
+    std::size_t i = 0;
+    for (auto _ : state)
+    {
+        ompl::base::State *r = nullptr;
+        double d = 0.0;
+        if (withinOne)
+            index.nearestWithin(queries[i++ & kMask], 1.0, r, d);
+        else
+            index.nearest(queries[i++ & kMask], r);
+        benchmark::DoNotOptimize(r);
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+    state.counters["nodes"] = static_cast<double>(index.size());
+    state.counters["distances_per_query"] =
+        static_cast<double>(index.distanceEvaluations()) / static_cast<double>(std::max<std::int64_t>(1, state.iterations()));
+    const auto &si = bench::narrowPassageProblem().spaceInformation();
+    for (auto *q : queries)
+        si->freeState(q);
+}
+BENCHMARK(BM_NearestBelief_Grid)->ArgNames({"nodes", "within1"})->Args({10000, 0})->Args({100000, 0})->Args({10000, 1});
 } // namespace

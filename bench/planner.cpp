@@ -29,6 +29,8 @@ public:
         ++calls_;
         return inner_->distance(mu1, P1, mu2, P2, n);
     }
+    unsigned keyDim(unsigned n) const override { return inner_->keyDim(n); }
+    void key(const double *mu, const double *P, unsigned n, double *k) const override { inner_->key(mu, P, n, k); }
     unsigned long long calls() const { return calls_; }
 
 private:
@@ -119,6 +121,50 @@ void BM_BeliefSST_NarrowPassage_CountDistances(benchmark::State &state)
 BENCHMARK(BM_BeliefSST_NarrowPassage_CountDistances)
     ->ArgName("seconds")
     ->Arg(2)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+
+/// Belief-SST iteration rates per state dimension in one run (ratios are what matter on a loaded
+/// machine): state.range(0) selects the scene (0: env2_narrow_passage, 2D; 1: uav3d_mesh_single,
+/// 3D single integrator; 2: uav3d_double_integrator, 6D; 3: uav3d_window, 3D localize-then-pass),
+/// state.range(1) the seconds. Reports iterations per CPU second, tree size, W2 evaluations per
+/// iteration (the planner's own count) and heap bytes per node.
+void BM_BeliefSST_Scene(benchmark::State &state)
+{
+    static const char *const kScenes[] = {"env2_narrow_passage", "uav3d_mesh_single", "uav3d_double_integrator",
+                                          "uav3d_window"};
+    const std::string file = bench::sourcePath(std::string("examples/scenes/") + kScenes[state.range(0)] + ".yaml");
+    const double seconds = static_cast<double>(state.range(1));
+    for (auto _ : state)
+    {
+        planning::BeliefProblem problem(io::loadScene(file));
+        problem.setPlanner("sst");
+        bench::trimHeap();
+        const std::size_t heap0 = bench::heapBytesInUse();
+        const double cpu0 = bench::threadCpuSeconds();
+        const planning::Plan plan = problem.solve(seconds);
+        const double cpu = bench::threadCpuSeconds() - cpu0;
+        bench::trimHeap();
+        const std::size_t heap1 = bench::heapBytesInUse();
+        state.SetIterationTime(plan.planningTime);
+        const auto *sst = dynamic_cast<const planning::BeliefSST *>(problem.planner().get());
+        const double iterations = static_cast<double>(std::max<unsigned long long>(1, plan.iterations));
+        state.counters["iterations_per_cpu_s"] = iterations / cpu;
+        state.counters["tree_size"] = static_cast<double>(plan.treeSize);
+        state.counters["distances_per_iteration"] = static_cast<double>(sst->distanceEvaluations()) / iterations;
+        state.counters["heap_bytes_per_node"] = (static_cast<double>(heap1) - static_cast<double>(heap0)) /
+                                                static_cast<double>(std::max<std::size_t>(1, plan.treeSize));
+        state.counters["exact"] = plan.exact ? 1.0 : 0.0;
+        state.counters["time_to_first_s"] = plan.timeToFirstSolution;
+    }
+}
+BENCHMARK(BM_BeliefSST_Scene)
+    ->ArgNames({"scene", "seconds"})
+    ->Args({0, 5})
+    ->Args({1, 5})
+    ->Args({2, 5})
+    ->Args({3, 5})
     ->Iterations(1)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);

@@ -86,6 +86,13 @@ void BeliefStateSpace::totalCovariance(const ompl::base::State *state, double *P
         P[i] = S[i] + L[i];
 }
 
+void BeliefStateSpace::key(const ompl::base::State *state, double *k) const
+{
+    double P[kMaxStateDim * kMaxStateDim];
+    totalCovariance(state, P);
+    metric_->key(state->as<StateType>()->mean(), P, n_, k);
+}
+
 double BeliefStateSpace::getMaximumExtent() const
 {
     // W2^2 <= |mu1 - mu2|^2 + tr P1 + tr P2; samples have tr P <= sum(lambda_max).

@@ -1,5 +1,6 @@
 #include "gbt/planning/BeliefSST.h"
 
+#include "gbt/belief/BeliefNeighbors.h"
 #include "gbt/belief/BeliefStateSpace.h"
 #include "gbt/planning/PathLengthObjective.h"
 #include "gbt/risk/BeliefValidityChecker.h"
@@ -9,7 +10,6 @@
 #include <limits>
 #include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/control/PlannerData.h>
-#include <ompl/datastructures/NearestNeighborsGNATNoThreadSafety.h>
 #include <ompl/tools/config/SelfConfig.h>
 #include <ompl/util/Exception.h>
 
@@ -24,14 +24,19 @@ struct BeliefSST::Motion
     unsigned numChildren{0};
     double cost{0.0};
     double risk{0.0}; // sum of the per-step collision bounds from the root (path-wise risk only)
+    double sigmaTrace{0.0}; // tr Sigma of the state (estimation error; witness dominance only)
+    double totalTrace{0.0}; // tr (Sigma + Lambda) of the state (certain selection only)
     bool inactive{false};
-    std::size_t index{0}; // position in allMotions_
+    std::size_t index{0};      // position in allMotions_
+    std::uint32_t handle{0};   // in nn_ while active
 };
 
 struct BeliefSST::Witness
 {
     ompl::base::State *state{nullptr};
-    Motion *rep{nullptr};
+    // The representatives: one node (the cheapest) under cost-only pruning; under Sigma dominance
+    // the nodes no other representative dominates in (cost, tr Sigma).
+    std::vector<Motion *> reps;
 };
 
 namespace
@@ -69,6 +74,10 @@ BeliefSST::BeliefSST(const ompl::control::SpaceInformationPtr &si)
     Planner::declareParam<double>("sampling_bias", this, &BeliefSST::setSamplingBias, &BeliefSST::getSamplingBias,
                                   "0.:.05:1.");
     Planner::declareParam<bool>("path_risk", this, &BeliefSST::setPathRisk, &BeliefSST::getPathRisk, "0,1");
+    Planner::declareParam<double>("certain_selection", this, &BeliefSST::setCertainSelection,
+                                  &BeliefSST::getCertainSelection, "0.:.05:1.");
+    Planner::declareParam<bool>("sigma_dominance", this, &BeliefSST::setSigmaDominance, &BeliefSST::getSigmaDominance,
+                                "0,1");
     for (const auto &[name, query] : progressProperties())
         addPlannerProgressProperty(name, query);
 }
@@ -98,13 +107,14 @@ double BeliefSST::getSamplingBias() const
 void BeliefSST::setup()
 {
     Planner::setup();
-    if (!nn_)
-        nn_ = std::make_shared<ompl::NearestNeighborsGNATNoThreadSafety<Motion *>>();
-    nn_->setDistanceFunction([this](const Motion *a, const Motion *b) { return distance(a, b); });
-    if (!witnesses_)
-        witnesses_ = std::make_shared<ompl::NearestNeighborsGNATNoThreadSafety<Witness *>>();
-    witnesses_->setDistanceFunction([this](const Witness *a, const Witness *b)
-                                    { return si_->distance(a->state, b->state); });
+    const auto *space = dynamic_cast<const belief::BeliefStateSpace *>(si_->getStateSpace().get());
+    if (space == nullptr)
+        throw ompl::Exception(getName(), "needs a BeliefStateSpace");
+    if (!nn_ || nn_->size() == 0)
+        nn_ = std::make_unique<belief::BeliefNeighbors<Motion *>>(space, selectionRadius_ > 0.0 ? selectionRadius_ : 1.0);
+    if (!witnesses_ || witnesses_->size() == 0)
+        witnesses_ =
+            std::make_unique<belief::BeliefNeighbors<Witness *>>(space, pruningRadius_ > 0.0 ? pruningRadius_ : 1.0);
     if (pdef_ && pdef_->hasOptimizationObjective())
         opt_ = pdef_->getOptimizationObjective();
     else
@@ -115,11 +125,6 @@ void BeliefSST::setup()
     }
 }
 
-double BeliefSST::distance(const Motion *a, const Motion *b) const
-{
-    return si_->distance(a->state, b->state);
-}
-
 void BeliefSST::clear()
 {
     Planner::clear();
@@ -128,10 +133,6 @@ void BeliefSST::clear()
     for (Motion *m : allMotions_)
         freeMotion(m);
     allMotions_.clear();
-    for (Motion *m : graveyard_)
-        freeMotion(m);
-    graveyard_.clear();
-    staleInNN_ = 0;
     activeCount_ = 0;
     freeWitnesses();
     if (nn_)
@@ -146,48 +147,62 @@ std::size_t BeliefSST::activeSize() const
     return activeCount_;
 }
 
-BeliefSST::Motion *BeliefSST::selectNode(Motion *sample)
+unsigned long long BeliefSST::distanceEvaluations() const
 {
-    // The nearest-neighbour structure also holds inactive nodes (see rebuildIfStale()); they are
-    // skipped here, so only active nodes are ever selected, as SST requires.
-    std::vector<Motion *> near;
-    nn_->nearestR(sample, selectionRadius_, near);
-    Motion *best = nullptr;
-    for (Motion *m : near)
-        if (!m->inactive && (best == nullptr || m->cost < best->cost))
-            best = m;
-    if (best != nullptr)
-        return best;
-    for (std::size_t k = 4;; k *= 4)
-    {
-        nn_->nearestK(sample, k, near);
-        for (Motion *m : near)
-            if (!m->inactive)
-                return m;
-        if (k >= nn_->size())
-            return nullptr;
-    }
+    return (nn_ ? nn_->distanceEvaluations() : 0) + (witnesses_ ? witnesses_->distanceEvaluations() : 0);
 }
 
-void BeliefSST::rebuildIfStale()
+BeliefSST::Motion *BeliefSST::selectNode(const ompl::base::State *sample)
 {
-    // Removing from GNAT rebuilds the whole structure whenever a pivot goes, which would make
-    // every prune O(n log n). Inactive and pruned nodes therefore stay in the structure until
-    // they outnumber the active ones; then it is rebuilt from the active nodes (amortised
-    // O(log n) per iteration) and the pruned nodes are freed.
-    if (staleInNN_ < 1000 || staleInNN_ < activeCount_)
-        return;
-    nn_->clear();
-    std::vector<Motion *> active;
-    active.reserve(activeCount_);
-    for (Motion *m : allMotions_)
-        if (!m->inactive)
-            active.push_back(m);
-    nn_->add(active);
-    for (Motion *m : graveyard_)
-        freeMotion(m);
-    graveyard_.clear();
-    staleInNN_ = 0;
+    // Best-near selection: the cheapest active node within delta_BN, else the nearest one. nn_
+    // holds the active nodes only.
+    Motion *best = nullptr;
+    if (certainSelection_ > 0.0 && rng_.uniform01() < certainSelection_)
+    {
+        if (nn_->bestWithin(
+                sample, selectionRadius_, [](const Motion *a, const Motion *b) { return a->totalTrace < b->totalTrace; },
+                best))
+            return best;
+    }
+    else if (nn_->bestWithin(sample, selectionRadius_,
+                             [](const Motion *a, const Motion *b) { return a->cost < b->cost; }, best))
+        return best;
+    return nn_->nearest(sample, best) ? best : nullptr;
+}
+
+double BeliefSST::sigmaTrace(const ompl::base::State *state) const
+{
+    const unsigned n = si_->getStateSpace()->as<belief::BeliefStateSpace>()->stateDim();
+    const double *S = state->as<belief::BeliefStateSpace::StateType>()->sigma(n);
+    double t = 0.0;
+    for (unsigned i = 0; i < n; ++i)
+        t += S[i * (n + 1)];
+    return t;
+}
+
+bool BeliefSST::dominates(const Motion *a, const Motion *b) const
+{
+    // Cost-only pruning (SST): the cheaper node wins, ties to the one already there.
+    return a->cost <= b->cost && (!sigmaDominance_ || a->sigmaTrace <= b->sigmaTrace);
+}
+
+void BeliefSST::addActive(Motion *m)
+{
+    const unsigned n = si_->getStateSpace()->as<belief::BeliefStateSpace>()->stateDim();
+    const double *L = m->state->as<belief::BeliefStateSpace::StateType>()->lambda(n);
+    m->totalTrace = sigmaTrace(m->state);
+    for (unsigned i = 0; i < n; ++i)
+        m->totalTrace += L[i * (n + 1)];
+    m->inactive = false;
+    m->handle = nn_->add(m, m->state);
+    ++activeCount_;
+}
+
+void BeliefSST::deactivate(Motion *m)
+{
+    m->inactive = true;
+    nn_->remove(m->handle);
+    --activeCount_;
 }
 
 void BeliefSST::freeWitnesses()
@@ -214,24 +229,22 @@ void BeliefSST::freeMotion(Motion *m)
 
 BeliefSST::Witness *BeliefSST::findWitness(Motion *node)
 {
-    Witness probe;
-    probe.state = node->state;
-    if (witnesses_->size() > 0)
-    {
-        Witness *closest = witnesses_->nearest(&probe);
-        if (si_->distance(closest->state, node->state) <= pruningRadius_)
-            return closest;
-    }
+    // The nearest witness matters only if it is within delta_s; otherwise a new witness is made.
+    Witness *closest = nullptr;
+    double dist = 0.0;
+    if (witnesses_->nearestWithin(node->state, pruningRadius_, closest, dist))
+        return closest;
     auto *w = new Witness();
     w->state = si_->cloneState(node->state);
-    witnesses_->add(w);
+    witnesses_->add(w, w->state);
     return w;
 }
 
-void BeliefSST::removeInactiveLeaves(Motion *node)
+void BeliefSST::removeInactiveLeaves(Motion *node, std::vector<Motion *> *removed)
 {
     // The SST prune step: an inactive node without children leaves the tree, and so on up.
-    // It is freed once the nearest-neighbour structure no longer refers to it.
+    // Inactive nodes are no longer in the nearest-neighbour structure, so it is freed at once
+    // (or handed to \a removed, for a caller that still holds pointers to it).
     while (node != nullptr && node->inactive && node->numChildren == 0 && node != bestGoal_)
     {
         Motion *parent = node->parent;
@@ -239,7 +252,10 @@ void BeliefSST::removeInactiveLeaves(Motion *node)
         allMotions_[node->index] = last;
         last->index = node->index;
         allMotions_.pop_back();
-        graveyard_.push_back(node);
+        if (removed != nullptr)
+            removed->push_back(node);
+        else
+            freeMotion(node);
         --treeSize_;
         if (parent != nullptr)
             --parent->numChildren;
@@ -277,9 +293,9 @@ ompl::base::PlannerStatus BeliefSST::solve(const ompl::base::PlannerTerminationC
         }
         allMotions_.push_back(m);
         ++treeSize_;
-        ++activeCount_;
-        nn_->add(m);
-        findWitness(m)->rep = m;
+        addActive(m);
+        m->sigmaTrace = sigmaTrace(m->state);
+        findWitness(m)->reps.push_back(m);
     }
     if (nn_->size() == 0)
     {
@@ -323,7 +339,7 @@ ompl::base::PlannerStatus BeliefSST::solve(const ompl::base::PlannerTerminationC
         else
             sampler_->sampleUniform(sample.state);
 
-        Motion *selected = selectNode(&sample);
+        Motion *selected = selectNode(sample.state);
         if (selected == nullptr)
             break;
 
@@ -356,8 +372,10 @@ ompl::base::PlannerStatus BeliefSST::solve(const ompl::base::PlannerTerminationC
         const double cost = selected->cost + length;
         auto *candidate = new Motion();
         candidate->state = si_->cloneState(cur);
+        candidate->cost = cost;
+        candidate->sigmaTrace = sigmaTrace(candidate->state);
         Witness *w = findWitness(candidate);
-        if (w->rep != nullptr && !(cost < w->rep->cost))
+        if (std::any_of(w->reps.begin(), w->reps.end(), [&](const Motion *r) { return dominates(r, candidate); }))
         {
             si_->freeState(candidate->state);
             delete candidate;
@@ -367,24 +385,23 @@ ompl::base::PlannerStatus BeliefSST::solve(const ompl::base::PlannerTerminationC
         candidate->control = siC_->cloneControl(control);
         candidate->steps = done;
         candidate->parent = selected;
-        candidate->cost = cost;
         candidate->risk = risk;
         candidate->index = allMotions_.size();
         allMotions_.push_back(candidate);
         ++treeSize_;
-        ++activeCount_;
         ++selected->numChildren;
-        nn_->add(candidate);
+        addActive(candidate);
 
-        Motion *old = w->rep;
-        w->rep = candidate;
-        if (old != nullptr)
+        std::vector<Motion *> pruned;
+        auto kept = std::partition(w->reps.begin(), w->reps.end(),
+                                   [&](const Motion *r) { return !dominates(candidate, r); });
+        pruned.assign(kept, w->reps.end());
+        w->reps.erase(kept, w->reps.end());
+        w->reps.push_back(candidate);
+        for (Motion *old : pruned)
         {
-            old->inactive = true;
-            --activeCount_;
-            ++staleInNN_;
+            deactivate(old);
             removeInactiveLeaves(old);
-            rebuildIfStale();
         }
 
         double dist = 0.0;
@@ -559,9 +576,6 @@ BeliefSST::TreeReuseReport BeliefSST::reuseTree(const ompl::base::State *current
     for (Motion *m : allMotions_)
         if (keep[m->index] == 0)
             freeMotion(m);
-    for (Motion *m : graveyard_)
-        freeMotion(m);
-    graveyard_.clear();
     freeWitnesses();
     nn_->clear();
 
@@ -577,9 +591,10 @@ BeliefSST::TreeReuseReport BeliefSST::reuseTree(const ompl::base::State *current
         m->index = i;
         m->numChildren = 0;
         Witness *w = findWitness(m);
-        m->inactive = w->rep != nullptr;
+        m->sigmaTrace = sigmaTrace(m->state);
+        m->inactive = std::any_of(w->reps.begin(), w->reps.end(), [&](const Motion *r) { return dominates(r, m); });
         if (!m->inactive)
-            w->rep = m;
+            w->reps.push_back(m);
         if (bestGoal_ == nullptr && goal->isSatisfied(m->state))
         {
             bestGoal_ = m;
@@ -591,23 +606,19 @@ BeliefSST::TreeReuseReport BeliefSST::reuseTree(const ompl::base::State *current
             ++m->parent->numChildren;
     treeSize_ = allMotions_.size();
     const std::vector<Motion *> snapshot = allMotions_;
+    std::vector<Motion *> removed; // freed after the loop, which still reads them
     for (Motion *m : snapshot)
     {
         const bool inTree = m->index < allMotions_.size() && allMotions_[m->index] == m;
         if (inTree && m->inactive && m->numChildren == 0)
-            removeInactiveLeaves(m);
+            removeInactiveLeaves(m, &removed);
     }
-    for (Motion *m : graveyard_)
+    for (Motion *m : removed)
         freeMotion(m);
-    graveyard_.clear();
     activeCount_ = 0;
     for (Motion *m : allMotions_)
         if (!m->inactive)
-        {
-            ++activeCount_;
-            nn_->add(m);
-        }
-    staleInNN_ = 0;
+            addActive(m);
 
     pdef_->clearSolutionPaths();
     pdef_->clearStartStates();

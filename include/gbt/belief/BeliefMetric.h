@@ -20,6 +20,24 @@ public:
     /// that ignores covariances), as OMPL's GNAT nearest-neighbour structure requires.
     virtual double distance(const double *mu1, const double *P1, const double *mu2, const double *P2,
                             unsigned n) const = 0;
+    /// \brief Length of the lower-bound key of key() for beliefs in R^n; 0 (the default): the
+    /// metric has no key and nearest-neighbour searches cannot prune with one.
+    virtual unsigned keyDim(unsigned n) const
+    {
+        (void)n;
+        return 0;
+    }
+    /// \brief Writes the key k(mu, P) (keyDim(n) values) of a belief: the Euclidean distance of two
+    /// keys is at most the distance of the beliefs, |k1 - k2| <= distance(mu1, P1, mu2, P2), and
+    /// the key starts with the mean (its first n values are mu), so a spatial index over the means
+    /// can prune exactly. Does nothing by default.
+    virtual void key(const double *mu, const double *P, unsigned n, double *k) const
+    {
+        (void)mu;
+        (void)P;
+        (void)n;
+        (void)k;
+    }
 };
 using BeliefMetricPtr = std::shared_ptr<const BeliefMetric>;
 
@@ -27,8 +45,9 @@ using BeliefMetricPtr = std::shared_ptr<const BeliefMetric>;
 /// W2 = sqrt(|mu1 - mu2|^2 + tr P1 + tr P2 - 2 tr((P1^1/2 P2 P1^1/2)^1/2)), a metric on
 /// Gaussians (Givens and Shortt 1984), unlike the squared form printed in the paper.
 /// tr((P1^1/2 P2 P1^1/2)^1/2) = sum_i sqrt(eig_i(P1 P2)) is computed in closed form for n = 2,
-/// with a fixed-size 3x3 self-adjoint eigen solver on L^T P2 L (P1 = L L^T) for n = 3, and with a general
-/// self-adjoint eigen solver otherwise.
+/// from the invariants of P1 P2 and a monotone Newton iteration for n = 3 (no eigen solver), with a
+/// fixed-size self-adjoint eigen solver on L^T P2 L (P1 = L L^T) for n = 4 and 6, and with a
+/// general self-adjoint eigen solver otherwise.
 class WassersteinMetric : public BeliefMetric
 {
 public:
@@ -39,8 +58,16 @@ public:
                     unsigned n) const override;
     /// \brief tr((P1^1/2 P2 P1^1/2)^1/2) by the fastest path for n.
     static double traceSqrtProduct(const double *P1, const double *P2, unsigned n);
+    /// \brief tr((P1^1/2 P2 P1^1/2)^1/2) for n = 3 from the invariants tr, e2 and det of P1 P2
+    /// (symmetric PSD 3x3 inputs, column-major).
+    static double traceSqrtProduct3(const double *P1, const double *P2);
     /// \brief tr((P1^1/2 P2 P1^1/2)^1/2) by the general eigen-solver path (any n).
     static double traceSqrtProductGeneral(const double *P1, const double *P2, unsigned n);
+    /// \brief n + 1: the mean and sqrt(tr P).
+    unsigned keyDim(unsigned n) const override { return n + 1; }
+    /// \brief (mu, sqrt(tr P)): W2^2 >= |mu1 - mu2|^2 + (sqrt(tr P1) - sqrt(tr P2))^2, since
+    /// tr((P1^1/2 P2 P1^1/2)^1/2) = |P1^1/2 P2^1/2|_* <= |P1^1/2|_F |P2^1/2|_F = sqrt(tr P1 tr P2).
+    void key(const double *mu, const double *P, unsigned n, double *k) const override;
 };
 
 /// \brief Euclidean distance of the means (covariances ignored: a pseudometric).
@@ -52,6 +79,10 @@ public:
     /// \brief |mu1 - mu2|.
     double distance(const double *mu1, const double *P1, const double *mu2, const double *P2,
                     unsigned n) const override;
+    /// \brief n: the mean.
+    unsigned keyDim(unsigned n) const override { return n; }
+    /// \brief The mean (the distance itself).
+    void key(const double *mu, const double *P, unsigned n, double *k) const override;
 };
 
 /// \brief The metric of that name: "wasserstein" (or "w2") or "euclidean" (or "l2").

@@ -67,6 +67,12 @@ public:
     /// \brief Writes Sigma + Lambda of \a state into P (n x n column-major).
     void totalCovariance(const ompl::base::State *state, double *P) const;
 
+    /// \brief Length of the metric's lower-bound key (BeliefMetric::keyDim; 0: no key).
+    unsigned keyDim() const { return metric_->keyDim(n_); }
+    /// \brief Writes the metric's lower-bound key of \a state (keyDim() values) into k: the
+    /// Euclidean distance of two keys is at most distance() of the states.
+    void key(const ompl::base::State *state, double *k) const;
+
     /// \brief n: the dimension of the mean (the covariances are not counted as free dimensions).
     unsigned int getDimension() const override { return n_; }
     /// \brief An upper bound on distance() over the bounded space.

@@ -8,11 +8,16 @@
 #include <ompl/base/Planner.h>
 #include <ompl/control/PathControl.h>
 #include <ompl/control/SpaceInformation.h>
-#include <ompl/datastructures/NearestNeighbors.h>
 
 #include <chrono>
+#include <memory>
 #include <utility>
 #include <vector>
+
+namespace gbt::belief
+{
+template <typename T> class BeliefNeighbors;
+}
 
 namespace gbt::planning
 {
@@ -24,7 +29,9 @@ namespace gbt::planning
 /// Differs from OMPL 1.5.2's control SST, whose pruning never removes a node (it never marks the
 /// replaced representative inactive before its pruning loop): here a node that loses its witness
 /// is marked inactive, leaves the nearest-neighbour structure, and inactive leaves are deleted up
-/// the tree. The motion cost is the workspace mean path length summed over every propagation
+/// the tree. Nodes and witnesses are indexed by belief::BeliefNeighbors (a grid over the means
+/// with the metric's lower-bound key), whose queries are exact; the best-near selection evaluates
+/// the metric only for nodes cheaper than the best one found so far. The motion cost is the workspace mean path length summed over every propagation
 /// step, and the chance constraint is checked after every step. Progress properties: "best cost",
 /// "time to first solution", "iterations", "tree size".
 class BeliefSST : public ompl::base::Planner, public PlannerStatistics
@@ -38,7 +45,9 @@ public:
     ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition &ptc) override;
     /// \brief Frees the tree and witnesses.
     void clear() override;
-    /// \brief Allocates the nearest-neighbour structures and the objective.
+    /// \brief Allocates the nearest-neighbour structures (cells sized by the selection and pruning
+    /// radii set so far) and the objective.
+    /// \throws ompl::Exception if the state space is not a belief::BeliefStateSpace.
     void setup() override;
     /// \brief Vertices and edges of the active and inactive tree (edges carry the controls).
     void getPlannerData(ompl::base::PlannerData &data) const override;
@@ -70,6 +79,24 @@ public:
     /// \brief True under the path-wise risk allocation.
     bool getPathRisk() const { return pathRisk_; }
 
+    /// \brief Witness pruning by dominance in cost and tr Sigma: a new node is dropped only if a
+    /// representative of its witness is no costlier and has no larger tr Sigma (estimation-error
+    /// covariance), and it prunes exactly the representatives it dominates so; each witness keeps
+    /// the Pareto front of its nodes. A costlier branch that has just localized (small Sigma,
+    /// large Lambda, the same Sigma + Lambda that W2 sees) then survives its cheaper uncertain
+    /// neighbour. If false: SST's rule, the cheapest node of a witness prunes the others.
+    /// Default false (measured: it did not raise solve rates on the localize-then-pass scenes).
+    void setSigmaDominance(bool on) { sigmaDominance_ = on; }
+    /// \brief True under witness dominance in cost and tr Sigma.
+    bool getSigmaDominance() const { return sigmaDominance_; }
+
+    /// \brief Probability in [0, 1] that an iteration selects, among the active nodes within the
+    /// selection radius, the one with the smallest tr(Sigma + Lambda) instead of the cheapest one
+    /// (the nearest node if none is within the radius, as always). Default 0.5.
+    void setCertainSelection(double p) { certainSelection_ = p; }
+    /// \brief Probability of the certain (least uncertain) selection.
+    double getCertainSelection() const { return certainSelection_; }
+
     /// \brief What reuseTree() kept of the tree.
     struct TreeReuseReport
     {
@@ -99,27 +126,29 @@ public:
     std::size_t treeSize() const override { return treeSize_; }
     /// \brief Number of active nodes.
     std::size_t activeSize() const;
+    /// \brief Exact metric evaluations by the node and witness searches since setup() (diagnostics).
+    unsigned long long distanceEvaluations() const;
 
 private:
     struct Motion;
     struct Witness;
 
-    Motion *selectNode(Motion *sample);
+    Motion *selectNode(const ompl::base::State *sample);
     Witness *findWitness(Motion *node);
-    void removeInactiveLeaves(Motion *node);
-    void rebuildIfStale();
+    double sigmaTrace(const ompl::base::State *state) const;
+    bool dominates(const Motion *a, const Motion *b) const;
+    void addActive(Motion *m);
+    void deactivate(Motion *m);
+    void removeInactiveLeaves(Motion *node, std::vector<Motion *> *removed = nullptr);
     void freeMotion(Motion *m);
     void freeWitnesses();
     ompl::control::PathControl *pathTo(const Motion *node) const;
-    double distance(const Motion *a, const Motion *b) const;
 
     const ompl::control::SpaceInformation *siC_;
-    std::shared_ptr<ompl::NearestNeighbors<Motion *>> nn_;
-    std::shared_ptr<ompl::NearestNeighbors<Witness *>> witnesses_;
+    std::unique_ptr<belief::BeliefNeighbors<Motion *>> nn_;         // the active nodes
+    std::unique_ptr<belief::BeliefNeighbors<Witness *>> witnesses_; // owned witnesses
     std::vector<Motion *> allMotions_; // owned: the tree's nodes, active and inactive
-    std::vector<Motion *> graveyard_;  // owned: pruned nodes still referenced by nn_
     std::size_t activeCount_{0};       // active nodes
-    std::size_t staleInNN_{0};         // inactive or pruned nodes still in nn_
     ompl::control::DirectedControlSamplerPtr controlSampler_;
     ompl::base::StateSamplerPtr sampler_;
     ompl::base::OptimizationObjectivePtr opt_;
@@ -129,6 +158,8 @@ private:
     double selectionRadius_{5.0};
     double pruningRadius_{1.0};
     bool pathRisk_{false};
+    bool sigmaDominance_{false};
+    double certainSelection_{0.5};
 
     Motion *bestGoal_{nullptr};
     Motion *bestApprox_{nullptr};

@@ -1,0 +1,253 @@
+/// \file BeliefNeighbors.h
+/// \brief Exact radius and nearest-neighbour queries among beliefs: a uniform grid over the
+/// workspace means, pruned by the metric's lower-bound key before any exact distance.
+#pragma once
+
+#include "gbt/belief/BeliefStateSpace.h"
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace gbt::belief
+{
+/// \brief The cell layout of a BeliefNeighbors index: a uniform grid over the first g <= 3 mean
+/// entries (the workspace position) inside the space's bounds. Means outside the bounds fall into
+/// the border cells, which keeps every query exact.
+class BeliefGridLayout
+{
+public:
+    /// \brief Largest number of cells; the cell size grows until the grid fits.
+    static constexpr std::size_t kMaxCells = std::size_t(1) << 16;
+
+    /// \brief A grid over \a space's bounds with cells of side at least \a cellSize (metric units);
+    /// no grid (one cell) if the space's metric has no key.
+    /// \throws std::invalid_argument if cellSize is not positive.
+    BeliefGridLayout(const BeliefStateSpace *space, double cellSize);
+
+    /// \brief Number of cells.
+    std::size_t cells() const { return cells_; }
+    /// \brief Side of a cell.
+    double cellSize() const { return h_; }
+    /// \brief Number of gridded mean axes g.
+    unsigned gridDim() const { return g_; }
+    /// \brief The cell of key \a k.
+    std::size_t cellOf(const double *k) const;
+    /// \brief Cell coordinate range [lo, hi] of the box [k - r, k + r] along each gridded axis.
+    void range(const double *k, double r, unsigned *lo, unsigned *hi) const;
+    /// \brief Cell index of the coordinates c (gridDim() values).
+    std::size_t index(const unsigned *c) const;
+
+private:
+    unsigned coordinate(unsigned axis, double x) const;
+
+    unsigned g_{0};
+    double h_{1.0};
+    double low_[3]{0.0, 0.0, 0.0};
+    unsigned count_[3]{1, 1, 1};
+    std::size_t cells_{1};
+};
+
+/// \brief Items of type T (pointers in practice) at beliefs of a BeliefStateSpace, with exact
+/// queries under the space's distance(): a query enumerates the cells within its radius, skips an
+/// item whose key is farther than the radius (or than the best distance so far), and evaluates
+/// distance() only for the rest, so the results equal those of a linear scan. Insertion and removal
+/// are O(1). Not thread-safe for writes; queries only count distance evaluations (diagnostics).
+template <typename T> class BeliefNeighbors
+{
+public:
+    /// \brief Handle of an item, valid until remove() or clear().
+    using Handle = std::uint32_t;
+
+    /// \brief An empty index for beliefs of \a space with cells of side at least \a cellSize: the
+    /// radius the queries mostly use is a good choice.
+    BeliefNeighbors(const BeliefStateSpace *space, double cellSize)
+      : space_(space), layout_(space, cellSize), kd_(space->keyDim()), cells_(layout_.cells())
+    {
+    }
+
+    /// \brief Adds \a value at \a state (which must outlive the item); returns its handle.
+    Handle add(T value, const ompl::base::State *state)
+    {
+        Handle h;
+        if (free_.empty())
+        {
+            h = static_cast<Handle>(items_.size());
+            items_.emplace_back();
+            keys_.resize(keys_.size() + kd_);
+        }
+        else
+        {
+            h = free_.back();
+            free_.pop_back();
+        }
+        Item &it = items_[h];
+        it.value = value;
+        it.state = state;
+        double *k = keys_.data() + std::size_t(h) * kd_;
+        if (kd_ > 0)
+            space_->key(state, k);
+        it.cell = static_cast<std::uint32_t>(layout_.cellOf(k));
+        auto &cell = cells_[it.cell];
+        it.slot = static_cast<std::uint32_t>(cell.size());
+        cell.push_back(h);
+        it.used = true;
+        ++size_;
+        return h;
+    }
+
+    /// \brief Removes the item \a h.
+    void remove(Handle h)
+    {
+        Item &it = items_[h];
+        auto &cell = cells_[it.cell];
+        const Handle last = cell.back();
+        cell[it.slot] = last;
+        items_[last].slot = it.slot;
+        cell.pop_back();
+        it.used = false;
+        free_.push_back(h);
+        --size_;
+    }
+
+    /// \brief Removes every item.
+    void clear()
+    {
+        for (auto &c : cells_)
+            c.clear();
+        items_.clear();
+        keys_.clear();
+        free_.clear();
+        size_ = 0;
+    }
+
+    /// \brief Number of items.
+    std::size_t size() const { return size_; }
+
+    /// \brief Appends every item's value to \a out.
+    void list(std::vector<T> &out) const
+    {
+        for (const Item &it : items_)
+            if (it.used)
+                out.push_back(it.value);
+    }
+
+    /// \brief The item nearest to \a query among those within distance \a r (inclusive), into
+    /// \a out and its distance into \a dist; false if there is none.
+    bool nearestWithin(const ompl::base::State *query, double r, T &out, double &dist) const
+    {
+        double q[kMaxStateDim + 1];
+        if (kd_ > 0)
+            space_->key(query, q);
+        double best = r;
+        bool found = false;
+        forCells(q, r,
+                 [&](Handle h)
+                 {
+                     if (keyDistanceSquared(q, h) > best * best)
+                         return;
+                     const double d = exact(query, h);
+                     if (d <= best)
+                     {
+                         best = d;
+                         out = items_[h].value;
+                         found = true;
+                     }
+                 });
+        dist = best;
+        return found;
+    }
+
+    /// \brief The item nearest to \a query (searches with a doubling radius); false if empty.
+    bool nearest(const ompl::base::State *query, T &out) const
+    {
+        if (size_ == 0)
+            return false;
+        double dist = 0.0;
+        for (double r = layout_.cellSize(); r < kWholeGrid * layout_.cellSize(); r *= 2.0)
+            if (nearestWithin(query, r, out, dist))
+                return true;
+        return nearestWithin(query, std::numeric_limits<double>::infinity(), out, dist);
+    }
+
+    /// \brief Among the items within distance \a r of \a query (inclusive), the first one in the
+    /// strict order \a better (better(a, b): a is preferred to b), into \a out; false if there is
+    /// none. distance() is evaluated only for items preferred to the best one found so far.
+    template <class Better> bool bestWithin(const ompl::base::State *query, double r, Better better, T &out) const
+    {
+        double q[kMaxStateDim + 1];
+        if (kd_ > 0)
+            space_->key(query, q);
+        bool found = false;
+        forCells(q, r,
+                 [&](Handle h)
+                 {
+                     const T &v = items_[h].value;
+                     if (found && !better(v, out))
+                         return;
+                     if (keyDistanceSquared(q, h) > r * r)
+                         return;
+                     if (exact(query, h) <= r)
+                     {
+                         out = v;
+                         found = true;
+                     }
+                 });
+        return found;
+    }
+
+    /// \brief Number of distance() evaluations by the queries so far (diagnostics).
+    unsigned long long distanceEvaluations() const { return evaluations_; }
+
+private:
+    /// Radii beyond this many cell sides cover any grid of at most kMaxCells cells.
+    static constexpr double kWholeGrid = 2.0 * static_cast<double>(BeliefGridLayout::kMaxCells);
+
+    struct Item
+    {
+        T value{};
+        const ompl::base::State *state{nullptr};
+        std::uint32_t cell{0};
+        std::uint32_t slot{0};
+        bool used{false};
+    };
+
+    double keyDistanceSquared(const double *q, Handle h) const
+    {
+        const double *k = keys_.data() + std::size_t(h) * kd_;
+        double s = 0.0;
+        for (unsigned i = 0; i < kd_; ++i)
+            s += (q[i] - k[i]) * (q[i] - k[i]);
+        return s;
+    }
+
+    double exact(const ompl::base::State *query, Handle h) const
+    {
+        ++evaluations_;
+        return space_->distance(query, items_[h].state);
+    }
+
+    template <class F> void forCells(const double *q, double r, F &&f) const
+    {
+        unsigned lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+        layout_.range(q, r, lo, hi);
+        unsigned c[3];
+        for (c[2] = lo[2]; c[2] <= hi[2]; ++c[2])
+            for (c[1] = lo[1]; c[1] <= hi[1]; ++c[1])
+                for (c[0] = lo[0]; c[0] <= hi[0]; ++c[0])
+                    for (Handle h : cells_[layout_.index(c)])
+                        f(h);
+    }
+
+    const BeliefStateSpace *space_;
+    BeliefGridLayout layout_;
+    unsigned kd_;
+    std::vector<std::vector<Handle>> cells_;
+    std::vector<Item> items_;
+    std::vector<double> keys_; // kd_ values per handle
+    std::vector<Handle> free_;
+    std::size_t size_{0};
+    mutable unsigned long long evaluations_{0};
+};
+} // namespace gbt::belief

@@ -1,0 +1,212 @@
+/// \file BeliefNeighborsTest.cpp
+/// \brief Tests of belief::BeliefNeighbors: the metric keys bound the distance from below, and
+/// every query (nearest within a radius, nearest, best within a radius) equals a linear scan,
+/// after insertions and removals, for W2 and Euclidean metrics in 2, 3 and 6 dimensions, with
+/// means outside the bounds too.
+#include "gbt/belief/BeliefNeighbors.h"
+
+#include <gtest/gtest.h>
+
+#include "support/Random.h"
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace
+{
+namespace ob = ompl::base;
+using gbt::belief::BeliefNeighbors;
+using gbt::belief::BeliefStateSpace;
+using gbt::belief::makeMetric;
+using StateType = BeliefStateSpace::StateType;
+
+struct Node
+{
+    ob::State *state{nullptr};
+    double cost{0.0};
+    BeliefNeighbors<Node *>::Handle handle{0};
+    bool in{false};
+};
+
+/// \brief A space of n-dimensional beliefs, workspace d, mean bounds [0, 20] on every axis.
+std::shared_ptr<BeliefStateSpace> makeSpace(unsigned n, unsigned d, const std::string &metric)
+{
+    auto space = std::make_shared<BeliefStateSpace>(n, d, makeMetric(metric));
+    ob::RealVectorBounds bounds(n);
+    bounds.setLow(0.0);
+    bounds.setHigh(20.0);
+    space->setBounds(bounds);
+    return space;
+}
+
+/// \brief A random belief: mean in [-2, 22]^n (partly outside the bounds), Sigma and Lambda SPD
+/// with eigenvalues log-uniform over six decades, Lambda sometimes zero.
+void randomBelief(std::mt19937 &gen, unsigned n, ob::State *s)
+{
+    auto *b = s->as<StateType>();
+    Eigen::Map<Eigen::VectorXd>(b->mean(), n) = gbt::test::randomVector(gen, n, -2.0, 22.0);
+    Eigen::Map<Eigen::MatrixXd>(b->sigma(n), n, n) = gbt::test::randomSpd(gen, n, 1e-3, 1e3);
+    if (std::uniform_int_distribution<int>(0, 3)(gen) == 0)
+        Eigen::Map<Eigen::MatrixXd>(b->lambda(n), n, n).setZero();
+    else
+        Eigen::Map<Eigen::MatrixXd>(b->lambda(n), n, n) = gbt::test::randomSpd(gen, n, 1e-3, 10.0);
+}
+
+struct Case
+{
+    unsigned n, d;
+    const char *metric;
+};
+const Case kCases[] = {{2, 2, "wasserstein"}, {3, 3, "wasserstein"}, {6, 3, "wasserstein"},
+                       {4, 2, "wasserstein"}, {3, 3, "euclidean"},   {6, 3, "euclidean"}};
+
+TEST(BeliefNeighborsTest, KeyDistanceBoundsTheMetricFromBelow)
+{
+    std::mt19937 gen(5);
+    for (const Case &c : kCases)
+    {
+        auto space = makeSpace(c.n, c.d, c.metric);
+        ob::State *a = space->allocState(), *b = space->allocState();
+        const unsigned kd = space->keyDim();
+        ASSERT_EQ(kd, std::string(c.metric) == "wasserstein" ? c.n + 1 : c.n);
+        std::vector<double> ka(kd), kb(kd);
+        for (int trial = 0; trial < 2000; ++trial)
+        {
+            randomBelief(gen, c.n, a);
+            // Near pairs too, where the bound is tightest.
+            if (trial % 2 == 0)
+                randomBelief(gen, c.n, b);
+            else
+            {
+                space->copyState(b, a);
+                b->as<StateType>()->mean()[0] += 0.01;
+                b->as<StateType>()->sigma(c.n)[0] *= 1.5;
+            }
+            space->key(a, ka.data());
+            space->key(b, kb.data());
+            double k2 = 0.0;
+            for (unsigned i = 0; i < kd; ++i)
+                k2 += (ka[i] - kb[i]) * (ka[i] - kb[i]);
+            for (unsigned i = 0; i < c.n; ++i)
+                EXPECT_EQ(ka[i], a->as<StateType>()->mean()[i]);
+            const double d = space->distance(a, b);
+            // Round-off of W2^2 is a few ulps of |dmu|^2 + tr P1 + tr P2.
+            double scale = k2;
+            for (double v : ka)
+                scale += v * v;
+            for (double v : kb)
+                scale += v * v;
+            EXPECT_LE(k2, d * d + 1e-12 * scale) << c.n << " " << c.metric << " trial " << trial;
+        }
+        space->freeState(a);
+        space->freeState(b);
+    }
+}
+
+TEST(BeliefNeighborsTest, QueriesEqualALinearScan)
+{
+    std::mt19937 gen(6);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (const Case &c : kCases)
+        for (double cell : {0.5, 3.0, 50.0})
+        {
+            auto space = makeSpace(c.n, c.d, c.metric);
+            BeliefNeighbors<Node *> index(space.get(), cell);
+            std::vector<Node> nodes(400);
+            for (Node &v : nodes)
+            {
+                v.state = space->allocState();
+                randomBelief(gen, c.n, v.state);
+                v.cost = unit(gen);
+                v.handle = index.add(&v, v.state);
+                v.in = true;
+            }
+            // Remove a third, re-add some: handles are reused.
+            for (std::size_t i = 0; i < nodes.size(); i += 3)
+            {
+                index.remove(nodes[i].handle);
+                nodes[i].in = false;
+            }
+            for (std::size_t i = 0; i < nodes.size(); i += 9)
+            {
+                nodes[i].handle = index.add(&nodes[i], nodes[i].state);
+                nodes[i].in = true;
+            }
+            const std::size_t in = std::count_if(nodes.begin(), nodes.end(), [](const Node &v) { return v.in; });
+            ASSERT_EQ(index.size(), in);
+            std::vector<Node *> listed;
+            index.list(listed);
+            ASSERT_EQ(listed.size(), in);
+
+            ob::State *q = space->allocState();
+            for (int trial = 0; trial < 200; ++trial)
+            {
+                randomBelief(gen, c.n, q);
+                const double r = std::pow(10.0, -1.0 + 2.5 * unit(gen));
+                Node *nearestIn = nullptr, *nearestAll = nullptr, *cheapest = nullptr;
+                double dIn = r, dAll = std::numeric_limits<double>::infinity();
+                for (Node &v : nodes)
+                {
+                    if (!v.in)
+                        continue;
+                    const double d = space->distance(q, v.state);
+                    if (d <= dIn)
+                    {
+                        dIn = d;
+                        nearestIn = &v;
+                    }
+                    if (d < dAll)
+                    {
+                        dAll = d;
+                        nearestAll = &v;
+                    }
+                    if (d <= r && (cheapest == nullptr || v.cost < cheapest->cost))
+                        cheapest = &v;
+                }
+                const std::string where = std::to_string(c.n) + c.metric + " cell " + std::to_string(cell) +
+                                          " trial " + std::to_string(trial);
+                Node *got = nullptr;
+                double dist = 0.0;
+                EXPECT_EQ(index.nearestWithin(q, r, got, dist), nearestIn != nullptr) << where;
+                if (nearestIn != nullptr)
+                {
+                    EXPECT_EQ(space->distance(q, got->state), dIn) << where;
+                    EXPECT_EQ(dist, dIn) << where;
+                }
+                got = nullptr;
+                ASSERT_TRUE(index.nearest(q, got)) << where;
+                EXPECT_EQ(space->distance(q, got->state), dAll) << where;
+                got = nullptr;
+                EXPECT_EQ(index.bestWithin(q, r, [](const Node *a, const Node *b) { return a->cost < b->cost; }, got),
+                          cheapest != nullptr)
+                    << where;
+                if (cheapest != nullptr)
+                    EXPECT_EQ(got, cheapest) << where;
+            }
+            space->freeState(q);
+            for (Node &v : nodes)
+                space->freeState(v.state);
+        }
+}
+
+TEST(BeliefNeighborsTest, EmptyIndexAndBadCellSize)
+{
+    auto space = makeSpace(2, 2, "wasserstein");
+    BeliefNeighbors<Node *> index(space.get(), 1.0);
+    ob::State *q = space->allocState();
+    Node *got = nullptr;
+    double dist = 0.0;
+    EXPECT_FALSE(index.nearest(q, got));
+    EXPECT_FALSE(index.nearestWithin(q, 1.0, got, dist));
+    EXPECT_EQ(index.size(), 0u);
+    space->freeState(q);
+    EXPECT_THROW(BeliefNeighbors<Node *>(space.get(), 0.0), std::invalid_argument);
+}
+} // namespace
