@@ -14,8 +14,6 @@
 #include "gbt/risk/BeliefValidityChecker.h"
 #include "gbt/risk/Checkers.h"
 
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <benchmark/benchmark.h>
 #include <map>
 #include <memory>
@@ -97,30 +95,8 @@ void BM_W2TraceSqrtGeneral(benchmark::State &state)
 }
 BENCHMARK(BM_W2TraceSqrtGeneral)->ArgName("n")->Arg(2)->Arg(3)->Arg(6);
 
-/// tr((P1^1/2 P2 P1^1/2)^1/2) for n = 3 as gbt computed it before the invariant form (fixed-size
-/// Cholesky and Eigen's iterative 3x3 self-adjoint eigen solver), for comparison in one run with
-/// BM_W2TraceSqrt3 (the invariants of P1 P2 and a monotone Newton iteration).
-void BM_W2TraceSqrt3_EigenSolver(benchmark::State &state)
-{
-    const BeliefPairs pairs(3, 14);
-    std::size_t i = 0;
-    for (auto _ : state)
-    {
-        const std::size_t k = i++ & kMask;
-        const Eigen::Map<const Eigen::Matrix3d> A(pairs.P1(k)), B(pairs.P2(k));
-        const Eigen::LLT<Eigen::Matrix3d> llt(A);
-        const Eigen::Matrix3d L = llt.matrixL();
-        const Eigen::Matrix3d M = L.transpose() * B * L;
-        const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(M, Eigen::EigenvaluesOnly).eigenvalues();
-        double t = std::sqrt(std::max(0.0, ev[0])) + std::sqrt(std::max(0.0, ev[1])) + std::sqrt(std::max(0.0, ev[2]));
-        benchmark::DoNotOptimize(t);
-    }
-    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
-}
-BENCHMARK(BM_W2TraceSqrt3_EigenSolver);
-
-/// WassersteinMetric::traceSqrtProduct for n = 3 (invariants and Newton) and n = 6 (fixed-size
-/// eigen solver): compare with BM_W2TraceSqrt3_EigenSolver and BM_W2TraceSqrtGeneral/n:6.
+/// WassersteinMetric::traceSqrtProduct for n = 6 (fixed-size eigen solver): compare with
+/// BM_W2TraceSqrtGeneral/n:6 (the dynamic-size path that n = 6 took before).
 void BM_W2TraceSqrt(benchmark::State &state)
 {
     const auto n = static_cast<unsigned>(state.range(0));
@@ -134,7 +110,7 @@ void BM_W2TraceSqrt(benchmark::State &state)
     }
     state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
-BENCHMARK(BM_W2TraceSqrt)->ArgName("n")->Arg(3)->Arg(6);
+BENCHMARK(BM_W2TraceSqrt)->ArgName("n")->Arg(6);
 
 /// BeliefStateSpace::distance: Sigma + Lambda of both states, then W2 (what GNAT calls).
 void BM_BeliefSpaceDistance(benchmark::State &state)
@@ -630,8 +606,8 @@ void BM_NearestBelief_Grid(benchmark::State &state)
     }
     state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
     state.counters["nodes"] = static_cast<double>(index.size());
-    state.counters["distances_per_query"] =
-        static_cast<double>(index.distanceEvaluations()) / static_cast<double>(std::max<std::int64_t>(1, state.iterations()));
+    state.counters["distances_per_query"] = static_cast<double>(index.distanceEvaluations()) /
+                                            static_cast<double>(std::max<std::int64_t>(1, state.iterations()));
     const auto &si = bench::narrowPassageProblem().spaceInformation();
     for (auto *q : queries)
         si->freeState(q);

@@ -26,68 +26,7 @@ template <int N> double traceSqrtProductFixed(const double *P1, const double *P2
     return s;
 }
 
-/// Adjugate of a symmetric 3x3 matrix as its 6 distinct entries (00, 11, 22, 01, 02, 12).
-void adjugate3(const double *P, double *A)
-{
-    const double a = P[0], b = P[3], c = P[6], d = P[4], e = P[7], f = P[8];
-    A[0] = d * f - e * e;
-    A[1] = a * f - c * c;
-    A[2] = a * d - b * b;
-    A[3] = c * e - b * f;
-    A[4] = b * e - c * d;
-    A[5] = b * c - a * e;
-}
 } // namespace
-
-double WassersteinMetric::traceSqrtProduct3(const double *P1, const double *P2)
-{
-    // The eigenvalues l_i >= 0 of M = P1 P2 enter only through its invariants t = tr M = <P1, P2>,
-    // q = e2(M) = <adj P1, adj P2> (Cauchy-Binet) and r = sqrt(det M). With s = sum sqrt(l_i) and
-    // u = sum_{i<j} sqrt(l_i l_j): s^2 = t + 2u and u^2 = q + 2 r s, so s is the largest root of
-    // f(s) = ((s^2 - t) / 2)^2 - q - 2 r s. f is convex on [sqrt t, inf), f(sqrt t) <= 0, and
-    // s0 = sqrt(t + 2 sqrt(q + 2 r sqrt(3t))) >= s (as s <= sqrt(3t)): Newton's iteration from s0
-    // decreases monotonically to s. No eigen solver, no square root of a matrix.
-    double A1[6], A2[6];
-    adjugate3(P1, A1);
-    adjugate3(P2, A2);
-    const double t = P1[0] * P2[0] + P1[4] * P2[4] + P1[8] * P2[8] +
-                     2.0 * (P1[3] * P2[3] + P1[6] * P2[6] + P1[7] * P2[7]);
-    const double q = A1[0] * A2[0] + A1[1] * A2[1] + A1[2] * A2[2] + 2.0 * (A1[3] * A2[3] + A1[4] * A2[4] + A1[5] * A2[5]);
-    const double det1 = P1[0] * A1[0] + P1[3] * A1[3] + P1[6] * A1[4];
-    const double det2 = P2[0] * A2[0] + P2[3] * A2[3] + P2[6] * A2[4];
-    if (!(t > 0.0))
-        return 0.0;
-    const double r = std::sqrt(std::max(0.0, det1 * det2));
-    const double qp = std::max(0.0, q);
-    double s = std::sqrt(t + 2.0 * std::sqrt(qp + 2.0 * r * std::sqrt(3.0 * t)));
-    for (int it = 0; it < 32; ++it)
-    {
-        const double h = 0.5 * (s * s - t);
-        const double f = h * h - qp - 2.0 * r * s;
-        const double df = 2.0 * h * s - 2.0 * r;
-        if (!(f > 0.0) || !(df > 0.0))
-            break;
-        const double step = f / df;
-        s -= step;
-        if (step <= 1e-15 * s)
-            break;
-    }
-    return std::max(s, std::sqrt(t));
-}
-
-double WassersteinMetric::traceSqrtProductGeneral(const double *P1, const double *P2, unsigned n)
-{
-    // eig(P1 P2) = eig(L^T P2 L) with P1 = L L^T, a symmetric PSD matrix.
-    const Eigen::Map<const Eigen::MatrixXd> A(P1, n, n), B(P2, n, n);
-    const Eigen::LLT<Eigen::MatrixXd> llt(A);
-    const Eigen::MatrixXd L = llt.matrixL();
-    const Eigen::MatrixXd M = L.transpose() * B * L;
-    const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M, Eigen::EigenvaluesOnly).eigenvalues();
-    double s = 0.0;
-    for (Eigen::Index i = 0; i < ev.size(); ++i)
-        s += std::sqrt(std::max(0.0, ev[i]));
-    return s;
-}
 
 double WassersteinMetric::traceSqrtProduct(const double *P1, const double *P2, unsigned n)
 {
@@ -98,8 +37,11 @@ double WassersteinMetric::traceSqrtProduct(const double *P1, const double *P2, u
         const double det = (P1[0] * P1[3] - P1[1] * P1[2]) * (P2[0] * P2[3] - P2[1] * P2[2]);
         return std::sqrt(std::max(0.0, tr + 2.0 * std::sqrt(std::max(0.0, det))));
     }
+    // n = 3: the iterative solver, not computeDirect()'s closed form, which loses up to 1e-5
+    // relative accuracy on ill-conditioned products (and a closed form from the invariants of
+    // P1 P2 with a Newton root, tried, up to 2e-9 on kappa = 1e6 correlated pairs).
     if (n == 3)
-        return traceSqrtProduct3(P1, P2);
+        return traceSqrtProductFixed<3>(P1, P2);
     if (n == 4)
         return traceSqrtProductFixed<4>(P1, P2);
     if (n == 6)

@@ -23,12 +23,12 @@ struct BeliefSST::Motion
     Motion *parent{nullptr};
     unsigned numChildren{0};
     double cost{0.0};
-    double risk{0.0}; // sum of the per-step collision bounds from the root (path-wise risk only)
+    double risk{0.0};       // sum of the per-step collision bounds from the root (path-wise risk only)
     double sigmaTrace{0.0}; // tr Sigma of the state (estimation error; witness dominance only)
     double totalTrace{0.0}; // tr (Sigma + Lambda) of the state (certain selection only)
     bool inactive{false};
-    std::size_t index{0};      // position in allMotions_
-    std::uint32_t handle{0};   // in nn_ while active
+    std::size_t index{0};    // position in allMotions_
+    std::uint32_t handle{0}; // in nn_ while active
 };
 
 struct BeliefSST::Witness
@@ -111,7 +111,8 @@ void BeliefSST::setup()
     if (space == nullptr)
         throw ompl::Exception(getName(), "needs a BeliefStateSpace");
     if (!nn_ || nn_->size() == 0)
-        nn_ = std::make_unique<belief::BeliefNeighbors<Motion *>>(space, selectionRadius_ > 0.0 ? selectionRadius_ : 1.0);
+        nn_ =
+            std::make_unique<belief::BeliefNeighbors<Motion *>>(space, selectionRadius_ > 0.0 ? selectionRadius_ : 1.0);
     if (!witnesses_ || witnesses_->size() == 0)
         witnesses_ =
             std::make_unique<belief::BeliefNeighbors<Witness *>>(space, pruningRadius_ > 0.0 ? pruningRadius_ : 1.0);
@@ -160,12 +161,12 @@ BeliefSST::Motion *BeliefSST::selectNode(const ompl::base::State *sample)
     if (certainSelection_ > 0.0 && rng_.uniform01() < certainSelection_)
     {
         if (nn_->bestWithin(
-                sample, selectionRadius_, [](const Motion *a, const Motion *b) { return a->totalTrace < b->totalTrace; },
-                best))
+                sample, selectionRadius_,
+                [](const Motion *a, const Motion *b) { return a->totalTrace < b->totalTrace; }, best))
             return best;
     }
-    else if (nn_->bestWithin(sample, selectionRadius_,
-                             [](const Motion *a, const Motion *b) { return a->cost < b->cost; }, best))
+    else if (nn_->bestWithin(
+                 sample, selectionRadius_, [](const Motion *a, const Motion *b) { return a->cost < b->cost; }, best))
         return best;
     return nn_->nearest(sample, best) ? best : nullptr;
 }
@@ -393,8 +394,8 @@ ompl::base::PlannerStatus BeliefSST::solve(const ompl::base::PlannerTerminationC
         addActive(candidate);
 
         std::vector<Motion *> pruned;
-        auto kept = std::partition(w->reps.begin(), w->reps.end(),
-                                   [&](const Motion *r) { return !dominates(candidate, r); });
+        auto kept =
+            std::partition(w->reps.begin(), w->reps.end(), [&](const Motion *r) { return !dominates(candidate, r); });
         pruned.assign(kept, w->reps.end());
         w->reps.erase(kept, w->reps.end());
         w->reps.push_back(candidate);

@@ -170,8 +170,8 @@ TEST(BeliefNeighborsTest, QueriesEqualALinearScan)
                     if (d <= r && (cheapest == nullptr || v.cost < cheapest->cost))
                         cheapest = &v;
                 }
-                const std::string where = std::to_string(c.n) + c.metric + " cell " + std::to_string(cell) +
-                                          " trial " + std::to_string(trial);
+                const std::string where = std::to_string(c.n) + c.metric + " cell " + std::to_string(cell) + " trial " +
+                                          std::to_string(trial);
                 Node *got = nullptr;
                 double dist = 0.0;
                 EXPECT_EQ(index.nearestWithin(q, r, got, dist), nearestIn != nullptr) << where;
@@ -184,7 +184,8 @@ TEST(BeliefNeighborsTest, QueriesEqualALinearScan)
                 ASSERT_TRUE(index.nearest(q, got)) << where;
                 EXPECT_EQ(space->distance(q, got->state), dAll) << where;
                 got = nullptr;
-                EXPECT_EQ(index.bestWithin(q, r, [](const Node *a, const Node *b) { return a->cost < b->cost; }, got),
+                EXPECT_EQ(index.bestWithin(
+                              q, r, [](const Node *a, const Node *b) { return a->cost < b->cost; }, got),
                           cheapest != nullptr)
                     << where;
                 if (cheapest != nullptr)

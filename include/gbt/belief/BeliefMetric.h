@@ -45,9 +45,8 @@ using BeliefMetricPtr = std::shared_ptr<const BeliefMetric>;
 /// W2 = sqrt(|mu1 - mu2|^2 + tr P1 + tr P2 - 2 tr((P1^1/2 P2 P1^1/2)^1/2)), a metric on
 /// Gaussians (Givens and Shortt 1984), unlike the squared form printed in the paper.
 /// tr((P1^1/2 P2 P1^1/2)^1/2) = sum_i sqrt(eig_i(P1 P2)) is computed in closed form for n = 2,
-/// from the invariants of P1 P2 and a monotone Newton iteration for n = 3 (no eigen solver), with a
-/// fixed-size self-adjoint eigen solver on L^T P2 L (P1 = L L^T) for n = 4 and 6, and with a
-/// general self-adjoint eigen solver otherwise.
+/// with a fixed-size self-adjoint eigen solver on L^T P2 L (P1 = L L^T) for n = 3, 4 and 6, and
+/// with a general self-adjoint eigen solver otherwise.
 class WassersteinMetric : public BeliefMetric
 {
 public:
@@ -58,9 +57,6 @@ public:
                     unsigned n) const override;
     /// \brief tr((P1^1/2 P2 P1^1/2)^1/2) by the fastest path for n.
     static double traceSqrtProduct(const double *P1, const double *P2, unsigned n);
-    /// \brief tr((P1^1/2 P2 P1^1/2)^1/2) for n = 3 from the invariants tr, e2 and det of P1 P2
-    /// (symmetric PSD 3x3 inputs, column-major).
-    static double traceSqrtProduct3(const double *P1, const double *P2);
     /// \brief tr((P1^1/2 P2 P1^1/2)^1/2) by the general eigen-solver path (any n).
     static double traceSqrtProductGeneral(const double *P1, const double *P2, unsigned n);
     /// \brief n + 1: the mean and sqrt(tr P).

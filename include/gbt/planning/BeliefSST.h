@@ -31,9 +31,10 @@ namespace gbt::planning
 /// is marked inactive, leaves the nearest-neighbour structure, and inactive leaves are deleted up
 /// the tree. Nodes and witnesses are indexed by belief::BeliefNeighbors (a grid over the means
 /// with the metric's lower-bound key), whose queries are exact; the best-near selection evaluates
-/// the metric only for nodes cheaper than the best one found so far. The motion cost is the workspace mean path length summed over every propagation
-/// step, and the chance constraint is checked after every step. Progress properties: "best cost",
-/// "time to first solution", "iterations", "tree size".
+/// the metric only for nodes cheaper than the best one found so far. The motion cost is the
+/// workspace mean path length summed over every propagation step, and the chance constraint is
+/// checked after every step. Progress properties: "best cost", "time to first solution",
+/// "iterations", "tree size".
 class BeliefSST : public ompl::base::Planner, public PlannerStatistics
 {
 public:
@@ -147,8 +148,8 @@ private:
     const ompl::control::SpaceInformation *siC_;
     std::unique_ptr<belief::BeliefNeighbors<Motion *>> nn_;         // the active nodes
     std::unique_ptr<belief::BeliefNeighbors<Witness *>> witnesses_; // owned witnesses
-    std::vector<Motion *> allMotions_; // owned: the tree's nodes, active and inactive
-    std::size_t activeCount_{0};       // active nodes
+    std::vector<Motion *> allMotions_;                              // owned: the tree's nodes, active and inactive
+    std::size_t activeCount_{0};                                    // active nodes
     ompl::control::DirectedControlSamplerPtr controlSampler_;
     ompl::base::StateSamplerPtr sampler_;
     ompl::base::OptimizationObjectivePtr opt_;
