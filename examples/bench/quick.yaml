@@ -1,6 +1,8 @@
 # A small study that runs in a few minutes on 2 cores: the 2D environments, four of Table I's
 # configurations, 8 runs of 3 s each (3 x 4 x 8 = 96 runs, under 3 minutes on 2 cores).
 #   build/gbt bench examples/bench/quick.yaml --out-dir bench-quick
+# RRBT stays in as the baseline: the env2 ratio is RRBT's median time to first solution over that
+# of "B-SST (W2, 0.2 p_bias)" on env2_narrow_passage (both in table.md of the same run).
 name: quick
 time: 3
 runs: 8
