@@ -25,8 +25,21 @@ template <int N> double traceSqrtProductFixed(const double *P1, const double *P2
         s += std::sqrt(std::max(0.0, ev[i]));
     return s;
 }
-
 } // namespace
+
+double WassersteinMetric::traceSqrtProductGeneral(const double *P1, const double *P2, unsigned n)
+{
+    // eig(P1 P2) = eig(L^T P2 L) with P1 = L L^T, a symmetric PSD matrix.
+    const Eigen::Map<const Eigen::MatrixXd> A(P1, n, n), B(P2, n, n);
+    const Eigen::LLT<Eigen::MatrixXd> llt(A);
+    const Eigen::MatrixXd L = llt.matrixL();
+    const Eigen::MatrixXd M = L.transpose() * B * L;
+    const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M, Eigen::EigenvaluesOnly).eigenvalues();
+    double s = 0.0;
+    for (Eigen::Index i = 0; i < ev.size(); ++i)
+        s += std::sqrt(std::max(0.0, ev[i]));
+    return s;
+}
 
 double WassersteinMetric::traceSqrtProduct(const double *P1, const double *P2, unsigned n)
 {
