@@ -4,6 +4,7 @@
 #include "common.h"
 
 #include "gbt/belief/BeliefMetric.h"
+#include "gbt/belief/BeliefNeighbors.h"
 #include "gbt/belief/BeliefStateSpace.h"
 #include "gbt/belief/CovarianceSampler.h"
 #include "gbt/geometry/ConvexPolytope.h"
@@ -92,7 +93,24 @@ void BM_W2TraceSqrtGeneral(benchmark::State &state)
     }
     state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
-BENCHMARK(BM_W2TraceSqrtGeneral)->ArgName("n")->Arg(2)->Arg(3);
+BENCHMARK(BM_W2TraceSqrtGeneral)->ArgName("n")->Arg(2)->Arg(3)->Arg(6);
+
+/// WassersteinMetric::traceSqrtProduct for n = 6 (fixed-size eigen solver): compare with
+/// BM_W2TraceSqrtGeneral/n:6 (the dynamic-size path that n = 6 took before).
+void BM_W2TraceSqrt(benchmark::State &state)
+{
+    const auto n = static_cast<unsigned>(state.range(0));
+    const BeliefPairs pairs(n, 11 + n);
+    std::size_t i = 0;
+    for (auto _ : state)
+    {
+        const std::size_t k = i++ & kMask;
+        double t = belief::WassersteinMetric::traceSqrtProduct(pairs.P1(k), pairs.P2(k), n);
+        benchmark::DoNotOptimize(t);
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK(BM_W2TraceSqrt)->ArgName("n")->Arg(6);
 
 /// BeliefStateSpace::distance: Sigma + Lambda of both states, then W2 (what GNAT calls).
 void BM_BeliefSpaceDistance(benchmark::State &state)
@@ -558,4 +576,41 @@ BENCHMARK_TEMPLATE(BM_NearestBelief, ompl::NearestNeighborsLinear<ompl::base::St
     ->ArgName("nodes")
     ->Arg(10000)
     ->Arg(100000);
+
+/// belief::BeliefNeighbors (grid over the means, W2 lower-bound keys, exact) on the same beliefs and
+/// queries as BM_NearestBelief_GNAT: nearest() and, as belief-SST's witness search does,
+/// nearestWithin(1) (state.range(1) = 1).
+void BM_NearestBelief_Grid(benchmark::State &state)
+{
+    const auto nodes = static_cast<std::size_t>(state.range(0));
+    const bool withinOne = state.range(1) == 1;
+    const auto &space = bench::narrowPassageProblem().beliefSpace();
+    static std::map<std::size_t, std::vector<ompl::base::State *>> cache;
+    auto &states = cache[nodes];
+    if (states.empty())
+        states = sampledBeliefs(nodes, 71);
+    belief::BeliefNeighbors<ompl::base::State *> index(space.get(), withinOne ? 1.0 : 5.0);
+    for (auto *s : states)
+        index.add(s, s);
+    const auto queries = sampledBeliefs(kInputs, 73);
+    std::size_t i = 0;
+    for (auto _ : state)
+    {
+        ompl::base::State *r = nullptr;
+        double d = 0.0;
+        if (withinOne)
+            index.nearestWithin(queries[i++ & kMask], 1.0, r, d);
+        else
+            index.nearest(queries[i++ & kMask], r);
+        benchmark::DoNotOptimize(r);
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+    state.counters["nodes"] = static_cast<double>(index.size());
+    state.counters["distances_per_query"] = static_cast<double>(index.distanceEvaluations()) /
+                                            static_cast<double>(std::max<std::int64_t>(1, state.iterations()));
+    const auto &si = bench::narrowPassageProblem().spaceInformation();
+    for (auto *q : queries)
+        si->freeState(q);
+}
+BENCHMARK(BM_NearestBelief_Grid)->ArgNames({"nodes", "within1"})->Args({10000, 0})->Args({100000, 0})->Args({10000, 1});
 } // namespace

@@ -8,6 +8,25 @@
 
 namespace gbt::belief
 {
+namespace
+{
+/// tr((P1^1/2 P2 P1^1/2)^1/2) for a fixed n: Cholesky P1 = L L^T and the eigenvalues of the
+/// symmetric L^T P2 L (the same spectrum as P1 P2) by Eigen's fixed-size iterative solver (no heap).
+template <int N> double traceSqrtProductFixed(const double *P1, const double *P2)
+{
+    using Matrix = Eigen::Matrix<double, N, N>;
+    const Eigen::Map<const Matrix> A(P1), B(P2);
+    const Eigen::LLT<Matrix> llt(A);
+    const Matrix L = llt.matrixL();
+    const Matrix M = L.transpose() * B * L;
+    const auto ev = Eigen::SelfAdjointEigenSolver<Matrix>(M, Eigen::EigenvaluesOnly).eigenvalues();
+    double s = 0.0;
+    for (int i = 0; i < N; ++i)
+        s += std::sqrt(std::max(0.0, ev[i]));
+    return s;
+}
+} // namespace
+
 double WassersteinMetric::traceSqrtProductGeneral(const double *P1, const double *P2, unsigned n)
 {
     // eig(P1 P2) = eig(L^T P2 L) with P1 = L L^T, a symmetric PSD matrix.
@@ -31,18 +50,15 @@ double WassersteinMetric::traceSqrtProduct(const double *P1, const double *P2, u
         const double det = (P1[0] * P1[3] - P1[1] * P1[2]) * (P2[0] * P2[3] - P2[1] * P2[2]);
         return std::sqrt(std::max(0.0, tr + 2.0 * std::sqrt(std::max(0.0, det))));
     }
+    // n = 3: the iterative solver, not computeDirect()'s closed form, which loses up to 1e-5
+    // relative accuracy on ill-conditioned products (and a closed form from the invariants of
+    // P1 P2 with a Newton root, tried, up to 2e-9 on kappa = 1e6 correlated pairs).
     if (n == 3)
-    {
-        const Eigen::Map<const Eigen::Matrix3d> A(P1), B(P2);
-        const Eigen::LLT<Eigen::Matrix3d> llt(A);
-        const Eigen::Matrix3d L = llt.matrixL();
-        const Eigen::Matrix3d M = L.transpose() * B * L;
-        // The iterative solver on a fixed 3x3 (no heap): computeDirect()'s closed form loses
-        // up to 1e-5 relative accuracy on ill-conditioned products.
-        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(M, Eigen::EigenvaluesOnly);
-        const Eigen::Vector3d ev = es.eigenvalues();
-        return std::sqrt(std::max(0.0, ev[0])) + std::sqrt(std::max(0.0, ev[1])) + std::sqrt(std::max(0.0, ev[2]));
-    }
+        return traceSqrtProductFixed<3>(P1, P2);
+    if (n == 4)
+        return traceSqrtProductFixed<4>(P1, P2);
+    if (n == 6)
+        return traceSqrtProductFixed<6>(P1, P2);
     return traceSqrtProductGeneral(P1, P2, n);
 }
 
@@ -58,6 +74,22 @@ double WassersteinMetric::distance(const double *mu1, const double *P1, const do
     }
     d2 -= 2.0 * traceSqrtProduct(P1, P2, n);
     return std::sqrt(std::max(0.0, d2));
+}
+
+void WassersteinMetric::key(const double *mu, const double *P, unsigned n, double *k) const
+{
+    double tr = 0.0;
+    for (unsigned i = 0; i < n; ++i)
+    {
+        k[i] = mu[i];
+        tr += P[i * (n + 1)];
+    }
+    k[n] = std::sqrt(std::max(0.0, tr));
+}
+
+void EuclideanMetric::key(const double *mu, const double *, unsigned n, double *k) const
+{
+    std::copy(mu, mu + n, k);
 }
 
 double EuclideanMetric::distance(const double *mu1, const double *, const double *mu2, const double *, unsigned n) const
