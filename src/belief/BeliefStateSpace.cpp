@@ -120,13 +120,12 @@ bool BeliefStateSpace::satisfiesBounds(const ompl::base::State *state) const
 
 void BeliefStateSpace::copyState(ompl::base::State *destination, const ompl::base::State *source) const
 {
-    std::memcpy(destination->as<StateType>()->values, source->as<StateType>()->values,
-                (n_ + 2 * n_ * n_) * sizeof(double));
+    std::memcpy(destination->as<StateType>()->values, source->as<StateType>()->values, valueCount(n_) * sizeof(double));
 }
 
 unsigned int BeliefStateSpace::getSerializationLength() const
 {
-    return (n_ + 2 * n_ * n_) * sizeof(double);
+    return valueCount(n_) * sizeof(double);
 }
 
 void BeliefStateSpace::serialize(void *serialization, const ompl::base::State *state) const
@@ -174,7 +173,7 @@ double BeliefStateSpace::distance(const ompl::base::State *state1, const ompl::b
 bool BeliefStateSpace::equalStates(const ompl::base::State *state1, const ompl::base::State *state2) const
 {
     const double *a = state1->as<StateType>()->values, *b = state2->as<StateType>()->values;
-    for (unsigned i = 0; i < n_ + 2 * n_ * n_; ++i)
+    for (unsigned i = 0; i < valueCount(n_); ++i)
         if (std::abs(a[i] - b[i]) > 1e-12)
             return false;
     return true;
@@ -185,7 +184,7 @@ void BeliefStateSpace::interpolate(const ompl::base::State *from, const ompl::ba
 {
     const double *a = from->as<StateType>()->values, *b = to->as<StateType>()->values;
     double *r = state->as<StateType>()->values;
-    for (unsigned i = 0; i < n_ + 2 * n_ * n_; ++i)
+    for (unsigned i = 0; i < valueCount(n_); ++i)
         r[i] = a[i] + t * (b[i] - a[i]);
 }
 
@@ -197,7 +196,7 @@ ompl::base::StateSamplerPtr BeliefStateSpace::allocDefaultStateSampler() const
 ompl::base::State *BeliefStateSpace::allocState() const
 {
     auto *s = new StateType();
-    s->values = new double[n_ + 2 * n_ * n_]();
+    s->values = new double[valueCount(n_)]();
     for (unsigned i = 0; i < n_; ++i)
         s->sigma(n_)[i * (n_ + 1)] = 1.0;
     return s;
@@ -251,6 +250,8 @@ void BeliefStateSampler::sampleCovariance(ompl::base::State *state)
     auto *s = state->as<BeliefStateSpace::StateType>();
     covariance_.sample(rng_, s->sigma(n));
     std::fill(s->lambda(n), s->lambda(n) + n * n, 0.0);
+    s->missCharge(n) = 0.0;
+    s->missHere(n) = 0.0;
 }
 
 void BeliefStateSampler::sampleUniform(ompl::base::State *state)

@@ -21,6 +21,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace gbt::io
 {
@@ -300,6 +301,16 @@ planning::PlanState stateFromJson(const Json &j, const std::string &key)
     s.sigma = matrix(member(j, key, "sigma"), join(key, "sigma"));
     s.lambda = matrix(member(j, key, "lambda"), join(key, "lambda"));
     s.collisionBound = number(member(j, key, "collision_bound"), join(key, "collision_bound"));
+    // Optional (plan files written before missed measurements were charged): unknown flags.
+    if (j.contains("measured"))
+        s.measured = boolean(j["measured"], join(key, "measured"));
+    for (const auto &[name, value] : {std::pair{"miss_bound", &s.missBound}, std::pair{"miss_charge", &s.missCharge}})
+        if (j.contains(name))
+        {
+            *value = number(j[name], join(key, name));
+            if (!(*value >= 0.0 && *value <= 1.0))
+                bad(join(key, name), "must be a probability bound in [0, 1]");
+        }
     const Eigen::Index n = s.mean.size();
     if (s.sigma.rows() != n || s.sigma.cols() != n)
     {
@@ -366,6 +377,13 @@ std::string planToJson(const planning::Plan &plan)
             throw std::runtime_error("plan file: non-finite value in '" + key + ".collision_bound'");
         }
         js["collision_bound"] = s.collisionBound;
+        js["measured"] = s.measured;
+        if (!(s.missBound >= 0.0 && s.missBound <= 1.0) || !(s.missCharge >= 0.0 && s.missCharge <= 1.0))
+        {
+            throw std::runtime_error("plan file: miss bound outside [0, 1] in '" + key + "'");
+        }
+        js["miss_bound"] = s.missBound;
+        js["miss_charge"] = s.missCharge;
         states.push_back(std::move(js));
     }
     j["states"] = std::move(states);
@@ -384,6 +402,7 @@ std::string planToJson(const planning::Plan &plan)
     j["goal_miss_bound"] = scalarToJson(plan.goalMissBound);
     j["max_collision_bound"] = scalarToJson(plan.maxCollisionBound);
     j["path_collision_bound"] = scalarToJson(plan.pathCollisionBound);
+    j["miss_bound"] = scalarToJson(plan.missBound);
     j["risk"] = plan.pathRisk ? "path" : "per_step";
 
     Json history = Json::array();
@@ -439,6 +458,7 @@ planning::Plan planFromJson(const std::string &json)
     {
         const std::string key = indexed("states", i);
         plan.states.push_back(stateFromJson(states[i], key));
+        plan.measurementsKnown = plan.measurementsKnown && states[i].contains("measured");
         if (plan.states.back().mean.size() != plan.states.front().mean.size())
         {
             bad(key + ".mean", "has " + std::to_string(plan.states.back().mean.size()) +
@@ -472,6 +492,9 @@ planning::Plan planFromJson(const std::string &json)
     // Optional (plan files written before path-wise risk existed): default per-step, bound unknown.
     const auto pathBound = j.find("path_collision_bound");
     plan.pathCollisionBound = pathBound != j.end() ? nullableNumber(*pathBound, "path_collision_bound", nan) : nan;
+    const auto miss = j.find("miss_bound");
+    plan.missBound = miss != j.end() ? nullableNumber(*miss, "miss_bound", nan)
+                                     : (plan.states.empty() ? 0.0 : plan.states.back().missCharge);
     const auto risk = j.find("risk");
     if (risk != j.end())
     {

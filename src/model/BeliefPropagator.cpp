@@ -41,7 +41,8 @@ void BeliefPropagator::setMeasurements(MeasurementModelPtr measurements)
     measurements_ = std::move(measurements);
 }
 
-template <int N, int M, int P> void BeliefPropagator::stepFixed(const double *in, const double *u, double *out) const
+template <int N, int M, int P>
+void BeliefPropagator::stepFixed(const double *in, const double *u, double *out, StepReport *report) const
 {
     constexpr int kMax = static_cast<int>(belief::kMaxStateDim);
     constexpr int MN = N == Eigen::Dynamic ? kMax : N;
@@ -74,14 +75,19 @@ template <int N, int M, int P> void BeliefPropagator::stepFixed(const double *in
     for (unsigned c = 0; c < d_; ++c)
         for (unsigned r = 0; r < d_; ++r)
             Ppos[r + c * d_] = sigmaPrior(r, c) + lambdaNext(r, c);
-    const Eigen::MatrixXd *Rptr = measurements_->noiseAt(xNext.data(), Ppos, d_);
-    if (Rptr == nullptr)
+    const int region = measurements_->regionAt(xNext.data(), Ppos, d_);
+    if (report != nullptr)
+    {
+        report->region = region;
+        report->missBound = region < 0 ? 0.0 : measurements_->missBound(region, xNext.data(), Ppos, d_);
+    }
+    if (region < 0)
     {
         sigmaNext = sigmaPrior;
     }
     else
     {
-        const CMap Rd(Rptr->data(), p, p);
+        const CMap Rd(measurements_->regions()[static_cast<std::size_t>(region)].R.data(), p, p);
         const MatPP R = Rd;
         const MatPN CS = C * sigmaPrior; // C Sigma-
         const MatPP S = CS * C.transpose() + R;
@@ -100,18 +106,29 @@ template <int N, int M, int P> void BeliefPropagator::stepFixed(const double *in
     Eigen::Map<Eigen::Matrix<double, N, N>>(out + n + n * n, n, n) = 0.5 * (lambdaNext + lambdaNext.transpose());
 }
 
-void BeliefPropagator::step(const double *in, const double *u, double *out) const
+void BeliefPropagator::step(const double *in, const double *u, double *out, StepReport *report) const
 {
     if (n_ == 2 && m_ == 2 && p_ == 2)
-        stepFixed<2, 2, 2>(in, u, out);
+        stepFixed<2, 2, 2>(in, u, out, report);
     else if (n_ == 3 && m_ == 3 && p_ == 3)
-        stepFixed<3, 3, 3>(in, u, out);
+        stepFixed<3, 3, 3>(in, u, out, report);
     else if (n_ == 4 && m_ == 2 && p_ == 2)
-        stepFixed<4, 2, 2>(in, u, out);
+        stepFixed<4, 2, 2>(in, u, out, report);
     else if (n_ == 6 && m_ == 3 && p_ == 3)
-        stepFixed<6, 3, 3>(in, u, out);
+        stepFixed<6, 3, 3>(in, u, out, report);
     else
-        stepFixed<Eigen::Dynamic, Eigen::Dynamic, Eigen::Dynamic>(in, u, out);
+        stepFixed<Eigen::Dynamic, Eigen::Dynamic, Eigen::Dynamic>(in, u, out, report);
+}
+
+void BeliefPropagator::advance(const double *in, const double *u, double *out, StepReport *report) const
+{
+    const unsigned k = belief::BeliefStateSpace::beliefValueCount(n_);
+    const double charge = in[k] + in[k + 1]; // read before out (which may alias in) is written
+    StepReport local;
+    StepReport &r = report != nullptr ? *report : local;
+    step(in, u, out, &r);
+    out[k] = std::min(1.0, charge);
+    out[k + 1] = r.missBound;
 }
 
 void BeliefPropagator::setSegmentObstacles(std::shared_ptr<const geometry::CollisionWorld> world)
@@ -141,7 +158,7 @@ void BeliefPropagator::propagate(const ompl::base::State *state, const ompl::con
         const double *in = k == 0 ? from->values : to->values;
         if (segmentWorld_)
             std::copy(in, in + d_, previous);
-        step(in, u, to->values);
+        advance(in, u, to->values);
         if (segmentWorld_ && segmentWorld_->segmentHits(previous, to->values))
         {
             std::fill(to->values, to->values + n_, std::numeric_limits<double>::quiet_NaN());

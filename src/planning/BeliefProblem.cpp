@@ -399,11 +399,12 @@ Plan BeliefProblem::makePlan(const ompl::control::PathControl &path) const
     Plan plan;
     const unsigned n = space_->stateDim(), d = space_->workspaceDim(), m = si_->getControlSpace()->getDimension();
     const double dt = scene_.system.dt;
-    std::vector<double> cur(n + 2 * n * n), next(n + 2 * n * n);
+    std::vector<double> cur(belief::BeliefStateSpace::valueCount(n)), next(cur.size());
     const double *s0 = path.getState(0)->as<belief::BeliefStateSpace::StateType>()->values;
     std::copy(s0, s0 + cur.size(), cur.begin());
 
     ompl::base::State *tmp = si_->allocState();
+    bool measured = false; // the step being recorded counts on a measurement
     auto record = [&](unsigned step)
     {
         auto *ts = tmp->as<belief::BeliefStateSpace::StateType>();
@@ -414,6 +415,9 @@ Plan BeliefProblem::makePlan(const ompl::control::PathControl &path) const
         ps.sigma = Eigen::Map<const Eigen::MatrixXd>(cur.data() + n, n, n);
         ps.lambda = Eigen::Map<const Eigen::MatrixXd>(cur.data() + n + n * n, n, n);
         ps.collisionBound = checker_->collisionBound(tmp);
+        ps.missCharge = ts->missCharge(n);
+        ps.missBound = ts->missHere(n);
+        ps.measured = measured;
         if (!checker_->isValid(tmp))
             plan.verified = false;
         plan.maxCollisionBound = std::max(plan.maxCollisionBound, ps.collisionBound);
@@ -430,7 +434,9 @@ Plan BeliefProblem::makePlan(const ompl::control::PathControl &path) const
         plan.controls.push_back({Eigen::Map<const Eigen::VectorXd>(u, m), steps});
         for (unsigned j = 0; j < steps; ++j)
         {
-            propagator_->step(cur.data(), u, next.data());
+            model::StepReport report;
+            propagator_->advance(cur.data(), u, next.data(), &report);
+            measured = report.region >= 0;
             if (propagator_->segmentBlocked(cur.data(), next.data()))
                 plan.verified = false;
             double s2 = 0.0;
@@ -450,8 +456,17 @@ Plan BeliefProblem::makePlan(const ompl::control::PathControl &path) const
     std::copy(cur.begin(), cur.end(), ts->values);
     plan.goalMissBound = goal_->missBound(tmp);
     si_->freeState(tmp);
+    plan.missBound = plan.states.back().missCharge;
+    // The charges must add up: each step's charge is the previous charge plus its miss bound.
+    for (std::size_t k = 1; k < plan.states.size(); ++k)
+    {
+        const PlanState &a = plan.states[k - 1], &b = plan.states[k];
+        if (!(std::abs(b.missCharge - std::min(1.0, a.missCharge + a.missBound)) <= 1e-12) ||
+            (!b.measured && b.missBound != 0.0))
+            plan.verified = false;
+    }
     plan.pathRisk = scene_.pathRisk;
-    if (plan.pathRisk && plan.pathCollisionBound > 1.0 - scene_.pSafe)
+    if (plan.pathRisk && plan.pathCollisionBound + plan.missBound > 1.0 - scene_.pSafe)
         plan.verified = false;
     return plan;
 }

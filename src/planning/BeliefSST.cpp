@@ -268,7 +268,7 @@ ompl::base::PlannerStatus BeliefSST::solve(const ompl::base::PlannerTerminationC
         if (pathRisk_)
         {
             m->risk = riskChecker->collisionBound(m->state);
-            if (m->risk > budget)
+            if (m->risk + riskChecker->missCharge(m->state) > budget)
             {
                 OMPL_ERROR("%s: the start belief alone exceeds the path-wise risk budget", getName().c_str());
                 freeMotion(m);
@@ -343,7 +343,7 @@ ompl::base::PlannerStatus BeliefSST::solve(const ompl::base::PlannerTerminationC
             if (pathRisk_)
             {
                 const double p = riskChecker->collisionBound(next);
-                if (risk + p > budget)
+                if (risk + p + riskChecker->missCharge(next) > budget)
                     break;
                 risk += p;
             }
@@ -534,7 +534,7 @@ BeliefSST::TreeReuseReport BeliefSST::reuseTree(const ompl::base::State *current
             if (valid && pathRisk_)
             {
                 const double p = riskChecker->collisionBound(next);
-                valid = risk + p <= budget;
+                valid = risk + p + riskChecker->missCharge(next) <= budget;
                 risk += p;
             }
             if (!valid)

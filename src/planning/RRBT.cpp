@@ -103,7 +103,7 @@ void RRBT::setup()
     n_ = space->stateDim();
     d_ = space->workspaceDim();
     m_ = sys.controlDim();
-    stateSize_ = n_ + 2 * n_ * n_;
+    stateSize_ = belief::BeliefStateSpace::valueCount(n_); // the belief and its miss accounting
     A_.assign(sys.A.data(), sys.A.data() + sys.A.size());
     B_.assign(sys.B.data(), sys.B.data() + sys.B.size());
     const auto &cb = cspace->getBounds();
@@ -322,7 +322,7 @@ bool RRBT::propagateAlong(const double *state, std::uint32_t e, std::vector<doub
     for (const EdgeControl &c : edges_[e].controls)
         for (unsigned s = 0; s < c.steps; ++s)
         {
-            propagator_->step(cur.data(), c.u.data(), result.data());
+            propagator_->advance(cur.data(), c.u.data(), result.data());
             ++propagationSteps_;
             view.values = result.data();
             if (!si_->isValid(&view))
@@ -369,6 +369,9 @@ std::uint32_t RRBT::append(std::uint32_t v, const double *state, double cost, st
 {
     Vertex &V = vertices_[v];
     const double *sigma = state + n_, *lambda = state + n_ + n_ * n_;
+    // A node dominates only if it also carries no more missed-measurement charge (pending included).
+    const unsigned k = belief::BeliefStateSpace::beliefValueCount(n_);
+    auto missLeq = [k](const double *a, const double *b) { return a[k] + a[k + 1] <= b[k] + b[k + 1]; };
     InsertionEvent event;
     event.vertex = v;
     event.cost = cost;
@@ -376,7 +379,8 @@ std::uint32_t RRBT::append(std::uint32_t v, const double *state, double cost, st
     for (std::uint32_t id : V.nodes)
     {
         const double *s = nodeState(id);
-        if (dominates(s + n_, s + n_ + n_ * n_, nodes_[id].cost, sigma, lambda, cost, n_, epsilon_))
+        if (dominates(s + n_, s + n_ + n_ * n_, nodes_[id].cost, sigma, lambda, cost, n_, epsilon_) &&
+            missLeq(s, state))
         {
             rejected = true;
             break;
@@ -389,7 +393,8 @@ std::uint32_t RRBT::append(std::uint32_t v, const double *state, double cost, st
         for (auto it = V.nodes.begin(); it != V.nodes.end(); ++it)
         {
             const double *s = nodeState(*it);
-            if (dominates(sigma, lambda, cost, s + n_, s + n_ + n_ * n_, nodes_[*it].cost, n_, epsilon_))
+            if (dominates(sigma, lambda, cost, s + n_, s + n_ + n_ * n_, nodes_[*it].cost, n_, epsilon_) &&
+                missLeq(state, s))
             {
                 nodes_[*it].live = false;
                 --liveNodes_;
@@ -655,7 +660,7 @@ ompl::base::PlannerStatus RRBT::solve(const ompl::base::PlannerTerminationCondit
             std::copy(c.u.data(), c.u.data() + m_, u);
             for (unsigned s = 0; s < c.steps; ++s)
             {
-                propagator_->step(cur.data(), u, next.data());
+                propagator_->advance(cur.data(), u, next.data());
                 cur.swap(next);
             }
             path->append(StateView(cur.data()).get(), control, c.steps * dt_);

@@ -84,6 +84,9 @@ ompl::base::ScopedState<> Replanner::plannedBelief(unsigned step) const
     Eigen::Map<Eigen::VectorXd>(b->mean(), n) = ps.mean;
     Eigen::Map<Eigen::MatrixXd>(b->sigma(n), n, n) = ps.sigma;
     Eigen::Map<Eigen::MatrixXd>(b->lambda(n), n, n) = ps.lambda;
+    // The misses already risked on the way here stay charged to every later step.
+    b->missCharge(n) = ps.missCharge;
+    b->missHere(n) = ps.missBound;
     return s;
 }
 

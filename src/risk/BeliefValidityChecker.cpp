@@ -58,7 +58,11 @@ bool BeliefValidityChecker::isValid(const ompl::base::State *state) const
         if (!(v2 >= minSpeed_ * minSpeed_))
             return false;
     }
-    return checker_->isSafe(workspaceMarginal(state, n_, d_));
+    const double charge = missCharge(state);
+    if (charge == 0.0)
+        return checker_->isSafe(workspaceMarginal(state, n_, d_));
+    return charge <= checker_->delta() &&
+           checker_->withinBudget(workspaceMarginal(state, n_, d_), checker_->delta() - charge);
 }
 
 void BeliefValidityChecker::setMinSpeed(double vMin)
@@ -73,5 +77,13 @@ void BeliefValidityChecker::setMinSpeed(double vMin)
 double BeliefValidityChecker::collisionBound(const ompl::base::State *state) const
 {
     return checker_->collisionBound(workspaceMarginal(state, n_, d_));
+}
+} // namespace gbt::risk
+
+namespace gbt::risk
+{
+double BeliefValidityChecker::missCharge(const ompl::base::State *state) const
+{
+    return state->as<belief::BeliefStateSpace::StateType>()->missCharge(n_);
 }
 } // namespace gbt::risk

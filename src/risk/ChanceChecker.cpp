@@ -200,6 +200,11 @@ bool ChanceChecker::isSafe(const WorkspaceBelief &belief) const
     return collisionBound(belief) <= delta_;
 }
 
+bool ChanceChecker::withinBudget(const WorkspaceBelief &belief, double budget) const
+{
+    return collisionBound(belief) <= budget;
+}
+
 namespace
 {
 /// Keeps the face with the smallest t = margin / sqrt(var) without a square root per face:
@@ -283,7 +288,8 @@ ChanceCheckerPtr makeChecker(const std::string &name, ObstacleSetPtr obstacles, 
     if (name == "sum_of_bounds")
     {
         if (obstacles && options.cullingMinParts > 0 && obstacles->size() >= options.cullingMinParts)
-            return std::make_shared<CulledSumOfBoundsChecker>(std::move(obstacles), delta, options.cullingTailShare);
+            return std::make_shared<CulledSumOfBoundsChecker>(std::move(obstacles), delta, options.cullingTailShare,
+                                                              options.cullingMinTailShare);
         return std::make_shared<SumOfBoundsChecker>(std::move(obstacles), delta);
     }
     if (name == "blackmore")

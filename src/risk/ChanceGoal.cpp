@@ -28,7 +28,7 @@ ChanceGoal::ChanceGoal(const ompl::base::SpaceInformationPtr &si, geometry::Conv
 double ChanceGoal::missBound(const ompl::base::State *st) const
 {
     const WorkspaceBelief b = workspaceMarginal(st, n_, d_);
-    double sum = 0.0;
+    double sum = st->as<belief::BeliefStateSpace::StateType>()->missCharge(n_);
     for (unsigned f = 0; f < goal_.numFaces(); ++f)
     {
         const Eigen::VectorXd a = goal_.normals().row(f).transpose();

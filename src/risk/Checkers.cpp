@@ -57,32 +57,49 @@ double SumOfBoundsChecker::collisionBound(const WorkspaceBelief &belief) const
 
 bool SumOfBoundsChecker::isSafe(const WorkspaceBelief &belief) const
 {
+    return withinBudget(belief, delta_);
+}
+
+bool SumOfBoundsChecker::withinBudget(const WorkspaceBelief &belief, double budget) const
+{
     double sum = 0.0;
     for (std::size_t j = 0; j < obstacles_->size(); ++j)
     {
         sum += normalCdf(minStandardisedMargin(j, belief));
-        if (sum > delta_)
+        if (!(sum <= budget))
             return false;
     }
-    return true;
+    return std::min(1.0, sum) <= budget;
 }
 
-CulledSumOfBoundsChecker::CulledSumOfBoundsChecker(ObstacleSetPtr obstacles, double delta, double tailShare)
-  : ChanceChecker(std::move(obstacles), delta), world_(nullptr), alpha_(tailShare * delta), k_(0.0)
+CulledSumOfBoundsChecker::CulledSumOfBoundsChecker(ObstacleSetPtr obstacles, double delta, double tailShare,
+                                                   double minTailShare)
+  : ChanceChecker(std::move(obstacles), delta), world_(nullptr), alpha_(tailShare * delta), k_(0.0), tail0_(0.0)
 {
     if (!(tailShare > 0.0 && tailShare < 1.0))
         throw std::invalid_argument("CulledSumOfBoundsChecker: the culling tail share must lie in (0, 1)");
-    k_ = std::sqrt(chiSquareQuantile(obstacles_->dimension(), 1.0 - alpha_));
+    if (!(minTailShare > 0.0 && minTailShare <= tailShare))
+        throw std::invalid_argument("CulledSumOfBoundsChecker: the minimum tail share must lie in (0, tail share]");
+    const unsigned d = obstacles_->dimension();
+    k_ = std::sqrt(chiSquareQuantile(d, 1.0 - alpha_));
+    // Outside the box mu +- k sqrt(diag P) with probability at most 2 d Phi(-k) (the 2d sides).
+    const double sides = 2.0 * d;
+    tail0_ = std::min(alpha_, sides * normalCdf(-k_));
+    const double floor = minTailShare * delta;
+    for (double t = 0.1 * tail0_; t > floor; t *= 0.1)
+        ladder_.emplace_back(t, -normalQuantile(t / sides));
+    ladder_.emplace_back(floor, -normalQuantile(floor / sides));
     world_ = &obstacles_->world(); // built now, not in the first (possibly concurrent) check
 }
 
-double CulledSumOfBoundsChecker::nearSum(const WorkspaceBelief &belief, double stopAbove, std::size_t &count) const
+double CulledSumOfBoundsChecker::nearSum(const WorkspaceBelief &belief, double k, double stopAbove,
+                                         std::size_t &count) const
 {
     const unsigned d = obstacles_->dimension();
     double lo[3], hi[3];
     for (unsigned r = 0; r < d; ++r)
     {
-        const double h = k_ * std::sqrt(std::max(0.0, belief.P(r, r)));
+        const double h = k * std::sqrt(std::max(0.0, belief.P(r, r)));
         lo[r] = belief.mean[r] - h;
         hi[r] = belief.mean[r] + h;
     }
@@ -98,22 +115,43 @@ double CulledSumOfBoundsChecker::nearSum(const WorkspaceBelief &belief, double s
     return sum;
 }
 
+double CulledSumOfBoundsChecker::bound(const WorkspaceBelief &belief, double budget, bool decideOnly) const
+{
+    // Stopping a sum once it exceeds the budget keeps the answer: the terms are non-negative and
+    // the grown box's parts include the first box's, so every bound then exceeds the budget.
+    const std::size_t all = obstacles_->size();
+    std::size_t count = 0;
+    const double s0 = nearSum(belief, k_, budget, count);
+    if (s0 > budget || count == all)
+        return s0;
+    const double b0 = tail0_ + s0;
+    if (decideOnly && b0 <= budget)
+        return b0;
+    const double target = 0.01 * s0;
+    if (tail0_ <= target)
+        return b0;
+    auto level = ladder_.begin();
+    while (level + 1 != ladder_.end() && level->first > target)
+        ++level;
+    if (!(level->first < tail0_))
+        return b0;
+    const double s1 = nearSum(belief, level->second, budget, count);
+    return std::min(b0, count == all ? s1 : level->first + s1);
+}
+
 double CulledSumOfBoundsChecker::collisionBound(const WorkspaceBelief &belief) const
 {
-    std::size_t count = 0;
-    const double sum = nearSum(belief, std::numeric_limits<double>::infinity(), count);
-    return std::min(1.0, count == obstacles_->size() ? sum : alpha_ + sum);
+    return std::min(1.0, bound(belief, std::numeric_limits<double>::infinity(), false));
 }
 
 bool CulledSumOfBoundsChecker::isSafe(const WorkspaceBelief &belief) const
 {
-    // Stopping once the sum alone exceeds Delta gives the same answer as collisionBound() <= Delta:
-    // the terms are non-negative, so the full sum (with or without alpha) exceeds Delta too.
-    std::size_t count = 0;
-    const double sum = nearSum(belief, delta_, count);
-    if (sum > delta_)
-        return false;
-    return (count == obstacles_->size() ? sum : alpha_ + sum) <= delta_;
+    return withinBudget(belief, delta_);
+}
+
+bool CulledSumOfBoundsChecker::withinBudget(const WorkspaceBelief &belief, double budget) const
+{
+    return std::min(1.0, bound(belief, budget, true)) <= budget;
 }
 
 MonteCarloEstimate clopperPearson(std::size_t hits, std::size_t n, double confidence)

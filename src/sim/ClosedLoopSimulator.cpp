@@ -106,6 +106,25 @@ ClosedLoopSimulator::ClosedLoopSimulator(io::Scene scene, planning::Plan plan)
             throw std::invalid_argument("simulate: plan states do not match the scene's state dimension");
     if (!plan_.states.front().mean.isApprox(scene_.startMean, 1e-9))
         throw std::invalid_argument("simulate: the plan does not start at the scene's start mean");
+    // The steps that count on a measurement: from the plan, or (plan files without the flags)
+    // re-derived with the scene's measurement model from the predicted beliefs of the plan.
+    measured_.assign(plan_.states.size(), 0);
+    const model::MeasurementModel model(scene_.measurementRegions, scene_.measurementMargin);
+    const auto &sys = scene_.system;
+    const Eigen::MatrixXd F = sys.A - sys.B * sys.K;
+    const unsigned d = scene_.workspaceDim();
+    for (std::size_t k = 1; k < plan_.states.size(); ++k)
+    {
+        if (plan_.measurementsKnown)
+        {
+            measured_[k] = plan_.states[k].measured ? 1 : 0;
+            continue;
+        }
+        const planning::PlanState &prev = plan_.states[k - 1];
+        const Eigen::MatrixXd P = sys.A * prev.sigma * sys.A.transpose() + sys.Q + F * prev.lambda * F.transpose();
+        const Eigen::MatrixXd Pw = P.topLeftCorner(d, d);
+        measured_[k] = model.regionAt(plan_.states[k].mean.data(), Pw.data(), d) >= 0 ? 1 : 0;
+    }
     // Mesh obstacles as the obstacles themselves where they are closed solids (point-in-mesh or
     // within the robot radius of the surface), as their sound fallback parts where they are open.
     io::Scene meshes = scene_;
@@ -207,7 +226,7 @@ SimulationReport ClosedLoopSimulator::run(const SimulationOptions &options) cons
                     xnom = A * xnom + B * c.u;
                     xhat = A * xhat + B * u;
                     S = A * S * A.transpose() + Q;
-                    const int reg = regionAt(x.data());
+                    const int reg = measured_[k + 1] != 0 ? regionAt(x.data()) : -1;
                     if (reg >= 0)
                     {
                         const Mat &R = scene_.measurementRegions[static_cast<std::size_t>(reg)].R;

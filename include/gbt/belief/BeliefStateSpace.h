@@ -20,14 +20,21 @@ constexpr unsigned kMaxStateDim = 12;
 /// all in the state frame, contiguous and column-major. The first d mean entries are the
 /// workspace position (d = workspace dimension). Bounds apply to the mean only.
 /// Distances use a BeliefMetric on (mean, Sigma + Lambda).
+///
+/// After the belief come two numbers of missed-measurement accounting (model::BeliefPropagator):
+/// missCharge, a bound on the probability that some measurement the plan counted on at an earlier
+/// step of the branch was missed (charged to this step's chance constraint), and missHere, the
+/// bound for the measurement counted on at this step itself (charged from the next step on).
+/// Both are 0 for samples and fresh states.
 class BeliefStateSpace : public ompl::base::StateSpace
 {
 public:
-    /// \brief A belief: mean, Sigma and Lambda in one array of n + 2 n^2 doubles.
+    /// \brief A belief: mean, Sigma and Lambda in one array of n + 2 n^2 doubles, then the two
+    /// miss-accounting numbers (valueCount(n) doubles in all).
     class StateType : public ompl::base::State
     {
     public:
-        /// \brief The n + 2 n^2 values.
+        /// \brief The valueCount(n) values.
         double *values{nullptr};
         /// \brief Nominal mean (n values).
         double *mean() { return values; }
@@ -41,7 +48,20 @@ public:
         double *lambda(unsigned n) { return values + n + n * n; }
         /// \brief Lambda, column-major n x n, placed after Sigma.
         const double *lambda(unsigned n) const { return values + n + n * n; }
+        /// \brief Bound on P(a measurement counted on before this step was missed), after Lambda.
+        double &missCharge(unsigned n) { return values[beliefValueCount(n)]; }
+        /// \brief Bound on P(a measurement counted on before this step was missed), after Lambda.
+        double missCharge(unsigned n) const { return values[beliefValueCount(n)]; }
+        /// \brief Bound on P(the measurement counted on at this step is missed); 0 if none is.
+        double &missHere(unsigned n) { return values[beliefValueCount(n) + 1]; }
+        /// \brief Bound on P(the measurement counted on at this step is missed); 0 if none is.
+        double missHere(unsigned n) const { return values[beliefValueCount(n) + 1]; }
     };
+
+    /// \brief n + 2 n^2: the values of mean, Sigma and Lambda.
+    static constexpr unsigned beliefValueCount(unsigned n) { return n + 2 * n * n; }
+    /// \brief beliefValueCount(n) + 2: every value of a state (the miss accounting included).
+    static constexpr unsigned valueCount(unsigned n) { return beliefValueCount(n) + 2; }
 
     /// \brief A space for n-dimensional states whose first \a workspaceDim entries are positions.
     /// \throws std::invalid_argument if n is 0 or above kMaxStateDim or workspaceDim > n.
@@ -77,9 +97,9 @@ public:
     void enforceBounds(ompl::base::State *state) const override;
     /// \brief True if the mean is inside the bounds.
     bool satisfiesBounds(const ompl::base::State *state) const override;
-    /// \brief Copies mean, Sigma and Lambda.
+    /// \brief Copies every value (belief and miss accounting).
     void copyState(ompl::base::State *destination, const ompl::base::State *source) const override;
-    /// \brief n + 2 n^2 doubles.
+    /// \brief valueCount(n) doubles.
     unsigned int getSerializationLength() const override;
     /// \brief Writes the values as raw doubles.
     void serialize(void *serialization, const ompl::base::State *state) const override;
@@ -89,16 +109,16 @@ public:
     double distance(const ompl::base::State *state1, const ompl::base::State *state2) const override;
     /// \brief True if every value is within 1e-12 (absolute).
     bool equalStates(const ompl::base::State *state1, const ompl::base::State *state2) const override;
-    /// \brief Linear interpolation of mean, Sigma and Lambda (convex combinations stay SPD).
+    /// \brief Linear interpolation of every value (convex combinations of covariances stay SPD).
     void interpolate(const ompl::base::State *from, const ompl::base::State *to, double t,
                      ompl::base::State *state) const override;
     /// \brief A BeliefStateSampler with the current covariance sampling options.
     ompl::base::StateSamplerPtr allocDefaultStateSampler() const override;
-    /// \brief A zero mean with Sigma = I, Lambda = 0.
+    /// \brief A zero mean with Sigma = I, Lambda = 0, no miss charge.
     ompl::base::State *allocState() const override;
     /// \brief Frees a state from allocState().
     void freeState(ompl::base::State *state) const override;
-    /// \brief Address of value i (mean, then Sigma, then Lambda).
+    /// \brief Address of value i (mean, then Sigma, then Lambda; nullptr for the miss accounting).
     double *getValueAddressAtIndex(ompl::base::State *state, unsigned int index) const override;
     /// \brief Prints mean, Sigma and Lambda.
     void printState(const ompl::base::State *state, std::ostream &out) const override;
@@ -131,7 +151,7 @@ public:
     void sampleUniformNear(ompl::base::State *state, const ompl::base::State *near, double distance) override;
     /// \brief Mean Gaussian around mean's mean with std dev \a stdDev, sampled covariance.
     void sampleGaussian(ompl::base::State *state, const ompl::base::State *mean, double stdDev) override;
-    /// \brief Samples only the covariance part of \a state (Sigma sampled, Lambda = 0).
+    /// \brief Samples only the covariance part of \a state (Sigma sampled, Lambda = 0, no miss charge).
     void sampleCovariance(ompl::base::State *state);
 
 private:

@@ -16,6 +16,16 @@ class CollisionWorld;
 
 namespace gbt::model
 {
+/// \brief What one propagation step counted on (BeliefPropagator::step()).
+struct StepReport
+{
+    /// \brief Index of the measurement region the step counts on, or -1 (no measurement).
+    int region{-1};
+    /// \brief MeasurementModel::missBound() of that measurement for the predicted position belief
+    /// (0 without one).
+    double missBound{0.0};
+};
+
 /// \brief Propagates beliefs of a LinearSystem, one step of dt at a time (DESIGN.md section 2):
 ///
 ///     x_nominal+ = A x_nominal + B u
@@ -28,6 +38,23 @@ namespace gbt::model
 /// Sigma- + F Lambda F^T), F = A - B K (at the nominal mean itself when the model's margin is 0,
 /// as in the paper; see MeasurementModel for why gbt's scenes use a margin). Sigma+ and
 /// Lambda+ are symmetrised after every step. Uses fixed-size Eigen kernels for n = 2, 3, 4, 6.
+///
+/// Missed measurements (the state's missCharge and missHere, belief::BeliefStateSpace): the
+/// belief at step t is the law of the true state in the counterfactual execution X' in which
+/// every measurement the plan counts on arrives (with the planned R) and no other is used. Real
+/// execution X uses exactly the counted measurements that arrive. Couple X and X' on the same
+/// noises: by induction over the steps they coincide up to step t unless some counted measurement
+/// at a step s < t is missed in X', and x_t depends on the measurements of steps s < t only, so
+///
+///     P(x_t in an obstacle) <= bound_t + P(some counted s < t missed in X')
+///                           <= bound_t + sum_{counted s < t} missBound_s = bound_t + missCharge_t,
+///
+/// missBound_s bounding P(x'_s outside the region, or in a region of another R) for x'_s ~ the
+/// predicted belief N(x_nominal_s, Sigma-_s + F Lambda_{s-1} F^T) (MeasurementModel::missBound()).
+/// The same holds for the goal at the last step and for the union over all steps (path-wise
+/// risk: sum_t bound_t + missCharge_T). advance() keeps the two numbers: missCharge_t =
+/// missCharge_{t-1} + missHere_{t-1}, missHere_t = missBound_t; risk::BeliefValidityChecker and
+/// risk::ChanceGoal add missCharge to their bounds.
 ///
 /// Thin walls: with segment obstacles set (setSegmentObstacles()), propagate() also tests the
 /// segment of nominal means between consecutive steps against the obstacle parts. OMPL's control
@@ -56,8 +83,13 @@ public:
     /// \a to meets a segment obstacle part (false without segment obstacles). Thread-safe.
     bool segmentBlocked(const double *from, const double *to) const;
     /// \brief One step on raw arrays: (mean, Sigma, Lambda) in \a in, control u, written to \a out
-    /// (may alias \a in). Layout as BeliefStateSpace::StateType.
-    void step(const double *in, const double *u, double *out) const;
+    /// (may alias \a in); BeliefStateSpace::beliefValueCount(n) values each, layout as
+    /// BeliefStateSpace::StateType. The miss accounting is neither read nor written; if \a report
+    /// is set it receives the step's measurement and its miss bound.
+    void step(const double *in, const double *u, double *out, StepReport *report = nullptr) const;
+    /// \brief step() on whole states (BeliefStateSpace::valueCount(n) values, \a out may alias
+    /// \a in), with the miss accounting carried forward (see the class comment).
+    void advance(const double *in, const double *u, double *out, StepReport *report = nullptr) const;
     /// \brief The system.
     const LinearSystem &system() const { return system_; }
     /// \brief The measurement model.
@@ -67,7 +99,8 @@ public:
     void setMeasurements(MeasurementModelPtr measurements);
 
 private:
-    template <int N, int M, int P> void stepFixed(const double *in, const double *u, double *out) const;
+    template <int N, int M, int P>
+    void stepFixed(const double *in, const double *u, double *out, StepReport *report) const;
 
     LinearSystem system_;
     MeasurementModelPtr measurements_;

@@ -62,8 +62,9 @@ public:
     double getSamplingBias() const;
 
     /// \brief Path-wise risk allocation: if true, a branch is extended only while the sum of the
-    /// per-step collision bounds from the root (the root's own included) stays within the budget
-    /// Delta of the space information's risk::BeliefValidityChecker, so every path in the tree
+    /// per-step collision bounds from the root (the root's own included) plus the branch's
+    /// missed-measurement charge stays within the budget Delta of the space information's
+    /// risk::BeliefValidityChecker, so every path in the tree
     /// bounds the probability of colliding at any step by Delta (union bound, as in CC-RRT*).
     /// Default false: the paper's per-step constraint only.
     void setPathRisk(bool on) { pathRisk_ = on; }

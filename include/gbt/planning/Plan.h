@@ -23,6 +23,14 @@ struct PlanState
     Eigen::MatrixXd lambda;
     /// \brief The checker's bound on P(collision) at this step.
     double collisionBound{0.0};
+    /// \brief True if the plan counts on a measurement at this step (execution uses exactly these).
+    bool measured{false};
+    /// \brief Bound on P(the measurement counted on at this step is missed); 0 if none is.
+    double missBound{0.0};
+    /// \brief Missed-measurement charge: the sum of missBound over the steps before this one (and
+    /// the start belief's own charge), a bound on P(some counted measurement before this step was
+    /// missed). The step's chance constraint is collisionBound + missCharge <= Delta.
+    double missCharge{0.0};
 };
 
 /// \brief One nominal control applied for a number of steps.
@@ -80,13 +88,20 @@ struct Plan
     std::vector<PlanState> states;
     /// \brief The controls with their step counts (sum of steps = states.size() - 1).
     std::vector<PlanControl> controls;
-    /// \brief Bound on P(x_T not in goal) at the last state.
+    /// \brief Bound on P(x_T not in goal) at the last state (the missed-measurement charge included).
     double goalMissBound{1.0};
     /// \brief Largest collision bound over the steps.
     double maxCollisionBound{0.0};
     /// \brief Sum of the per-step collision bounds over every step: an upper bound on the
     /// probability of a collision at any step of the plan (union bound).
     double pathCollisionBound{0.0};
+    /// \brief The last step's missCharge: a bound on P(some measurement the plan counts on is
+    /// missed before the end), to be added to pathCollisionBound (path-wise) and included in
+    /// goalMissBound.
+    double missBound{0.0};
+    /// \brief True if every state's measured flag is known (false for plan files written before
+    /// the flags existed: sim::ClosedLoopSimulator then re-derives them from the scene).
+    bool measurementsKnown{true};
     /// \brief True if the plan was made under the path-wise risk allocation (Scene::pathRisk).
     bool pathRisk{false};
     /// \brief Best cost over time: (seconds, cost) pairs, one per improvement.

@@ -60,7 +60,7 @@ public:
     /// \brief Replaces the whole world (obstacles and measurement regions).
     void setWorld(const std::vector<io::ObstacleSpec> &obstacles, const std::vector<model::MeasurementRegion> &regions);
 
-    /// \brief The planned belief (mean, Sigma, Lambda) at propagation step \a step of the current
+    /// \brief The planned belief (mean, Sigma, Lambda and the miss charge) at propagation step \a step of the current
     /// plan (the last step if \a step is beyond it). \throws std::logic_error without a plan.
     ompl::base::ScopedState<> plannedBelief(unsigned step) const;
 

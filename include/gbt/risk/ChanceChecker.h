@@ -129,6 +129,9 @@ public:
     virtual double collisionBound(const WorkspaceBelief &belief) const = 0;
     /// \brief True if the belief satisfies the chance constraint (default: bound <= Delta).
     virtual bool isSafe(const WorkspaceBelief &belief) const;
+    /// \brief True if collisionBound(belief) <= \a budget (the chance constraint with a budget other
+    /// than Delta, e.g. what a missed-measurement charge leaves). Default: computes the bound.
+    virtual bool withinBudget(const WorkspaceBelief &belief, double budget) const;
     /// \brief The risk budget Delta.
     double delta() const { return delta_; }
     /// \brief The obstacles.
@@ -156,6 +159,10 @@ struct CheckerOptions
     /// \brief sum_of_bounds only: the share of Delta spent on the tail alpha = P(x outside E) of
     /// the culling ellipsoid E (CulledSumOfBoundsChecker), in (0, 1). Default 0.1: alpha = 0.1 Delta.
     double cullingTailShare{0.1};
+    /// \brief sum_of_bounds only: the smallest tail a culled check charges, as a share of Delta, in
+    /// (0, cullingTailShare] (CulledSumOfBoundsChecker grows its box down to it where nothing is
+    /// near). Default 1e-6: 10^4 steps of a path-wise plan spend 1 % of Delta on tails.
+    double cullingMinTailShare{1e-6};
     /// \brief sum_of_bounds only: worlds of at least this many parts use broadphase culling
     /// (CulledSumOfBoundsChecker), smaller ones the plain sum; 0 never culls. Default 16, from
     /// bench/culling.cpp: culling is already faster from about 4 parts, but below 16 the plain sum

@@ -9,7 +9,7 @@
 
 namespace gbt::risk
 {
-/// \brief Satisfied when P(x not in G) <= sum_i Phi((a_i^T mu - b_i) / sigma_i) <= Delta for the
+/// \brief Satisfied when P(x not in G) <= sum_i Phi((a_i^T mu - b_i) / sigma_i) + missCharge <= Delta for the
 /// convex goal G (a ball goal is passed as its inscribed polytope, so G under-approximates the
 /// user's goal). distanceGoal() is the distance of the mean to G, for approximate solutions.
 /// sampleGoal() draws a mean uniformly inside G and a covariance from the space's sampler
@@ -29,7 +29,8 @@ public:
     void sampleGoal(ompl::base::State *st) const override;
     /// \brief Unbounded.
     unsigned int maxSampleCount() const override;
-    /// \brief The bound sum_i Phi((a_i^T mu - b_i) / sigma_i) on P(x not in G).
+    /// \brief The bound sum_i Phi((a_i^T mu - b_i) / sigma_i) on P(x not in G), plus the state's
+    /// missed-measurement charge (model::BeliefPropagator), at most 1.
     double missBound(const ompl::base::State *st) const;
     /// \brief The goal polytope (W frame).
     const geometry::ConvexPolytope &polytope() const { return goal_; }

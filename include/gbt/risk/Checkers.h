@@ -5,6 +5,8 @@
 #include "gbt/risk/ChanceChecker.h"
 
 #include <cstdint>
+#include <utility>
+#include <vector>
 
 namespace gbt::risk
 {
@@ -42,43 +44,67 @@ public:
     double collisionBound(const WorkspaceBelief &belief) const override;
     /// \brief sum_j p_j <= Delta, stopping early once the sum exceeds Delta.
     bool isSafe(const WorkspaceBelief &belief) const override;
+    /// \brief sum_j p_j <= budget, stopping early once the sum exceeds it.
+    bool withinBudget(const WorkspaceBelief &belief, double budget) const override;
 };
 
-/// \brief The sum of bounds with broadphase culling (DESIGN.md section 2). With the ellipsoid
-/// E = {x : (x - mu)^T P^-1 (x - mu) <= k^2}, k^2 the chi-square quantile (d dof) of 1 - alpha,
-/// so that P(x outside E) = alpha = tailShare Delta:
+/// \brief The sum of bounds with broadphase culling (DESIGN.md section 2), charging per check
+/// only the tail that check needs.
 ///
-///     P(collision) <= alpha + sum_{j : AABB_j meets AABB(E)} min_i Phi((b_i - a_i^T mu) / sigma_i),
+/// For any box B (chosen from mu and P alone, not from x), every part whose AABB misses B lies
+/// outside B (the AABB contains the part), so
 ///
-/// where AABB(E) = mu +- k sqrt(diag P) (W frame): a part whose box misses E's box misses E, so its
-/// probability is part of alpha. The parts come from the obstacle set's FCL tree, so a check costs
-/// O(log N + parts near the belief). If no part is culled the plain sum is returned (no alpha).
-/// The bound can lie below SumOfBoundsChecker's (loose face bounds of far parts are replaced by
-/// alpha) and never lies above it by more than alpha.
+///     P(collision) <= P(x outside B) + sum_{j : AABB_j meets B} min_i Phi((b_i - a_i^T mu) / sigma_i),
+///
+/// and P(x outside B_k) <= 2 d Phi(-k) for B_k = mu +- k sqrt(diag P) (union over the 2d sides;
+/// each x_r ~ N(mu_r, P_rr)). B_k also contains the ellipsoid E_k = {(x - mu)^T P^-1 (x - mu) <= k^2},
+/// so P(x outside B_k) <= P(x outside E_k) too; the tail charged is the smaller of the two. A
+/// check first sums over the parts meeting B_{k0}, k0^2 the chi-square quantile (d dof) of
+/// 1 - alpha, alpha = tailShare Delta (the box that keeps a check cheap). If that box's tail is
+/// more than 1 % of the near sum S0 (typically: the belief is far from everything), the box is
+/// grown to the first k of a ladder of tails alpha 10^-j (down to the floor minTailShare Delta)
+/// whose tail is at most max(0.01 S0, floor), and the check also sums there; it returns the
+/// smaller of the two bounds. Both are sound bounds, so their minimum is. A check therefore costs
+/// the floor (not alpha) where nothing is near, which matters where bounds are added up over the
+/// steps of a path (path-wise risk: alpha at every step would spend the budget in 1 / tailShare
+/// steps). If no part is culled the plain sum is returned (no tail). The bound never lies above
+/// SumOfBoundsChecker's by more than alpha, and may lie below it (loose face bounds of far parts
+/// are replaced by the tail). The parts come from the obstacle set's FCL tree, so a check costs
+/// O(log N + parts near the belief).
 class CulledSumOfBoundsChecker : public ChanceChecker
 {
 public:
-    /// \brief A checker for \a obstacles with budget \a delta, alpha = \a tailShare delta.
-    /// \throws std::invalid_argument unless 0 < tailShare < 1.
-    CulledSumOfBoundsChecker(ObstacleSetPtr obstacles, double delta, double tailShare);
+    /// \brief A checker for \a obstacles with budget \a delta, alpha = \a tailShare delta and the
+    /// tail floor \a minTailShare delta. \throws std::invalid_argument unless 0 < tailShare < 1 and
+    /// 0 < minTailShare <= tailShare.
+    CulledSumOfBoundsChecker(ObstacleSetPtr obstacles, double delta, double tailShare, double minTailShare = 1e-6);
     /// \brief "sum_of_bounds" (the same bound family; culling is an implementation choice).
     std::string name() const override { return "sum_of_bounds"; }
-    /// \brief alpha + sum over the parts near the belief (the plain sum if none is culled).
+    /// \brief The smaller bound of the two boxes (the plain sum if nothing is culled).
     double collisionBound(const WorkspaceBelief &belief) const override;
-    /// \brief collisionBound() <= Delta, stopping early once the partial sum alone exceeds Delta.
+    /// \brief collisionBound() <= Delta, stopping early where the answer is known.
     bool isSafe(const WorkspaceBelief &belief) const override;
-    /// \brief The tail alpha = P(x outside E).
+    /// \brief collisionBound() <= budget, stopping early where the answer is known.
+    bool withinBudget(const WorkspaceBelief &belief, double budget) const override;
+    /// \brief alpha = tailShare Delta, the chi-square tail of the first box's ellipsoid.
     double tail() const { return alpha_; }
-    /// \brief The ellipsoid's radius k (Mahalanobis units).
+    /// \brief The first box's radius k0 (Mahalanobis units).
     double radius() const { return k_; }
+    /// \brief The smallest tail a check charges: minTailShare Delta.
+    double minTail() const { return ladder_.back().first; }
 
 private:
-    /// Sum of p_j over the parts meeting E's box and their count; stops once the sum exceeds \a stopAbove.
-    double nearSum(const WorkspaceBelief &belief, double stopAbove, std::size_t &count) const;
+    /// Sum of p_j over the parts meeting the box mu +- k sqrt(diag P) and their count; stops once
+    /// the sum exceeds \a stopAbove.
+    double nearSum(const WorkspaceBelief &belief, double k, double stopAbove, std::size_t &count) const;
+    /// The bound; with \a decideOnly, any value on the right side of \a budget once that is known.
+    double bound(const WorkspaceBelief &belief, double budget, bool decideOnly) const;
 
     const geometry::CollisionWorld *world_; // owned by obstacles_
     double alpha_;
     double k_;
+    double tail0_;                                  // tail charged with the first box
+    std::vector<std::pair<double, double>> ladder_; // (tail, k) of the grown boxes, tails decreasing
 };
 
 /// \brief A Monte Carlo estimate with an exact (Clopper-Pearson) confidence interval.

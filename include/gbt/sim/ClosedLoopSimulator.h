@@ -63,7 +63,9 @@ struct SimulationReport
 
 /// \brief Executes a plan the way the paper's controller would: the true initial state drawn
 /// from the start belief, true process noise w ~ N(0, Q), a measurement z = C x + v with
-/// v ~ N(0, R(x)) whenever the true state lies in a measurement region, a Kalman filter estimate
+/// v ~ N(0, R(x)) at the steps the plan counts on a measurement (PlanState::measured) when the
+/// true state lies in a measurement region (a measurement the plan did not count on is not used:
+/// it can raise later variances, see model::MeasurementModel), a Kalman filter estimate
 /// x_hat, and the feedback law u = u_nominal - K (x_hat - x_nominal). Collisions are counted
 /// against the scene's obstacles themselves (boxes and polygons, with the robot radius), not
 /// against their convex parts (mesh obstacles: against their decomposed parts grown by the robot
@@ -82,6 +84,7 @@ private:
     io::Scene scene_;
     planning::Plan plan_;
     risk::ObstacleSetPtr meshObstacles_; // the mesh obstacles: closed ones as solids grown by the radius
+    std::vector<char> measured_;         // per step: the plan counts on a measurement there
 };
 
 /// \brief True if the robot (a disc/sphere of radius r around x_W) touches the region.
