@@ -115,7 +115,7 @@ TEST(Culling, BoundIsSoundAgainstMonteCarlo)
     }
 }
 
-TEST(Culling, FarBeliefCostsOnlyTheTailAndNearWorldIsThePlainSum)
+TEST(Culling, FarBeliefCostsOnlyTheTailFloorAndNearWorldIsThePlainSum)
 {
     const auto obstacles = std::make_shared<ObstacleSet>(
         std::vector<ConvexPolytope>{ConvexPolytope::box(Eigen::Vector2d(10, 10), Eigen::Vector2d(11, 11)),
@@ -126,7 +126,9 @@ TEST(Culling, FarBeliefCostsOnlyTheTailAndNearWorldIsThePlainSum)
     WorkspaceBelief b;
     b.mean = WorkspaceVector::Zero(2);
     b.P = WorkspaceMatrix::Identity(2, 2);
-    EXPECT_DOUBLE_EQ(culled.collisionBound(b), culled.tail());
+    // Nothing near: the grown box's tail floor, not alpha (path-wise risk adds these up).
+    EXPECT_DOUBLE_EQ(culled.collisionBound(b), culled.minTail());
+    EXPECT_LT(culled.minTail(), 1e-5 * culled.tail());
     b.P = WorkspaceMatrix::Identity(2, 2) * 100.0; // E's box covers both parts: nothing culled
     EXPECT_DOUBLE_EQ(culled.collisionBound(b), plain.collisionBound(b));
     b.mean = (WorkspaceVector(2) << 10.5, 10.5).finished(); // mean inside a part
