@@ -329,7 +329,7 @@ TEST(BeliefStateSpaceTest, SerializeRoundTrip)
         auto space = makeSpace(n, 2);
         StateHolder a(space), b(space);
         randomBelief(gen, n, a.state);
-        ASSERT_EQ(space->getSerializationLength(), (n + 2 * n * n) * sizeof(double));
+        ASSERT_EQ(space->getSerializationLength(), BeliefStateSpace::valueCount(n) * sizeof(double));
         std::vector<unsigned char> buffer(space->getSerializationLength());
         space->serialize(buffer.data(), a.state);
         space->deserialize(b.state, buffer.data());

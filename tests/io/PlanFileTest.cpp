@@ -177,6 +177,7 @@ TEST(PlanFile, KeysAndLayoutFollowTheDesign)
                                             "goal_miss_bound",
                                             "max_collision_bound",
                                             "path_collision_bound",
+                                            "miss_bound",
                                             "risk",
                                             "cost_history"};
     EXPECT_EQ(keys, expected);

@@ -98,8 +98,9 @@ void expectPlanSatisfiesChanceConstraints(const BeliefProblem &problem, const Pl
         const Eigen::VectorXd a = goal.normals().row(f).transpose();
         miss += 0.5 * std::erfc(-(a.dot(mu) - goal.offsets()[f]) / std::sqrt(a.dot(P * a)) / std::sqrt(2.0));
     }
-    EXPECT_LE(miss, delta);
-    EXPECT_NEAR(miss, plan.goalMissBound, 1e-12);
+    // The plan's goal bound also charges the measurements it may miss on the way.
+    EXPECT_LE(miss + plan.missBound, delta);
+    EXPECT_NEAR(std::min(1.0, miss + plan.missBound), plan.goalMissBound, 1e-12);
 }
 
 using test::reseedOmpl;

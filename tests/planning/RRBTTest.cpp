@@ -74,7 +74,7 @@ void expectEveryStepSafe(const BeliefProblem &problem, const Plan &plan)
             parts.push_back(p.inflated(scene.robotRadius));
     const risk::SumOfBoundsChecker fresh(std::make_shared<risk::ObstacleSet>(parts, d), delta);
 
-    std::vector<double> x(n + 2 * n * n), next(x.size());
+    std::vector<double> x(belief::BeliefStateSpace::valueCount(n)), next(x.size());
     Eigen::Map<Eigen::VectorXd>(x.data(), n) = scene.startMean;
     Eigen::Map<Eigen::MatrixXd>(x.data() + n, n, n) = scene.startCovariance;
     Eigen::Map<Eigen::MatrixXd>(x.data() + n + n * n, n, n).setZero();
@@ -107,7 +107,7 @@ void expectEveryStepSafe(const BeliefProblem &problem, const Plan &plan)
         }
         for (unsigned j = 0; j < c.steps; ++j)
         {
-            problem.propagator()->step(x.data(), c.u.data(), next.data());
+            problem.propagator()->advance(x.data(), c.u.data(), next.data());
             length +=
                 (Eigen::Map<const Eigen::VectorXd>(next.data(), d) - Eigen::Map<const Eigen::VectorXd>(x.data(), d))
                     .norm();
@@ -175,7 +175,7 @@ struct BruteForce
             for (const auto &ctl : edge.controls)
                 for (unsigned j = 0; j < ctl.steps && ok; ++j)
                 {
-                    problem.propagator()->step(x.data(), ctl.u.data(), next.data());
+                    problem.propagator()->advance(x.data(), ctl.u.data(), next.data());
                     std::copy(next.begin(), next.end(), t->as<belief::BeliefStateSpace::StateType>()->values);
                     ok = problem.validityChecker()->isValid(t);
                     c += (Eigen::Map<const Eigen::VectorXd>(next.data(), d) -
@@ -370,7 +370,7 @@ TEST(RRBTPlanning, TinySceneBestPlanIsNoWorseThanAnySimplePathOfItsGraph)
         expectEveryStepSafe(problem, plan);
         ASSERT_LE(rrbt->numVertices(), 61u);
 
-        std::vector<double> start(problem.beliefSpace()->stateDim() * (1 + 2 * problem.beliefSpace()->stateDim()));
+        std::vector<double> start(belief::BeliefStateSpace::valueCount(problem.beliefSpace()->stateDim()));
         const unsigned n = problem.beliefSpace()->stateDim();
         Eigen::Map<Eigen::VectorXd>(start.data(), n) = scene.startMean;
         Eigen::Map<Eigen::MatrixXd>(start.data() + n, n, n) = scene.startCovariance;

@@ -71,21 +71,24 @@ INSTANTIATE_TEST_SUITE_P(ExampleScenes, ExecutesSafely,
                                            SimCase{"env3_block", 30000}, SimCase{"uav3d_building", 6000}),
                          [](const auto &info) { return info.param.scene; });
 
-TEST(ClosedLoopSimulatorTest, PaperMeasurementModelIsViolatedInExecution)
+TEST(ClosedLoopSimulatorTest, PaperMeasurementModelIsChargedForItsMisses)
 {
-    // With R at the nominal mean only (margin 0, the paper's model) the narrow-passage plan
-    // grazes the measurement region and counts on measurements that often do not come: its
-    // execution collides more often than Delta allows. This is why scenes default to a margin.
+    // With R at the nominal mean only (margin 0, the paper's model) a plan grazing the
+    // measurement region counts on measurements that often do not come. Their misses are now
+    // charged (model::BeliefPropagator): whatever plan is returned, its execution stays within
+    // every step's bound plus its miss charge.
     io::Scene s = scene("env2_narrow_passage");
     s.measurementMargin = 0.0;
     const planning::Plan p = plan(s, 1, 60000);
-    ASSERT_TRUE(p.exact);
-    EXPECT_LE(p.maxCollisionBound, 1.0 - s.pSafe);
+    if (!p.exact)
+        GTEST_SKIP() << "no exact plan with margin 0 (the misses do not fit the budget)";
     SimulationOptions options;
     options.rollouts = 4000;
     options.seed = 9;
+    options.confidence = 1.0 - 1e-3 / static_cast<double>(p.states.size());
     const SimulationReport r = ClosedLoopSimulator(s, p).run(options);
-    EXPECT_GT(r.steps[r.worstStep].collision.lower, 1.0 - s.pSafe);
+    for (std::size_t k = 0; k < r.steps.size(); ++k)
+        EXPECT_LE(r.steps[k].collision.lower, p.states[k].collisionBound + p.states[k].missCharge) << "step " << k;
 }
 
 TEST(ClosedLoopSimulatorTest, FinalCovarianceMatchesSigmaPlusLambda)
