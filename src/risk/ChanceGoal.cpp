@@ -30,7 +30,7 @@ double ChanceGoal::missBound(const ompl::base::State *st) const
     const WorkspaceBelief b = workspaceMarginal(st, n_, d_);
     if (!isValidBelief(b, d_))
         return 1.0;
-    double sum = 0.0;
+    double sum = st->as<belief::BeliefStateSpace::StateType>()->missCharge(n_);
     for (unsigned f = 0; f < goal_.numFaces(); ++f)
     {
         const Eigen::VectorXd a = goal_.normals().row(f).transpose();
