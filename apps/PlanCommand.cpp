@@ -61,7 +61,7 @@ struct PlanArgs
 
 int runPlan(const PlanArgs &args)
 {
-    if (args.quiet && ompl::msg::getLogLevel() < ompl::msg::LOG_ERROR)
+    if (args.quiet && ompl::msg::getLogLevel() == ompl::msg::LOG_WARN) // -v keeps OMPL's messages
         ompl::msg::setLogLevel(ompl::msg::LOG_ERROR); // no progress lines from loading and preprocessing
     gbt::io::Scene scene = gbt::io::loadScene(args.scene.empty() ? defaultScene() : args.scene);
     if (!args.planner.empty())

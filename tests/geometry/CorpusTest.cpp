@@ -30,8 +30,8 @@ struct Decomposed
     Decomposition decomposition;
     std::unique_ptr<CollisionWorld> world;
 
-    Decomposed(const std::string &name, const DecompositionOptions &options)
-      : mesh(loadMesh(corpusPath(name))), decomposition(decomposeMesh(mesh, options)),
+    Decomposed(const std::string &name, const DecompositionOptions &options, const RepairOptions &repair = {})
+      : mesh(loadMesh(corpusPath(name), MeshPlacement{}, repair)), decomposition(decomposeMesh(mesh, options)),
         world(std::make_unique<CollisionWorld>(decomposition.parts, 3, nullptr))
     {
     }
@@ -146,12 +146,19 @@ TEST(CorpusTest, DoubleSidedSolidKeepsItsNotchFree)
     EXPECT_FALSE(d.covered(Eigen::Vector3d(11, 11, 5))) << d.decomposition.components.front().method;
 }
 
-// The cracked cube (1 mm crack, T-junctions): its inside is covered (sound for a solid either way).
-TEST(CorpusTest, CrackedCubeInsideIsCovered)
+// The cracked cube (1 mm crack, T-junctions). The crack is wider than the default weld tolerance
+// (1e-6 of the 17 m diagonal), so its two halves stay open shells, covered as slabs; a weld
+// tolerance above the crack (1e-4 of the diagonal, 1.7 mm) closes it into one solid whose inside
+// is covered.
+TEST(CorpusTest, CrackedCubeInsideIsCoveredOnceTheCrackIsWelded)
 {
-    const Decomposed d("cracked", {});
+    RepairOptions repair;
+    repair.weldTolerance = 1e-4;
+    const Decomposed d("cracked", {}, repair);
     EXPECT_TRUE(d.covered(Eigen::Vector3d(5, 5, 5)));
     EXPECT_TRUE(d.covered(Eigen::Vector3d(9.9, 0.1, 9.9)));
+    const Decomposed open("cracked", {});
+    EXPECT_FALSE(open.covered(Eigen::Vector3d(5, 5, 5)));
 }
 
 // The twisted star prism (closed, non-convex): its core is covered, the space between its arms is

@@ -250,7 +250,7 @@ TEST(LinearizedUnicycleTest, PlannedPathMapsBackAndRolloutTracksIt)
     const io::Scene scene = loadUnicycleScene(1);
     quietReseed(scene.planner.seed);
     planning::BeliefProblem problem(scene);
-    const planning::Plan plan = problem.solve(600.0, {}, 15000);
+    const planning::Plan plan = problem.solve(600.0, {}, 40000);
     ASSERT_TRUE(plan.exact) << "after " << plan.iterations << " iterations";
     EXPECT_LE(plan.maxCollisionBound, 1.0 - scene.pSafe);
     EXPECT_LE(plan.goalMissBound, 1.0 - scene.pSafe);

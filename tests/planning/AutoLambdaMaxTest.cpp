@@ -18,18 +18,24 @@ TEST(AutoLambdaMaxTest, CulledWorldFollowsTheCulledBound)
     for (int k = 0; k < 20; ++k)
         scene.obstacles.push_back({geometry::Region::box(Eigen::Vector2d(5 * k, 40), Eigen::Vector2d(5 * k + 5, 60))});
     const Eigen::VectorXd lm = autoLambdaMax(scene, 41);
-    // At the best mean y = 20 with variance lambda on y, the culling box meets one wall box (the
-    // one at the mean's x) and not all 20, so the bound is alpha + Phi(-20 / sigma) (that box's
-    // face y = 40) plus leaving the workspace, Phi(-20 / sigma) + Phi(-80 / sigma): with
-    // alpha = 0.1 Delta it is <= Delta iff sigma <= 20 / z, z = Phi^-1(1 - 0.45 Delta) (the far
-    // exit term is below 1e-9 of Delta there). The grid's cell centres lie within h / 2 of y = 20.
+    // At the best mean y = 20 with variance lambda on y, the first culling box (tail alpha = 0.1
+    // Delta) meets one wall box (the one at the mean's x) and not all 20, so that box's bound is
+    // alpha + Phi(-20 / sigma) (the wall box's face y = 40) plus leaving the workspace,
+    // Phi(-20 / sigma) + Phi(-80 / sigma): it is <= Delta iff sigma <= 20 / z,
+    // z = Phi^-1(1 - 0.45 Delta) (the far exit term is below 1e-9 of Delta there). The checker
+    // returns the smallest bound over a ladder of larger boxes with smaller tails, so its bound is
+    // at most this one (lambda_max at least the value it gives) and at least the two terms every
+    // larger box keeps, 2 Phi(-20 / sigma) (lambda_max at most (20 / z0)^2, z0 = Phi^-1(1 - Delta / 2)).
+    // The grid's cell centres lie within h / 2 of y = 20.
     const double delta = 1.0 - scene.pSafe, z = risk::normalQuantile(1.0 - 0.45 * delta), h = 100.0 / 41.0;
+    const double z0 = risk::normalQuantile(1.0 - 0.5 * delta);
     EXPECT_GE(lm[1], ((20.0 - h / 2) / z) * ((20.0 - h / 2) / z));
-    EXPECT_LE(lm[1], 1.001 * (20.0 / z) * (20.0 / z));
-    // Along x at y = 20 no wall box is met: alpha + 2 Phi(-50 / sigma) <= Delta (centre x = 50).
-    const double zx = risk::normalQuantile(1.0 - 0.45 * delta), hx = 100.0 / 41.0;
-    EXPECT_GE(lm[0], ((50.0 - hx / 2) / zx) * ((50.0 - hx / 2) / zx));
-    EXPECT_LE(lm[0], 1.001 * (50.0 / zx) * (50.0 / zx));
+    EXPECT_LE(lm[1], 1.001 * (20.0 / z0) * (20.0 / z0));
+    // Along x at y = 20 no wall box is met by the first box: alpha + 2 Phi(-50 / sigma) <= Delta
+    // (centre x = 50) gives the lower limit; the exit terms 2 Phi(-50 / sigma) alone the upper one.
+    const double hx = 100.0 / 41.0;
+    EXPECT_GE(lm[0], ((50.0 - hx / 2) / z) * ((50.0 - hx / 2) / z));
+    EXPECT_LE(lm[0], 1.001 * (50.0 / z0) * (50.0 / z0));
 }
 
 TEST(AutoLambdaMaxTest, ReturnedValueIsUnsafeEverywhereAndJustBelowIsSafeSomewhere)
