@@ -431,7 +431,7 @@ planning::Plan planFromJson(const std::string &json)
     {
         j = Json::parse(json);
     }
-    catch (const Json::parse_error &e)
+    catch (const Json::exception &e) // parse_error, and out_of_range for a number beyond a double (e.g. 1E7623)
     {
         throw std::runtime_error(std::string("plan file: not valid JSON: ") + e.what());
     }
