@@ -10,6 +10,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 . scripts/sanitizer-build.sh
 seconds="${GBT_FUZZ_SECONDS:-60}"
+# A fixed libFuzzer seed (GBT_FUZZ_SEED) and a fresh corpus make a run repeatable: a longer run
+# explores the same inputs first, so a finding in CI can be replayed locally.
+fuzz_seed="${GBT_FUZZ_SEED:-1}"
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(scene plan mesh)
 gbt_sanitizer_build "${targets[@]/#/fuzz_}"
@@ -41,11 +44,12 @@ status=0
 summary=()
 for t in "${targets[@]}"; do
     seed "$t"
+    rm -rf "$work/corpus/$t"
     mkdir -p "$work/corpus/$t" "$work/artifacts/$t"
     log="$work/$t.log"
     echo "fuzz: $t for $seconds s" >&2
     rc=0
-    "$gbt_sanitizer_dir/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+    "$gbt_sanitizer_dir/fuzz/fuzz_$t" -max_total_time="$seconds" -seed="$fuzz_seed" -timeout=10 -rss_limit_mb=2048 \
         -print_final_stats=1 -artifact_prefix="$work/artifacts/$t/" \
         "$work/corpus/$t" "$work/seeds/$t" >"$log" 2>&1 || rc=$?
     execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)

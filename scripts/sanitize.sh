@@ -4,11 +4,16 @@
 # Left out, with the reason:
 #   InstalledPackageConsumer  builds a consumer against the installed package without the
 #                             sanitizer flags (packaging, covered by scripts/test.sh)
+#   PaperEnvironments, MeshWorlds  long fixed-iteration planning runs (10^5 to 10^6 iterations,
+#                             minutes each in a Debug+ASan build); the same planners, checkers and
+#                             meshes run under the sanitizers in the shorter planner, thin-wall,
+#                             re-planning, RRBT, corpus and closed-loop tests, and these runs
+#                             themselves pass in the Release suite (scripts/test.sh)
 # GBT_SANITIZE_EXCLUDE replaces this ctest -E regex; extra arguments go to ctest (e.g. -R Scene).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 . scripts/sanitizer-build.sh
-exclude="${GBT_SANITIZE_EXCLUDE:-InstalledPackageConsumer}"
+exclude="${GBT_SANITIZE_EXCLUDE:-InstalledPackageConsumer|PaperEnvironments|MeshWorlds}"
 start=$(date +%s)
 gbt_sanitizer_build gbt_tests gbt_cli gbt_fuzz_replay
 echo "sanitize: built in $(($(date +%s) - start)) s" >&2
