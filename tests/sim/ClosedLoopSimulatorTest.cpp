@@ -73,17 +73,17 @@ INSTANTIATE_TEST_SUITE_P(ExampleScenes, ExecutesSafely,
                                            SimCase{"uav3d_trap", 3000}, SimCase{"uav3d_city", 4000}),
                          [](const auto &info) { return info.param.scene; });
 
-TEST(ClosedLoopSimulatorTest, PaperMeasurementModelIsChargedForItsMisses)
+TEST(ClosedLoopSimulatorTest, SmallMarginIsChargedForItsMisses)
 {
-    // With R at the nominal mean only (margin 0, the paper's model) a plan grazing the
-    // measurement region counts on measurements that often do not come. Their misses are now
-    // charged (model::BeliefPropagator): whatever plan is returned, its execution stays within
-    // every step's bound plus its miss charge.
+    // With a 2-sigma margin a plan counts on measurements that are missed with a few per cent
+    // probability (the paper's margin 0 no longer fits the budget once misses are charged). Their
+    // misses are charged (model::BeliefPropagator): the plan's execution stays within every
+    // step's bound plus its miss charge.
     io::Scene s = scene("env2_narrow_passage");
-    s.measurementMargin = 0.0;
+    s.measurementMargin = 2.0;
     const planning::Plan p = plan(s, 1, 60000);
-    if (!p.exact)
-        GTEST_SKIP() << "no exact plan with margin 0 (the misses do not fit the budget)";
+    ASSERT_TRUE(p.exact) << "no exact plan with margin 2 in 60000 iterations";
+    ASSERT_GT(p.missBound, 0.0) << "the plan counts on no measurement";
     SimulationOptions options;
     options.rollouts = 4000;
     options.seed = 9;
