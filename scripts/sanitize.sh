@@ -12,11 +12,15 @@
 #                             shorter planner, thin-wall, re-planning, RRBT, corpus and closed-loop
 #                             tests, and these runs themselves pass in the Release suite
 #                             (scripts/test.sh)
+#   Culling.BoundIsSoundAgainstMonteCarlo, ClosedLoopSimulatorTest.FinalCovarianceMatchesSigmaPlusLambda
+#                             Monte Carlo studies of 10^5 to 10^6 samples (three and one minutes
+#                             under ASan); their code runs under the sanitizers in the shorter
+#                             culling and simulator tests, and they pass in the Release suite
 # GBT_SANITIZE_EXCLUDE replaces this ctest -E regex; extra arguments go to ctest (e.g. -R Scene).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 . scripts/sanitizer-build.sh
-exclude="${GBT_SANITIZE_EXCLUDE:-InstalledPackageConsumer|PaperEnvironments|MeshWorlds|ExecutesSafely}"
+exclude="${GBT_SANITIZE_EXCLUDE:-InstalledPackageConsumer|PaperEnvironments|MeshWorlds|ExecutesSafely|Culling.BoundIsSoundAgainstMonteCarlo$|FinalCovarianceMatchesSigmaPlusLambda}"
 start=$(date +%s)
 gbt_sanitizer_build gbt_tests gbt_cli gbt_fuzz_replay
 echo "sanitize: built in $(($(date +%s) - start)) s" >&2

@@ -301,7 +301,9 @@ TEST(RRBTDominance, PruningNeverRemovesTheCheapestBeliefAtAVertex)
             cheapest[ev.vertex] = ref;
             ASSERT_EQ(ev.minCostAfter, ref) << "vertex " << ev.vertex << " event " << events;
         });
-    problem.solve(600.0, {}, 1500);
+    // 200 iterations already offer about 3e5 beliefs (1 s in Release); the count grows
+    // superlinearly with the iterations (1500 took a minute, ten under the sanitizers).
+    problem.solve(600.0, {}, 200);
     EXPECT_GT(events, 1000u);
     // The test is only meaningful if pruning and rejection happened.
     EXPECT_GT(removals, 0u);
