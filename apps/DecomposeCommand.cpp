@@ -43,26 +43,52 @@ int runDecompose(const DecomposeArgs &args)
     geometry::RepairOptions repair = args.repair;
     repair.enabled = !args.noRepair;
     repair.progress = progress;
-    geometry::RepairReport repairs;
+    geometry::CacheSettings settings;
+    settings.enabled = !args.noCache;
+    settings.directory = args.cacheDir;
+    geometry::DecompositionCache cache(settings);
+
+    // Load, repair and decompose in one cache lookup keyed on the file's bytes: a hit reads
+    // neither the file's format nor repairs it.
+    const auto t0 = Clock::now();
+    bool hit = false;
+    std::vector<geometry::ConvexPolytope> parts;
+    double computeSeconds = 0.0;
     geometry::TriangleMesh mesh;
+    geometry::RepairReport repairs;
+    geometry::Decomposition decomposition;
+    geometry::FootprintReport footprint;
     try
     {
-        mesh = geometry::loadMesh(args.mesh, placement, repair, &repairs);
+        if (args.planar)
+        {
+            geometry::FootprintOptions options;
+            options.minThickness = args.decomposition.minThickness;
+            geometry::MeshFootprint f = cache.footprintFile(args.mesh, placement, repair, options, &hit);
+            mesh = std::move(f.mesh);
+            repairs = std::move(f.repair);
+            footprint = f.footprint.report;
+            parts = std::move(f.footprint.parts);
+            computeSeconds = footprint.seconds;
+        }
+        else
+        {
+            geometry::DecompositionOptions options = args.decomposition;
+            options.fallback = args.fallback == "hull" ? geometry::MeshFallback::Hull : geometry::MeshFallback::Slabs;
+            options.progress = progress;
+            geometry::MeshDecomposition m = cache.decomposeFile(args.mesh, placement, repair, options, &hit);
+            mesh = std::move(m.mesh);
+            repairs = std::move(m.repair);
+            decomposition = std::move(m.decomposition);
+            parts = decomposition.parts;
+            computeSeconds = decomposition.seconds;
+        }
     }
     catch (const geometry::MeshError &e)
     {
         std::cerr << "gbt: error: " << e.what() << '\n';
         return kBadInput;
     }
-    geometry::CacheSettings settings;
-    settings.enabled = !args.noCache;
-    settings.directory = args.cacheDir;
-    geometry::DecompositionCache cache(settings);
-
-    const auto t0 = Clock::now();
-    bool hit = false;
-    std::vector<geometry::ConvexPolytope> parts;
-    double computeSeconds = 0.0;
     std::cout << "mesh " << args.mesh << ": " << mesh.vertices.size() << " vertices, " << mesh.triangles.size()
               << " triangles after repair (" << repairs.seconds << " s, snapping tolerance " << repairs.tolerance
               << " m, surface moved by at most " << repairs.maxDisplacement << " m";
@@ -70,21 +96,10 @@ int runDecompose(const DecomposeArgs &args)
         std::cout << ", " << repairs.isolatedSlivers << " collapsed triangles kept apart";
     std::cout << ")\n";
     if (args.planar)
-    {
-        geometry::FootprintOptions options;
-        options.minThickness = args.decomposition.minThickness;
-        const geometry::Footprint f = cache.footprint(mesh, options, &hit);
-        std::cout << "footprint (2D): " << f.report.summary() << '\n';
-        parts = f.parts;
-        computeSeconds = f.report.seconds;
-    }
+        std::cout << "footprint (2D): " << footprint.summary() << '\n';
     else
     {
-        geometry::DecompositionOptions options = args.decomposition;
-        options.fallback = args.fallback == "hull" ? geometry::MeshFallback::Hull : geometry::MeshFallback::Slabs;
-        options.margin = std::max(options.margin, repairs.maxDisplacement);
-        options.progress = progress;
-        const geometry::Decomposition d = cache.decompose(mesh, options, &hit);
+        const geometry::Decomposition &d = decomposition;
         const auto components = mesh.components();
         for (std::size_t c = 0; c < d.components.size(); ++c)
         {
@@ -99,8 +114,6 @@ int runDecompose(const DecomposeArgs &args)
                 std::cout << "; repairs: " << repairs.components[c].summary();
             std::cout << '\n';
         }
-        parts = d.parts;
-        computeSeconds = d.seconds;
     }
     const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     std::cout << "total: " << parts.size() << " convex parts in " << seconds << " s ("

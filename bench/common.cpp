@@ -155,6 +155,6 @@ std::vector<geometry::ConvexPolytope> corpusParts(const std::string &path)
 {
     geometry::CacheSettings settings;
     settings.directory = (std::filesystem::temp_directory_path() / "gbt_bench_cache").string();
-    return geometry::DecompositionCache(settings).decompose(geometry::loadMesh(path), {}).parts;
+    return geometry::DecompositionCache(settings).decomposeFile(path, {}, {}, {}).decomposition.parts;
 }
 } // namespace gbt::bench

@@ -1,6 +1,7 @@
 // Mesh decomposition: exact convex decomposition (CGAL Nef) of a closed ~1000-face non-convex
 // solid, the same loaded from the decomposition cache, and the 2D footprint partition of it; then
-// load + decomposition of every mesh of the corpus (scripts/generate_corpus.py), uncached and cached.
+// load + repair + decomposition of every mesh of the corpus (scripts/generate_corpus.py), uncached and
+// cached (the cache keyed on the mesh file's bytes: a hit runs neither assimp nor the repair).
 // The solid is an extruded star polygon (star-shaped around its centre, so each cap is a fan):
 // n = 250 outline vertices give 2 n cap triangles and 2 n side triangles = 1000 faces.
 #include "common.h"
@@ -108,71 +109,79 @@ namespace
 const char *const kCorpus[] = {"double_sided",  "cracked",    "room_walls", "trap",
                                "twisted_small", "city_small", "twisted",    "city"};
 
-/// Load (assimp + weld) and decomposition of a corpus mesh with the default options (or the slabs
-/// fallback), uncached; counters per mesh for the report. Iterations(1): the large ones take long.
-void BM_DecomposeCorpus(benchmark::State &state, const std::string &name, MeshFallback fallback)
+/// The corpus mesh \a name's file, or "" after SkipWithError if it was not generated.
+std::string corpusFile(benchmark::State &state, const std::string &name)
 {
     const std::string path = gbt::bench::corpusMeshPath(name);
     if (path.empty())
-    {
         state.SkipWithError((name + ".obj not generated (needs Python 3 at configure time)").c_str());
-        return;
-    }
-    DecompositionOptions options;
-    options.fallback = fallback;
-    Decomposition d;
-    TriangleMesh mesh;
-    double loadSeconds = 0.0;
-    for (auto _ : state)
-    {
-        const auto t0 = std::chrono::steady_clock::now();
-        mesh = loadMesh(path);
-        loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        d = decomposeMesh(mesh, options);
-        benchmark::DoNotOptimize(d.parts.data());
-    }
-    std::size_t closed = 0;
-    for (const auto &c : d.components)
-        closed += c.closed ? 1 : 0;
-    state.counters["triangles_welded"] = static_cast<double>(mesh.triangles.size());
-    state.counters["components"] = static_cast<double>(d.components.size());
-    state.counters["closed_components"] = static_cast<double>(closed);
-    state.counters["parts"] = static_cast<double>(d.parts.size());
-    state.counters["load_s"] = loadSeconds;
-    state.counters["decompose_s"] = d.seconds;
+    return path;
 }
 
-/// The same decomposition loaded from the decomposition cache (filled first if needed).
+/// Load (assimp), repair and decomposition of a corpus mesh with the default options, uncached;
+/// counters per mesh for the report. Iterations(1): the large ones take long.
+void BM_DecomposeCorpus(benchmark::State &state, const std::string &name)
+{
+    const std::string path = corpusFile(state, name);
+    if (path.empty())
+        return;
+    CacheSettings off;
+    off.enabled = false;
+    MeshDecomposition m;
+    for (auto _ : state)
+    {
+        m = DecompositionCache(off).decomposeFile(path, {}, {}, {});
+        benchmark::DoNotOptimize(m.decomposition.parts.data());
+    }
+    std::size_t closed = 0, repaired = 0;
+    for (const auto &c : m.decomposition.components)
+        closed += c.closed ? 1 : 0;
+    for (const auto &c : m.repair.components)
+        repaired += c.summary() != "none" ? 1 : 0;
+    state.counters["triangles"] = static_cast<double>(m.mesh.triangles.size());
+    state.counters["components"] = static_cast<double>(m.decomposition.components.size());
+    state.counters["closed_components"] = static_cast<double>(closed);
+    state.counters["repaired_components"] = static_cast<double>(repaired);
+    state.counters["parts"] = static_cast<double>(m.decomposition.parts.size());
+    state.counters["repair_s"] = m.repair.seconds;
+    state.counters["decompose_s"] = m.decomposition.seconds;
+}
+
+/// The same, loaded from the decomposition cache (filled first if needed): a hit reads the mesh
+/// file's bytes and the cache file, neither assimp nor the repair runs.
 void BM_DecomposeCorpusCached(benchmark::State &state, const std::string &name)
 {
-    const std::string path = gbt::bench::corpusMeshPath(name);
+    const std::string path = corpusFile(state, name);
     if (path.empty())
-    {
-        state.SkipWithError((name + ".obj not generated (needs Python 3 at configure time)").c_str());
         return;
-    }
-    gbt::bench::corpusParts(path); // fill (or reuse) the cache entry
+    CacheSettings settings;
+    settings.directory = (std::filesystem::temp_directory_path() / "gbt_bench_cache").string();
+    DecompositionCache cache(settings);
+    cache.decomposeFile(path, {}, {}, {}); // fill (or reuse) the cache entry
+    bool hit = false;
     std::size_t parts = 0;
     for (auto _ : state)
-        parts = gbt::bench::corpusParts(path).size();
+    {
+        const MeshDecomposition m = cache.decomposeFile(path, {}, {}, {}, &hit);
+        parts = m.decomposition.parts.size();
+        benchmark::DoNotOptimize(m.mesh.vertices.data());
+    }
     state.counters["parts"] = static_cast<double>(parts);
+    state.counters["hit"] = hit ? 1.0 : 0.0;
+    state.counters["mesh_file_MB"] = static_cast<double>(std::filesystem::file_size(path)) / 1e6;
 }
 
 const bool kCorpusRegistered = []
 {
     for (const char *name : kCorpus)
     {
-        benchmark::RegisterBenchmark((std::string("BM_DecomposeCorpus/") + name).c_str(), BM_DecomposeCorpus, name,
-                                     MeshFallback::Hull)
+        benchmark::RegisterBenchmark((std::string("BM_DecomposeCorpus/") + name).c_str(), BM_DecomposeCorpus, name)
             ->Unit(benchmark::kMillisecond)
             ->Iterations(1);
         benchmark::RegisterBenchmark((std::string("BM_DecomposeCorpusCached/") + name).c_str(),
                                      BM_DecomposeCorpusCached, name)
             ->Unit(benchmark::kMillisecond);
     }
-    benchmark::RegisterBenchmark("BM_DecomposeCorpus/trap_slabs", BM_DecomposeCorpus, "trap", MeshFallback::Slabs)
-        ->Unit(benchmark::kMillisecond)
-        ->Iterations(1);
     return true;
 }();
 } // namespace

@@ -6,8 +6,9 @@
 # x from 33 to 39. The UAV starts in a corner of the chamber, away from the exit (the straight line
 # to the goal meets the +x wall), and must fly out through the tunnel. A motion-capture system
 # measures its position everywhere. Not from the paper; every number is gbt's choice.
-# The walls are covered by thin slabs (`fallback: slabs`: one 0.1 m prism per triangle) so that the
-# chamber stays free space; the convex hull (`hull`) would fill the whole trap.
+# The mesh stays open after repair, so its walls get the default cover of open surfaces: thin slabs
+# (`fallback: slabs`, 0.1 m thick, one prism per coplanar patch) that keep the chamber free space;
+# `fallback: hull` would fill the whole trap.
 name: uav3d_trap
 workspace: {bounds: [[0, 60], [0, 50], [0, 20]]}
 robot: {radius: 0.5}
@@ -21,7 +22,7 @@ system:
 measurement_regions:
   - {box: {min: [-1000, -1000, -1000], max: [1000, 1000, 1000]}, noise: 0.01}
 obstacles:
-  - {mesh: {file: ../../meshes/trap.obj, translation: [5, 10, 0], fallback: slabs}}
+  - {mesh: {file: ../../meshes/trap.obj, translation: [5, 10, 0]}}
 start: {mean: [10, 15, 4], covariance: 0.05}
 goal: {ball: {center: [52, 25, 7], radius: 4}}
 chance: {p_safe: 0.95, checker: sum_of_bounds, measurement_margin: 3}

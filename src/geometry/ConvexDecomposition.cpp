@@ -54,8 +54,6 @@ struct Context
     const DecompositionOptions &options;
     double eps;
     Clock::time_point start;
-    /// Serialises the Nef decompositions: Nef_polyhedron_3 is not documented as thread-safe.
-    std::mutex exact;
 };
 
 ComponentResult decomposeComponent(const TriangleMesh &c, Context &ctx)
@@ -92,11 +90,9 @@ ComponentResult decomposeComponent(const TriangleMesh &c, Context &ctx)
         {
             try
             {
-                std::vector<std::vector<Eigen::Vector3d>> pieces;
-                {
-                    std::lock_guard<std::mutex> lock(ctx.exact);
-                    pieces = convexDecompositionCgal(c);
-                }
+                // Concurrent calls are safe (see cgal/ConvexDecomposition3.cpp): exact
+                // decompositions of different components run in parallel.
+                const std::vector<std::vector<Eigen::Vector3d>> pieces = convexDecompositionCgal(c);
                 for (const auto &pts : pieces)
                 {
                     try
@@ -169,7 +165,7 @@ Decomposition decomposeMesh(const TriangleMesh &mesh, const DecompositionOptions
         throw std::invalid_argument("decomposeMesh: exactSeconds must be non-negative");
     Eigen::Vector3d lo, hi;
     mesh.bounds(lo, hi);
-    Context ctx{options, std::max(options.margin, 1e-9 * std::max(1.0, (hi - lo).norm())), Clock::now(), {}};
+    Context ctx{options, std::max(options.margin, 1e-9 * std::max(1.0, (hi - lo).norm())), Clock::now()};
 
     const std::vector<TriangleMesh> components = mesh.components();
     const std::size_t K = components.size();

@@ -1,11 +1,13 @@
 #include "gbt/geometry/DecompositionCache.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <ompl/util/Console.h>
 #include <sstream>
@@ -20,25 +22,29 @@ namespace
 namespace fs = std::filesystem;
 
 /// Bump whenever the file layout or the meaning of a decomposition changes.
-constexpr std::uint32_t kFormatVersion = 3;
+constexpr std::uint32_t kFormatVersion = 4;
 constexpr char kMagic[8] = {'G', 'B', 'T', 'D', 'C', 'A', 'C', 'H'};
 
-/// Two independent 64-bit hashes (FNV-1a and a multiply-rotate mix) over the
-/// same bytes.
+/// Two independent 64-bit hashes (a multiply-xor and a multiply-rotate mix) over the same bytes,
+/// eight at a time (~1 GB/s: a 10 MB mesh file costs ~10 ms).
 class Hasher
 {
 public:
     void bytes(const void *data, std::size_t n)
     {
         const auto *p = static_cast<const unsigned char *>(data);
-        for (std::size_t i = 0; i < n; ++i)
+        std::size_t i = 0;
+        for (; i + 8 <= n; i += 8)
         {
-            a_ = (a_ ^ p[i]) * 0x100000001b3ULL;
-            b_ = ((b_ + p[i]) * 0x9e3779b97f4a7c15ULL);
-            b_ ^= b_ >> 29;
+            std::uint64_t w;
+            std::memcpy(&w, p + i, 8);
+            mix(w);
         }
+        std::uint64_t tail = n - i; // the length of the tail, so trailing zeros count
+        for (; i < n; ++i)
+            tail = (tail << 8) | p[i];
+        mix(tail);
     }
-    template <class T> void value(const T &v) { bytes(&v, sizeof(T)); }
     std::string hex() const
     {
         std::ostringstream s;
@@ -48,6 +54,13 @@ public:
     std::uint64_t first() const { return a_; }
 
 private:
+    void mix(std::uint64_t w)
+    {
+        a_ = (a_ ^ w) * 0x100000001b3ULL;
+        a_ ^= a_ >> 32;
+        b_ = (b_ + w) * 0x9e3779b97f4a7c15ULL;
+        b_ = (b_ << 31) | (b_ >> 33);
+    }
     std::uint64_t a_{0xcbf29ce484222325ULL}, b_{0x84222325cbf29ce4ULL};
 };
 
@@ -62,6 +75,8 @@ struct Writer
         value(static_cast<std::uint64_t>(s.size()));
         buf.append(s);
     }
+    /// Per part: dimension d, faces f, vertices n, then the normals (column-major f x d), the
+    /// offsets and the vertices, as doubles.
     void parts(const std::vector<ConvexPolytope> &parts)
     {
         value(static_cast<std::uint64_t>(parts.size()));
@@ -69,14 +84,20 @@ struct Writer
         {
             value(static_cast<std::uint32_t>(p.dimension()));
             value(static_cast<std::uint32_t>(p.numFaces()));
-            for (unsigned i = 0; i < p.numFaces(); ++i)
-                for (unsigned j = 0; j < p.dimension(); ++j)
-                    value(p.normals()(i, j));
-            doubles(p.offsets().data(), p.numFaces());
             value(static_cast<std::uint32_t>(p.vertices().size()));
+            doubles(p.normals().data(), static_cast<std::size_t>(p.normals().size()));
+            doubles(p.offsets().data(), p.numFaces());
             for (const auto &v : p.vertices())
                 doubles(v.data(), p.dimension());
         }
+    }
+    void mesh(const TriangleMesh &m)
+    {
+        value(static_cast<std::uint64_t>(m.vertices.size()));
+        for (const auto &v : m.vertices)
+            doubles(v.data(), 3);
+        value(static_cast<std::uint64_t>(m.triangles.size()));
+        buf.append(reinterpret_cast<const char *>(m.triangles.data()), m.triangles.size() * sizeof(m.triangles[0]));
     }
 };
 
@@ -104,12 +125,13 @@ public:
     /// counts.
     Fingerprint &mesh(const TriangleMesh &m)
     {
-        field(static_cast<std::uint64_t>(m.vertices.size()));
-        for (const auto &v : m.vertices)
-            w_.doubles(v.data(), 3);
-        field(static_cast<std::uint64_t>(m.triangles.size()));
-        for (const auto &t : m.triangles)
-            w_.buf.append(reinterpret_cast<const char *>(t.data()), sizeof(t));
+        w_.mesh(m);
+        return *this;
+    }
+    /// Appends a string with its length (e.g. a file's bytes).
+    Fingerprint &text(const std::string &s)
+    {
+        w_.text(s);
         return *this;
     }
     const std::string &bytes() const { return w_.buf; }
@@ -125,22 +147,66 @@ private:
     Writer w_;
 };
 
-Fingerprint fingerprint(const TriangleMesh &mesh, const DecompositionOptions &o)
+void addOptions(Fingerprint &f, const DecompositionOptions &o)
 {
-    Fingerprint f('3');
     f.field(static_cast<int>(o.fallback)).field(o.minThickness);
     f.field(static_cast<std::uint64_t>(o.maxExactFaces)).field(o.exactSeconds);
     f.field(static_cast<std::uint64_t>(o.coverResolution)).field(o.margin);
+}
+
+void addOptions(Fingerprint &f, const FootprintOptions &o)
+{
+    f.field(o.minThickness);
+}
+
+template <class Options> Fingerprint fingerprint(char kind, const TriangleMesh &mesh, const Options &o)
+{
+    Fingerprint f(kind);
+    addOptions(f, o);
     f.mesh(mesh);
     return f;
 }
 
+Fingerprint fingerprint(const TriangleMesh &mesh, const DecompositionOptions &o)
+{
+    return fingerprint('3', mesh, o);
+}
+
 Fingerprint fingerprint(const TriangleMesh &mesh, const FootprintOptions &o)
 {
-    Fingerprint f('2');
-    f.field(o.minThickness);
-    f.mesh(mesh);
+    return fingerprint('2', mesh, o);
+}
+
+/// The identity of a mesh file's decomposition: the options, the repair options, the placement, the
+/// reader's version, the file's extension (it chooses the reader) and the file's bytes.
+template <class Options>
+Fingerprint fileFingerprint(char kind, const std::string &bytes, const std::string &path,
+                            const MeshPlacement &placement, const RepairOptions &repair, const Options &o)
+{
+    Fingerprint f(kind);
+    addOptions(f, o);
+    f.field(static_cast<std::uint8_t>(repair.enabled ? 1 : 0)).field(repair.weldTolerance);
+    f.field(static_cast<std::uint64_t>(repair.maxHoleEdges)).field(repair.maxHoleSize);
+    f.field(placement.scale);
+    for (int i = 0; i < 3; ++i)
+        f.field(placement.translation[i]).field(placement.rotationRpy[i]);
+    f.text(meshReaderVersion()).text(fs::path(path).extension().string()).text(bytes);
     return f;
+}
+
+/// The bytes of \a file; false if it cannot be read.
+bool readBytes(const std::string &file, std::string &bytes)
+{
+    std::ifstream in(file, std::ios::binary | std::ios::ate);
+    if (!in)
+        return false;
+    const std::streamoff size = in.tellg();
+    if (size < 0)
+        return false;
+    bytes.resize(static_cast<std::size_t>(size));
+    in.seekg(0);
+    in.read(bytes.data(), size);
+    return static_cast<bool>(in) && in.gcount() == size;
 }
 
 /// Bounds-checked binary reader; throws std::runtime_error on any overrun or
@@ -176,31 +242,50 @@ struct Reader
         pos += n;
         return s;
     }
+    void doubles(double *out, std::size_t n)
+    {
+        if (n > (buf.size() - pos) / sizeof(double))
+            throw std::runtime_error("truncated");
+        std::memcpy(out, buf.data() + pos, n * sizeof(double));
+        pos += n * sizeof(double);
+    }
     std::vector<ConvexPolytope> parts()
     {
-        std::vector<ConvexPolytope> out(count(8));
+        std::vector<ConvexPolytope> out(count(12));
         for (auto &p : out)
         {
-            const auto d = value<std::uint32_t>(), f = value<std::uint32_t>();
-            if ((d != 2 && d != 3) || f == 0 || f > buf.size())
+            const auto d = value<std::uint32_t>(), f = value<std::uint32_t>(), nv = value<std::uint32_t>();
+            if ((d != 2 && d != 3) || f == 0 || nv == 0 || f > buf.size() || nv > buf.size())
                 throw std::runtime_error("bad part");
             Eigen::MatrixXd N(f, d);
             Eigen::VectorXd b(f);
-            for (unsigned i = 0; i < f; ++i)
-                for (unsigned j = 0; j < d; ++j)
-                    N(i, j) = value<double>();
-            for (unsigned i = 0; i < f; ++i)
-                b[i] = value<double>();
-            const auto nv = value<std::uint32_t>();
+            doubles(N.data(), static_cast<std::size_t>(f) * d);
+            doubles(b.data(), f);
             need(static_cast<std::size_t>(nv) * d * sizeof(double));
             std::vector<Eigen::VectorXd> v(nv, Eigen::VectorXd(d));
             for (auto &x : v)
-                for (unsigned j = 0; j < d; ++j)
-                    x[j] = value<double>();
+                doubles(x.data(), d);
             p = ConvexPolytope(std::move(N), std::move(b),
                                std::move(v)); // validates (finite, non-zero normals)
         }
         return out;
+    }
+    TriangleMesh mesh()
+    {
+        TriangleMesh m;
+        m.vertices.resize(count(3 * sizeof(double)));
+        for (auto &v : m.vertices)
+            doubles(v.data(), 3);
+        m.triangles.resize(count(sizeof(m.triangles[0])));
+        need(m.triangles.size() * sizeof(m.triangles[0]));
+        std::memcpy(m.triangles.data(), buf.data() + pos, m.triangles.size() * sizeof(m.triangles[0]));
+        pos += m.triangles.size() * sizeof(m.triangles[0]);
+        const auto n = static_cast<int>(m.vertices.size());
+        for (const auto &t : m.triangles)
+            for (int i : t)
+                if (i < 0 || i >= n)
+                    throw std::runtime_error("bad triangle");
+        return m;
     }
 };
 
@@ -211,14 +296,13 @@ std::uint64_t checksum(const std::string &payload)
     return h.first();
 }
 
-/// The payload of a cache file, or throws std::runtime_error if it is missing
-/// or corrupted.
+/// The payload of a cache file (false if there is none), or throws std::runtime_error if it is
+/// corrupted or holds another input.
 bool readPayload(const std::string &file, const std::string &fingerprint, std::string &payload)
 {
-    std::ifstream in(file, std::ios::binary);
-    if (!in)
+    std::string all;
+    if (!readBytes(file, all))
         return false;
-    std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     Reader r{all};
     r.need(sizeof(kMagic));
     if (std::memcmp(all.data(), kMagic, sizeof(kMagic)) != 0)
@@ -226,8 +310,10 @@ bool readPayload(const std::string &file, const std::string &fingerprint, std::s
     r.pos = sizeof(kMagic);
     if (r.value<std::uint32_t>() != kFormatVersion)
         throw std::runtime_error("other format version");
-    if (r.text() != fingerprint)
+    const std::size_t n = r.count(1);
+    if (n != fingerprint.size() || std::memcmp(all.data() + r.pos, fingerprint.data(), n) != 0)
         throw std::runtime_error("fingerprint mismatch: the file holds another mesh or other options");
+    r.pos += n;
     payload = r.text();
     if (r.value<std::uint64_t>() != checksum(payload) || r.pos != all.size())
         throw std::runtime_error("checksum mismatch");
@@ -261,9 +347,8 @@ void writeFile(const std::string &file, const std::string &fingerprint, const st
     }
 }
 
-std::string encode(const Decomposition &d)
+void write(Writer &w, const Decomposition &d)
 {
-    Writer w;
     w.parts(d.parts);
     w.value(static_cast<std::uint64_t>(d.components.size()));
     for (const auto &c : d.components)
@@ -275,13 +360,10 @@ std::string encode(const Decomposition &d)
         w.value(static_cast<std::uint64_t>(c.droppedSlivers));
     }
     w.value(d.seconds);
-    return w.buf;
 }
 
-Decomposition decode3(const std::string &payload)
+void read(Reader &r, Decomposition &d)
 {
-    Reader r{payload};
-    Decomposition d;
     d.parts = r.parts();
     d.components.resize(r.count(8 + 1 + 8 + 8 + 8));
     for (auto &c : d.components)
@@ -293,42 +375,182 @@ Decomposition decode3(const std::string &payload)
         c.droppedSlivers = r.value<std::uint64_t>();
     }
     d.seconds = r.value<double>();
-    if (r.pos != payload.size())
-        throw std::runtime_error("trailing bytes");
-    return d;
 }
 
-std::string encode(const Footprint &f)
+void write(Writer &w, const Footprint &f)
 {
-    Writer w;
     w.parts(f.parts);
     const FootprintReport &r = f.report;
     for (std::size_t v : {r.triangles, r.edgeOn, r.covered, r.points, r.polygons, r.holes, r.parts})
         w.value(static_cast<std::uint64_t>(v));
     w.value(r.area);
     w.value(r.seconds);
-    return w.buf;
 }
 
-Footprint decode2(const std::string &payload)
+void read(Reader &r, Footprint &f)
 {
-    Reader r{payload};
-    Footprint f;
     f.parts = r.parts();
     FootprintReport &p = f.report;
     for (std::size_t *v : {&p.triangles, &p.edgeOn, &p.covered, &p.points, &p.polygons, &p.holes, &p.parts})
         *v = r.value<std::uint64_t>();
     p.area = r.value<double>();
     p.seconds = r.value<double>();
-    if (r.pos != payload.size() || p.parts != f.parts.size())
-        throw std::runtime_error("trailing bytes or part count mismatch");
-    return f;
+    if (p.parts != f.parts.size())
+        throw std::runtime_error("part count mismatch");
 }
 
-/// Loads from the cache or computes and stores; \a decode and \a compute return
-/// the same type.
-template <class Result, class Decode, class Compute>
-Result cached(const std::string &directory, const Fingerprint &id, bool *hit, Decode decode, Compute compute)
+/// The fields of every ComponentRepair, in one order for write() and read().
+template <class C, class F> void repairFields(C &c, F field)
+{
+    for (auto *v : {&c.mergedPoints, &c.degenerate, &c.duplicates, &c.tJunctions, &c.flipped, &c.stitched,
+                    &c.holesFilled, &c.holeTriangles})
+        field(*v);
+}
+
+void write(Writer &w, const RepairReport &r)
+{
+    w.value(static_cast<std::uint64_t>(r.components.size()));
+    for (const auto &c : r.components)
+    {
+        repairFields(c, [&](std::size_t v) { w.value(static_cast<std::uint64_t>(v)); });
+        w.value(static_cast<std::uint8_t>((c.closed ? 1 : 0) | (c.closedByRepair ? 2 : 0)));
+    }
+    w.value(r.tolerance);
+    w.value(r.maxDisplacement);
+    w.value(static_cast<std::uint64_t>(r.isolatedSlivers));
+    w.value(r.seconds);
+}
+
+void read(Reader &r, RepairReport &report)
+{
+    report.components.resize(r.count(8 * 8 + 1));
+    for (auto &c : report.components)
+    {
+        repairFields(c, [&](std::size_t &v) { v = r.value<std::uint64_t>(); });
+        const auto flags = r.value<std::uint8_t>();
+        c.closed = (flags & 1) != 0;
+        c.closedByRepair = (flags & 2) != 0;
+    }
+    report.tolerance = r.value<double>();
+    report.maxDisplacement = r.value<double>();
+    report.isolatedSlivers = r.value<std::uint64_t>();
+    report.seconds = r.value<double>();
+}
+
+/// A result as a payload.
+template <class Result> std::string encode(const Result &result)
+{
+    Writer w;
+    write(w, result);
+    return w.buf;
+}
+
+/// A payload as a result; throws std::runtime_error unless it is exactly one result.
+template <class Result> Result decode(const std::string &payload)
+{
+    Reader r{payload};
+    Result result;
+    read(r, result);
+    if (r.pos != payload.size())
+        throw std::runtime_error("trailing bytes");
+    return result;
+}
+
+/// The other files a mesh file's reader opened (names relative to the mesh file's folder) and
+/// their bytes: a hit needs them unchanged.
+struct Dependencies
+{
+    std::vector<std::pair<std::string, std::string>> files;
+
+    Dependencies() = default;
+    Dependencies(const std::string &path, const std::vector<std::string> &opened)
+    {
+        const fs::path folder = fs::absolute(fs::path(path)).parent_path();
+        for (const auto &f : opened)
+        {
+            std::string bytes;
+            if (!readBytes(f, bytes))
+                throw std::runtime_error("cannot read " + f + ", which " + path + " refers to");
+            files.emplace_back(fs::absolute(fs::path(f)).lexically_relative(folder).generic_string(), std::move(bytes));
+        }
+    }
+    /// Throws std::runtime_error if a file differs from its stored bytes now.
+    void check(const std::string &path) const
+    {
+        const fs::path folder = fs::absolute(fs::path(path)).parent_path();
+        for (const auto &[name, bytes] : files)
+        {
+            std::string now;
+            if (!readBytes((folder / name).string(), now) || now != bytes)
+                throw std::runtime_error(name + ", which the mesh file refers to, has changed");
+        }
+    }
+};
+
+void write(Writer &w, const Dependencies &d)
+{
+    w.value(static_cast<std::uint64_t>(d.files.size()));
+    for (const auto &[name, bytes] : d.files)
+    {
+        w.text(name);
+        w.text(bytes);
+    }
+}
+
+void read(Reader &r, Dependencies &d)
+{
+    d.files.resize(r.count(16));
+    for (auto &[name, bytes] : d.files)
+    {
+        name = r.text();
+        bytes = r.text();
+    }
+}
+
+/// A mesh file's result: its dependencies, the repaired mesh, the repair report and what was made
+/// of the mesh (Body: Decomposition or Footprint).
+template <class Loaded> struct FileResult
+{
+    Dependencies dependencies;
+    Loaded loaded;
+};
+
+Decomposition &body(MeshDecomposition &m)
+{
+    return m.decomposition;
+}
+const Decomposition &body(const MeshDecomposition &m)
+{
+    return m.decomposition;
+}
+Footprint &body(MeshFootprint &m)
+{
+    return m.footprint;
+}
+const Footprint &body(const MeshFootprint &m)
+{
+    return m.footprint;
+}
+
+template <class Loaded> void write(Writer &w, const FileResult<Loaded> &f)
+{
+    write(w, f.dependencies);
+    w.mesh(f.loaded.mesh);
+    write(w, f.loaded.repair);
+    write(w, body(f.loaded));
+}
+
+template <class Loaded> void read(Reader &r, FileResult<Loaded> &f)
+{
+    read(r, f.dependencies);
+    f.loaded.mesh = r.mesh();
+    read(r, f.loaded.repair);
+    read(r, body(f.loaded));
+}
+
+/// Loads from the cache (a hit also needs \a accept(result) not to throw) or computes and stores.
+template <class Result, class Compute, class Accept>
+Result cached(const std::string &directory, const Fingerprint &id, bool *hit, Compute compute, Accept accept)
 {
     if (hit != nullptr)
         *hit = false;
@@ -340,7 +562,8 @@ Result cached(const std::string &directory, const Fingerprint &id, bool *hit, De
         std::string payload;
         if (readPayload(file, id.bytes(), payload))
         {
-            Result r = decode(payload);
+            Result r = decode<Result>(payload);
+            accept(r);
             if (hit != nullptr)
                 *hit = true;
             return r;
@@ -360,6 +583,41 @@ Result cached(const std::string &directory, const Fingerprint &id, bool *hit, De
         OMPL_WARN("gbt: decomposition cache not written (%s)", e.what());
     }
     return r;
+}
+
+template <class Result>
+Result cached(const std::string &directory, const Fingerprint &id, bool *hit, const std::function<Result()> &compute)
+{
+    return cached<Result>(directory, id, hit, compute, [](const Result &) {});
+}
+
+/// The file-keyed cache of decomposeFile() and footprintFile(): \a make(mesh, repair) makes the
+/// result of the loaded mesh.
+template <class Loaded, class Options, class Make>
+Loaded cachedFile(const std::string &directory, char kind, const std::string &path, const MeshPlacement &placement,
+                  const RepairOptions &repair, const Options &options, bool *hit, Make make)
+{
+    using Result = FileResult<Loaded>;
+    const auto compute = [&]
+    {
+        Result r;
+        std::vector<std::string> opened;
+        r.loaded.mesh = loadMesh(path, placement, repair, &r.loaded.repair, &opened);
+        r.dependencies = Dependencies(path, opened);
+        body(r.loaded) = make(r.loaded.mesh, r.loaded.repair);
+        return r;
+    };
+    std::string bytes;
+    if (directory.empty() || !readBytes(path, bytes))
+    {
+        if (hit != nullptr)
+            *hit = false;
+        return compute().loaded; // an unreadable file: loadMesh() names the reason
+    }
+    const Fingerprint id = fileFingerprint(kind, bytes, path, placement, repair, options);
+    bytes.clear();
+    bytes.shrink_to_fit();
+    return cached<Result>(directory, id, hit, compute, [&](const Result &r) { r.dependencies.check(path); }).loaded;
 }
 } // namespace
 
@@ -413,13 +671,34 @@ std::string DecompositionCache::fileFor(const TriangleMesh &mesh, const Footprin
 
 Decomposition DecompositionCache::decompose(const TriangleMesh &mesh, const DecompositionOptions &options, bool *hit)
 {
-    return cached<Decomposition>(directory_, fingerprint(mesh, options), hit, decode3,
-                                 [&] { return decomposeMesh(mesh, options); });
+    return cached<Decomposition>(directory_, fingerprint(mesh, options), hit,
+                                 std::function<Decomposition()>([&] { return decomposeMesh(mesh, options); }));
 }
 
 Footprint DecompositionCache::footprint(const TriangleMesh &mesh, const FootprintOptions &options, bool *hit)
 {
-    return cached<Footprint>(directory_, fingerprint(mesh, options), hit, decode2,
-                             [&] { return footprintPartition(mesh, options); });
+    return cached<Footprint>(directory_, fingerprint(mesh, options), hit,
+                             std::function<Footprint()>([&] { return footprintPartition(mesh, options); }));
+}
+
+MeshDecomposition DecompositionCache::decomposeFile(const std::string &path, const MeshPlacement &placement,
+                                                    const RepairOptions &repair, const DecompositionOptions &options,
+                                                    bool *hit)
+{
+    return cachedFile<MeshDecomposition>(directory_, 'M', path, placement, repair, options, hit,
+                                         [&](const TriangleMesh &mesh, const RepairReport &report)
+                                         {
+                                             DecompositionOptions o = options;
+                                             o.margin = std::max(o.margin, report.maxDisplacement);
+                                             return decomposeMesh(mesh, o);
+                                         });
+}
+
+MeshFootprint DecompositionCache::footprintFile(const std::string &path, const MeshPlacement &placement,
+                                                const RepairOptions &repair, const FootprintOptions &options, bool *hit)
+{
+    return cachedFile<MeshFootprint>(directory_, 'F', path, placement, repair, options, hit,
+                                     [&](const TriangleMesh &mesh, const RepairReport &)
+                                     { return footprintPartition(mesh, options); });
 }
 } // namespace gbt::geometry

@@ -3,10 +3,12 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <assimp/DefaultIOSystem.h>
 #include <assimp/Importer.hpp>
 #include <assimp/ProgressHandler.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/version.h>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -41,6 +43,23 @@ public:
 
 private:
     util::Progress progress_;
+};
+
+/// The default file system of assimp, recording the name of every file it opens.
+class RecordingIOSystem : public Assimp::DefaultIOSystem
+{
+public:
+    explicit RecordingIOSystem(std::vector<std::string> *opened) : opened_(opened) {}
+    Assimp::IOStream *Open(const char *file, const char *mode) override
+    {
+        Assimp::IOStream *stream = Assimp::DefaultIOSystem::Open(file, mode);
+        if (stream != nullptr && opened_ != nullptr)
+            opened_->emplace_back(file);
+        return stream;
+    }
+
+private:
+    std::vector<std::string> *opened_;
 };
 
 void collect(const aiScene *scene, const aiNode *node, const Eigen::Matrix4d &parent, TriangleMesh &out,
@@ -116,8 +135,14 @@ void checkPlyHeader(const std::string &path)
 }
 } // namespace
 
+std::string meshReaderVersion()
+{
+    return "assimp " + std::to_string(aiGetVersionMajor()) + "." + std::to_string(aiGetVersionMinor()) + "." +
+           std::to_string(aiGetVersionPatch());
+}
+
 TriangleMesh loadMesh(const std::string &path, const MeshPlacement &placement, const RepairOptions &repair,
-                      RepairReport *report)
+                      RepairReport *report, std::vector<std::string> *filesRead)
 {
     namespace fs = std::filesystem;
     std::error_code ec;
@@ -135,7 +160,18 @@ TriangleMesh loadMesh(const std::string &path, const MeshPlacement &placement, c
         checkPlyHeader(path);
     if (repair.progress)
         importer.SetProgressHandler(new ReadProgress(path, repair.progress)); // the importer owns it
+    std::vector<std::string> opened;
+    importer.SetIOHandler(new RecordingIOSystem(&opened)); // the importer owns it
     const aiScene *scene = importer.ReadFile(path, 0);
+    if (filesRead != nullptr)
+    {
+        filesRead->clear();
+        std::error_code same;
+        for (const auto &f : opened)
+            if (!fs::equivalent(f, path, same) &&
+                std::find(filesRead->begin(), filesRead->end(), f) == filesRead->end())
+                filesRead->push_back(f);
+    }
     if (scene == nullptr || scene->mRootNode == nullptr)
         throw MeshError(path, std::string("cannot read mesh: ") + importer.GetErrorString());
     // A malformed file (e.g. PLY with a cut face list) can give faces without indices or with

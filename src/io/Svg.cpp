@@ -44,6 +44,15 @@ constexpr const char *kPathStroke = "#1f3a93";
 constexpr const char *kEllipseStroke = "#e66100";
 constexpr const char *kStartFill = "#1f77b4";
 
+/// \brief The convex parts of a 2D mesh obstacle's footprint as the planner uses them: repaired
+/// with the scene's repair keys, edge-on triangles as wide as its `thickness` (through the cache).
+std::vector<geometry::ConvexPolytope> meshFootprintParts(const ObstacleSpec &o)
+{
+    geometry::FootprintOptions options;
+    options.minThickness = o.decomposition.minThickness;
+    return geometry::DecompositionCache().footprintFile(o.meshFile, o.placement, o.repair, options).footprint.parts;
+}
+
 /// \brief A number in pixels with at most two decimals and no trailing zeros.
 std::string num(double v)
 {
@@ -383,9 +392,7 @@ std::string sceneToSvg(const Scene &scene, const planning::Plan *plan, const Svg
     std::vector<std::vector<geometry::ConvexPolytope>> parts;
     for (const auto &o : scene.obstacles)
     {
-        parts.push_back(
-            o.isMesh ? geometry::DecompositionCache().footprint(geometry::loadMesh(o.meshFile, o.placement), {}).parts
-                     : geometry::convexParts(o.region, true));
+        parts.push_back(o.isMesh ? meshFootprintParts(o) : geometry::convexParts(o.region, true));
     }
     for (std::size_t k = 0; k < scene.obstacles.size(); ++k)
     {

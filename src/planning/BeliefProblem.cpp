@@ -20,14 +20,26 @@ namespace
 {
 using Clock = std::chrono::steady_clock;
 
-/// The obstacle's mesh, loaded and repaired with progress on the console, and the decomposition
-/// options that make its parts cover the surface before repair.
-geometry::TriangleMesh loadObstacleMesh(const io::ObstacleSpec &obstacle, geometry::DecompositionOptions &options)
+/// The repair options of a mesh obstacle, with progress on the console.
+geometry::RepairOptions repairOptions(const io::ObstacleSpec &obstacle)
 {
     geometry::RepairOptions repair = obstacle.repair;
     repair.progress = util::omplProgressSink();
-    geometry::RepairReport report;
-    geometry::TriangleMesh mesh = geometry::loadMesh(obstacle.meshFile, obstacle.placement, repair, &report);
+    return repair;
+}
+
+/// The decomposition options of a mesh obstacle, with progress on the console.
+geometry::DecompositionOptions decompositionOptions(const io::ObstacleSpec &obstacle)
+{
+    geometry::DecompositionOptions options = obstacle.decomposition;
+    options.progress = util::omplProgressSink();
+    return options;
+}
+
+/// Logs what loading and repairing a mesh obstacle did.
+void logRepair(const io::ObstacleSpec &obstacle, const geometry::TriangleMesh &mesh,
+               const geometry::RepairReport &report, bool hit)
+{
     std::size_t repaired = 0, closed = 0;
     for (std::size_t c = 0; c < report.components.size(); ++c)
     {
@@ -37,13 +49,9 @@ geometry::TriangleMesh loadObstacleMesh(const io::ObstacleSpec &obstacle, geomet
         if (r.summary() != "none")
             OMPL_DEBUG("gbt: %s component %zu repaired: %s", obstacle.meshFile.c_str(), c, r.summary().c_str());
     }
-    OMPL_INFORM("gbt: %s: %zu triangles, %zu components (%zu closed, %zu repaired) in %.3f s",
+    OMPL_INFORM("gbt: %s: %zu triangles, %zu components (%zu closed, %zu repaired) in %.3f s%s",
                 obstacle.meshFile.c_str(), mesh.triangles.size(), report.components.size(), closed, repaired,
-                report.seconds);
-    options = obstacle.decomposition;
-    options.margin = std::max(options.margin, report.maxDisplacement);
-    options.progress = util::omplProgressSink();
-    return mesh;
+                report.seconds, hit ? " (cached)" : "");
 }
 } // namespace
 
@@ -52,20 +60,23 @@ std::vector<geometry::ConvexPolytope> obstacleParts(const io::ObstacleSpec &obst
 {
     if (!obstacle.isMesh)
         return geometry::convexParts(obstacle.region, true);
-    geometry::DecompositionOptions options;
-    const geometry::TriangleMesh mesh = loadObstacleMesh(obstacle, options);
     geometry::DecompositionCache store(cache);
     bool hit = false;
     if (obstacle.footprint)
     {
         geometry::FootprintOptions footprint;
-        footprint.minThickness = options.minThickness;
-        const geometry::Footprint f = store.footprint(mesh, footprint, &hit);
-        OMPL_INFORM("gbt: %s: footprint %s%s", obstacle.meshFile.c_str(), f.report.summary().c_str(),
+        footprint.minThickness = obstacle.decomposition.minThickness;
+        const geometry::MeshFootprint f =
+            store.footprintFile(obstacle.meshFile, obstacle.placement, repairOptions(obstacle), footprint, &hit);
+        logRepair(obstacle, f.mesh, f.repair, hit);
+        OMPL_INFORM("gbt: %s: footprint %s%s", obstacle.meshFile.c_str(), f.footprint.report.summary().c_str(),
                     hit ? " (cached)" : "");
-        return f.parts;
+        return f.footprint.parts;
     }
-    const geometry::Decomposition d = store.decompose(mesh, options, &hit);
+    const geometry::MeshDecomposition m = store.decomposeFile(
+        obstacle.meshFile, obstacle.placement, repairOptions(obstacle), decompositionOptions(obstacle), &hit);
+    logRepair(obstacle, m.mesh, m.repair, hit);
+    const geometry::Decomposition &d = m.decomposition;
     for (std::size_t c = 0; c < d.components.size(); ++c)
         OMPL_DEBUG("gbt: %s component %zu: %zu triangles, %s, %zu parts", obstacle.meshFile.c_str(), c,
                    d.components[c].triangles, d.components[c].method.c_str(), d.components[c].parts);
@@ -118,11 +129,12 @@ risk::ObstacleSetPtr sceneObstacles(const io::Scene &scene)
                     parts.push_back(p.inflated(scene.robotRadius));
                 continue;
             }
-            geometry::DecompositionOptions options;
-            const geometry::TriangleMesh mesh = loadObstacleMesh(obstacle, options);
             bool hit = false;
-            const geometry::Decomposition d = geometry::DecompositionCache().decompose(mesh, options, &hit);
-            const std::vector<geometry::TriangleMesh> components = mesh.components();
+            const geometry::MeshDecomposition m = geometry::DecompositionCache().decomposeFile(
+                obstacle.meshFile, obstacle.placement, repairOptions(obstacle), decompositionOptions(obstacle), &hit);
+            logRepair(obstacle, m.mesh, m.repair, hit);
+            const geometry::Decomposition &d = m.decomposition;
+            const std::vector<geometry::TriangleMesh> components = m.mesh.components();
             std::size_t next = parts.size();
             for (std::size_t c = 0; c < d.components.size() && c < components.size(); ++c)
             {

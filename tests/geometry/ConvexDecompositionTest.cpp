@@ -207,6 +207,35 @@ TEST(ConvexDecompositionTest, ParallelOutputDoesNotDependOnTheThreads)
         EXPECT_EQ(a.components[c].method, b.components[c].method);
 }
 
+TEST(ConvexDecompositionTest, ExactDecompositionsRunConcurrently)
+{
+    // Three copies of the L-shaped building, side by side: three non-convex closed components whose
+    // exact (Nef) decompositions run on three threads at once, with the same parts as on one.
+    const TriangleMesh l = loadMesh(meshPath("l_building.obj"));
+    TriangleMesh m;
+    for (int k = 0; k < 3; ++k)
+    {
+        const int base = static_cast<int>(m.vertices.size());
+        for (const auto &v : l.vertices)
+            m.vertices.push_back(v + Eigen::Vector3d(40.0 * k, 0.0, 0.0));
+        for (const auto &t : l.triangles)
+            m.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+    }
+    DecompositionOptions one, three;
+    one.threads = 1;
+    three.threads = 3;
+    const Decomposition a = decomposeMesh(m, one), b = decomposeMesh(m, three);
+    ASSERT_EQ(b.components.size(), 3u);
+    for (const auto &c : b.components)
+        EXPECT_EQ(c.method, "exact");
+    ASSERT_EQ(a.parts.size(), b.parts.size());
+    for (std::size_t i = 0; i < a.parts.size(); ++i)
+    {
+        EXPECT_EQ(a.parts[i].normals(), b.parts[i].normals());
+        EXPECT_EQ(a.parts[i].offsets(), b.parts[i].offsets());
+    }
+}
+
 TEST(ConvexDecompositionTest, HullOfPoints)
 {
     const ConvexPolytope h = convexHull3({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.1, 0.1, 0.1}});

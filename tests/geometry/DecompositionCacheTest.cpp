@@ -180,6 +180,130 @@ TEST(DecompositionCacheTest, CorruptedFileIsRecomputed)
     }
 }
 
+namespace
+{
+/// The one cache file in \a dir.
+fs::path onlyCacheFile(const fs::path &dir)
+{
+    std::vector<fs::path> files;
+    for (const auto &e : fs::directory_iterator(dir))
+        if (e.path().extension() == ".gbtdc")
+            files.push_back(e.path());
+    EXPECT_EQ(files.size(), 1u);
+    return files.empty() ? fs::path() : files.front();
+}
+} // namespace
+
+TEST(DecompositionCacheTest, MeshFileHitSkipsReaderAndRepair)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    const fs::path dir = freshDir("file");
+    CacheSettings settings;
+    settings.directory = (dir / "cache").string();
+    DecompositionCache cache(settings);
+    const fs::path mesh = dir / "cracked.obj";
+    fs::copy_file(meshPath("cracked.obj"), mesh);
+    MeshPlacement placement;
+    placement.translation = Eigen::Vector3d(1.0, 2.0, 3.0);
+    bool hit = true;
+    const MeshDecomposition first = cache.decomposeFile(mesh.string(), placement, {}, {}, &hit);
+    EXPECT_FALSE(hit);
+    const MeshDecomposition second = cache.decomposeFile(mesh.string(), placement, {}, {}, &hit);
+    EXPECT_TRUE(hit);
+    // The repaired mesh, the repair report (with the seconds of the original repair, which a new
+    // run would not reproduce) and the parts are those stored.
+    EXPECT_EQ(first.mesh.vertices, second.mesh.vertices);
+    EXPECT_EQ(first.mesh.triangles, second.mesh.triangles);
+    EXPECT_EQ(first.repair.seconds, second.repair.seconds);
+    EXPECT_EQ(first.repair.maxDisplacement, second.repair.maxDisplacement);
+    ASSERT_EQ(first.repair.components.size(), second.repair.components.size());
+    for (std::size_t c = 0; c < first.repair.components.size(); ++c)
+        EXPECT_EQ(first.repair.components[c].summary(), second.repair.components[c].summary());
+    EXPECT_EQ(first.decomposition.seconds, second.decomposition.seconds);
+    expectSameParts(first.decomposition.parts, second.decomposition.parts);
+    // It is what loadMesh() and decomposeMesh() give, with the margin of the repair.
+    RepairReport report;
+    const TriangleMesh loaded = loadMesh(mesh.string(), placement, {}, &report);
+    DecompositionOptions withMargin;
+    withMargin.margin = report.maxDisplacement;
+    expectSameParts(decomposeMesh(loaded, withMargin).parts, second.decomposition.parts);
+
+    // A corrupted cache file is recomputed and rewritten.
+    const fs::path file = onlyCacheFile(dir / "cache");
+    {
+        std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+        f.seekp(static_cast<std::streamoff>(fs::file_size(file) - 20));
+        f.put('\x7f');
+    }
+    cache.decomposeFile(mesh.string(), placement, {}, {}, &hit);
+    EXPECT_FALSE(hit);
+    cache.decomposeFile(mesh.string(), placement, {}, {}, &hit);
+    EXPECT_TRUE(hit);
+
+    // Another placement, repair option, decomposition option or file content is another key.
+    MeshPlacement moved = placement;
+    moved.rotationRpy.z() = 0.5;
+    cache.decomposeFile(mesh.string(), moved, {}, {}, &hit);
+    EXPECT_FALSE(hit);
+    RepairOptions repair;
+    repair.maxHoleEdges = 3;
+    cache.decomposeFile(mesh.string(), placement, repair, {}, &hit);
+    EXPECT_FALSE(hit);
+    DecompositionOptions thick;
+    thick.minThickness = 0.3;
+    cache.decomposeFile(mesh.string(), placement, {}, thick, &hit);
+    EXPECT_FALSE(hit);
+    std::ofstream(mesh, std::ios::app) << "v 100 100 100\n";
+    cache.decomposeFile(mesh.string(), placement, {}, {}, &hit);
+    EXPECT_FALSE(hit);
+    // The footprint of the same file is cached apart from its 3D decomposition.
+    const MeshFootprint f = cache.footprintFile(mesh.string(), placement, {}, {}, &hit);
+    EXPECT_FALSE(hit);
+    EXPECT_EQ(f.footprint.parts.size(),
+              cache.footprintFile(mesh.string(), placement, {}, {}, &hit).footprint.parts.size());
+    EXPECT_TRUE(hit);
+}
+
+TEST(DecompositionCacheTest, ChangedBufferOfAGltfFileIsAMiss)
+{
+    // A glTF tetrahedron whose vertices live in an external buffer: the cache key holds the .gltf's
+    // bytes only, so a hit must also find the buffer unchanged.
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    const fs::path dir = freshDir("gltf");
+    fs::create_directories(dir);
+    const auto writeBuffer = [&](float top)
+    {
+        const float v[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, top};
+        const std::uint16_t t[12] = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+        std::ofstream out(dir / "tet.bin", std::ios::binary | std::ios::trunc);
+        out.write(reinterpret_cast<const char *>(v), sizeof(v));
+        out.write(reinterpret_cast<const char *>(t), sizeof(t));
+    };
+    std::ofstream(dir / "tet.gltf")
+        << R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+"meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+"buffers": [{"uri": "tet.bin", "byteLength": 72}],
+"bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 24}],
+"accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 2]},
+              {"bufferView": 1, "componentType": 5123, "count": 12, "type": "SCALAR"}]})";
+    writeBuffer(1.0f);
+    CacheSettings settings;
+    settings.directory = (dir / "cache").string();
+    DecompositionCache cache(settings);
+    const std::string file = (dir / "tet.gltf").string();
+    bool hit = true;
+    const MeshDecomposition low = cache.decomposeFile(file, {}, {}, {}, &hit);
+    EXPECT_FALSE(hit);
+    ASSERT_EQ(low.mesh.triangles.size(), 4u);
+    cache.decomposeFile(file, {}, {}, {}, &hit);
+    EXPECT_TRUE(hit);
+    writeBuffer(2.0f);
+    const MeshDecomposition high = cache.decomposeFile(file, {}, {}, {}, &hit);
+    EXPECT_FALSE(hit);
+    ASSERT_EQ(high.decomposition.parts.size(), 1u);
+    EXPECT_NEAR(high.decomposition.parts[0].upper().z(), 2.0, 1e-6);
+}
+
 TEST(DecompositionCacheTest, CollidingFileOfAnotherMeshIsRecomputed)
 {
     ompl::msg::setLogLevel(ompl::msg::LOG_NONE);

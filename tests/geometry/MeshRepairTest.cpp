@@ -2,6 +2,7 @@
 // the repaired surface stays within maxDisplacement of the original one.
 #include "gbt/geometry/MeshRepair.h"
 #include "gbt/geometry/ConvexDecomposition.h"
+#include "gbt/geometry/MeshLoader.h"
 #include "support/SyntheticMeshes.h"
 
 #include <gtest/gtest.h>
@@ -39,6 +40,53 @@ TEST(MeshRepairTest, CrackedCubeWithTJunctionsAndDuplicatesIsClosed)
     EXPECT_EQ(d.components[0].method, "convex");
     EXPECT_EQ(test::uncoveredSurfaceSamples(original, d.parts, 100, 5), 0u);
     EXPECT_TRUE(inSomePart(d.parts, Eigen::Vector3d(0.5, 0.5, 0.5)));
+}
+
+TEST(MeshRepairTest, DefaultWeldClosesAMillimetreCrackAndKeepsNearbySolidsApart)
+{
+    // meshes/cracked.obj: a 10 m cube (diagonal 17.3 m) whose +x face is 1 mm off the rest (6e-5 of
+    // the diagonal) and whose top face makes T-junctions. The default tolerance closes it.
+    RepairReport r;
+    const TriangleMesh cracked = loadMesh(std::string(GBT_SOURCE_DIR) + "/meshes/cracked.obj", {}, {}, &r);
+    ASSERT_EQ(r.components.size(), 1u);
+    EXPECT_TRUE(r.components[0].closed) << r.components[0].summary();
+    EXPECT_TRUE(cracked.isClosed());
+
+    // Two closed 10 m cubes 2 cm apart (8e-4 of the pair's 24.5 m diagonal, 8 tolerances): they stay
+    // two closed solids, and the slot between them stays free.
+    TriangleMesh pair;
+    for (double x0 : {0.0, 10.02})
+    {
+        const int b = static_cast<int>(pair.vertices.size());
+        for (int k = 0; k < 8; ++k)
+            pair.vertices.emplace_back(x0 + (k & 1 ? 10.0 : 0.0), k & 2 ? 10.0 : 0.0, k & 4 ? 10.0 : 0.0);
+        for (const auto &t : std::vector<std::array<int, 3>>{{0, 2, 1},
+                                                             {1, 2, 3},
+                                                             {4, 5, 6},
+                                                             {5, 7, 6},
+                                                             {0, 1, 4},
+                                                             {1, 5, 4},
+                                                             {2, 6, 3},
+                                                             {3, 6, 7},
+                                                             {0, 4, 2},
+                                                             {2, 4, 6},
+                                                             {1, 3, 5},
+                                                             {3, 7, 5}})
+            pair.triangles.push_back({b + t[0], b + t[1], b + t[2]});
+    }
+    const RepairReport p = repairMesh(pair);
+    ASSERT_EQ(p.components.size(), 2u);
+    for (const auto &c : p.components)
+    {
+        EXPECT_TRUE(c.closed) << c.summary();
+        EXPECT_EQ(c.mergedPoints, 0u) << c.summary();
+    }
+    DecompositionOptions o;
+    o.margin = p.maxDisplacement;
+    const Decomposition d = decomposeMesh(pair, o);
+    EXPECT_FALSE(inSomePart(d.parts, Eigen::Vector3d(10.01, 5.0, 5.0)));
+    EXPECT_TRUE(inSomePart(d.parts, Eigen::Vector3d(9.99, 5.0, 5.0)));
+    EXPECT_TRUE(inSomePart(d.parts, Eigen::Vector3d(10.03, 5.0, 5.0)));
 }
 
 TEST(MeshRepairTest, WithoutRepairTheCrackedCubeIsOpen)

@@ -1,4 +1,5 @@
 #include "gbt/io/Svg.h"
+#include "support/TempDir.h"
 
 #include <gtest/gtest.h>
 
@@ -203,6 +204,43 @@ TEST(Svg, ObstacleRectsAreFlippedAndScaled)
     const auto start = elements(svg, "<circle class=\"start\"");
     ASSERT_EQ(start.size(), 1u);
     EXPECT_NEAR(attribute(start[0], "cy"), l.top + 90.0 * l.scale, 0.01);
+}
+
+TEST(Svg, MeshWallIsDrawnAtTheScenesThickness)
+{
+    // A vertical wall from (20, 50) to (60, 50), 5 m high: seen from above, an edge-on rectangle as
+    // wide as the obstacle's `thickness` (4 m here, not the 0.1 m default).
+    const std::filesystem::path dir = gbt::test::tempPath("gbt_svg_wall");
+    std::filesystem::create_directories(dir);
+    const std::string file = (dir / "wall.obj").string();
+    std::ofstream(file) << "v 20 50 0\nv 60 50 0\nv 60 50 5\nv 20 50 5\nf 1 2 3\nf 1 3 4\n";
+    gbt::io::Scene scene = makeScene();
+    scene.obstacles.clear();
+    gbt::io::ObstacleSpec wall;
+    wall.isMesh = true;
+    wall.footprint = true;
+    wall.meshFile = file;
+    wall.decomposition.minThickness = 4.0;
+    scene.obstacles.push_back(wall);
+    const std::string svg = gbt::io::sceneToSvg(scene, nullptr);
+    const Layout l = layout(svg);
+    double top = 1e300, bottom = -1e300;
+    const std::regex pair("([-0-9.]+),([-0-9.]+)");
+    for (const auto &polygon : elements(svg, "<polygon class=\"obstacle\""))
+    {
+        const std::regex points("points=\"([^\"]*)\"");
+        std::smatch m;
+        ASSERT_TRUE(std::regex_search(polygon, m, points));
+        const std::string list = m[1].str();
+        for (auto it = std::sregex_iterator(list.begin(), list.end(), pair); it != std::sregex_iterator(); ++it)
+        {
+            top = std::min(top, std::stod((*it)[2].str()));
+            bottom = std::max(bottom, std::stod((*it)[2].str()));
+        }
+    }
+    // y in [48, 52] in the workspace; pixel coordinates are rounded to 0.01.
+    EXPECT_NEAR((bottom - top) / l.scale, 4.0, 0.05);
+    EXPECT_NEAR(top, l.top + 48.0 * l.scale, 0.05);
 }
 
 TEST(Svg, PlanPathTreeAndEllipses)

@@ -5,6 +5,7 @@
 
 #include "gbt/geometry/ConvexDecomposition.h"
 #include "gbt/geometry/FootprintPartition.h"
+#include "gbt/geometry/MeshLoader.h"
 #include "gbt/geometry/TriangleMesh.h"
 
 #include <string>
@@ -23,6 +24,28 @@ struct CacheSettings
 /// \brief The default cache directory: $GBT_CACHE_DIR if set, else $XDG_CACHE_HOME/gbt, else
 /// $HOME/.cache/gbt, else "" (no cache).
 std::string defaultCacheDirectory();
+
+/// \brief A mesh file loaded (placed and repaired: loadMesh()) and decomposed (3D).
+struct MeshDecomposition
+{
+    /// \brief The placed, repaired mesh (W frame), whose components() the reports follow.
+    TriangleMesh mesh;
+    /// \brief What the repair did.
+    RepairReport repair;
+    /// \brief decomposeMesh(mesh, options) with options.margin raised to repair.maxDisplacement.
+    Decomposition decomposition;
+};
+
+/// \brief A mesh file loaded (placed and repaired: loadMesh()) and its footprint partition (2D).
+struct MeshFootprint
+{
+    /// \brief The placed, repaired mesh (W frame).
+    TriangleMesh mesh;
+    /// \brief What the repair did.
+    RepairReport repair;
+    /// \brief footprintPartition(mesh, options).
+    Footprint footprint;
+};
 
 /// \brief Decompositions cached in a directory, one binary file per input (\c <hash>.gbtdc, a 128-bit
 /// non-cryptographic hash of the input's fingerprint) holding the fingerprint itself in full (format
@@ -45,6 +68,18 @@ public:
     Decomposition decompose(const TriangleMesh &mesh, const DecompositionOptions &options, bool *hit = nullptr);
     /// \brief footprintPartition(mesh, options), from the cache if present (see decompose()).
     Footprint footprint(const TriangleMesh &mesh, const FootprintOptions &options, bool *hit = nullptr);
+
+    /// \brief loadMesh(path, placement, repair) and decomposeMesh() of the result with
+    /// options.margin raised to the repair's maxDisplacement (so the parts cover the surface as it
+    /// was before repair), from the cache if present; \a hit as in decompose().
+    /// \throws MeshError as loadMesh() does (a file that cannot be read is never a hit).
+    MeshDecomposition decomposeFile(const std::string &path, const MeshPlacement &placement,
+                                    const RepairOptions &repair, const DecompositionOptions &options,
+                                    bool *hit = nullptr);
+    /// \brief loadMesh(path, placement, repair) and footprintPartition() of the result, from the
+    /// cache if present (see decomposeFile()).
+    MeshFootprint footprintFile(const std::string &path, const MeshPlacement &placement, const RepairOptions &repair,
+                                const FootprintOptions &options, bool *hit = nullptr);
 
     /// \brief The cache file that holds the 3D decomposition of \a mesh with \a options.
     std::string fileFor(const TriangleMesh &mesh, const DecompositionOptions &options) const;

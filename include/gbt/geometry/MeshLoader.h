@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
 namespace gbt::geometry
 {
@@ -27,8 +28,14 @@ struct MeshPlacement
 /// repair.enabled false: welded at 1e-9 of the diagonal only). Uses assimp; the formats are
 /// those assimp reads (OBJ, STL, PLY, DAE, glTF 2 among them). Reading reports its progress to
 /// repair.progress. \a report (if given) receives what the repair did.
+/// \a filesRead (if given) receives every other file the reader opened besides \a path (a glTF's
+/// buffers, an OBJ's material library), as the reader named them.
 /// \throws MeshError for a missing or unreadable file, an unsupported format, a file without
 /// triangles, or non-finite vertices.
 TriangleMesh loadMesh(const std::string &path, const MeshPlacement &placement = {}, const RepairOptions &repair = {},
-                      RepairReport *report = nullptr);
+                      RepairReport *report = nullptr, std::vector<std::string> *filesRead = nullptr);
+
+/// \brief The mesh reader and its version ("assimp 5.2.5"): a file read by another version may
+/// give another mesh.
+std::string meshReaderVersion();
 } // namespace gbt::geometry

@@ -22,8 +22,11 @@ struct RepairOptions
     /// \brief Merge distance, relative to the bounding-box diagonal D of the whole mesh: a point
     /// within weldTolerance * D of an earlier kept point is merged into it, and a point within
     /// that distance of a border edge splits it (T-junction). Every point of the original surface stays within
-    /// RepairReport::maxDisplacement of the repaired one. Default 1e-6 (1 um on a 1 km world).
-    double weldTolerance{1e-6};
+    /// RepairReport::maxDisplacement of the repaired one (the parts are grown by it, so the cover stays sound).
+    /// Default 1e-4: above the rounding of float exports (~1e-7 D) and the cracks CAD tessellations leave
+    /// between faces (1 mm on a 10 m part is 6e-5 D), below the gaps between distinct features of a world
+    /// (10 cm on a 1 km city; two solids closer than that are merged into one component).
+    double weldTolerance{1e-4};
     /// \brief Holes are closed (adding material: an over-approximation) only if their border
     /// loop has at most this many edges...
     std::size_t maxHoleEdges{16};

@@ -13,10 +13,27 @@
 
 #include <stdexcept>
 
+// convexDecompositionCgal() runs on several threads at once (one component each; decomposeMesh()).
+// That is safe in CGAL 5.5 built with CGAL_HAS_THREADS (checked here), because every CGAL object
+// of one call is made from doubles inside the call and dies there, so threads share no geometry,
+// and the state that CGAL does share is thread-safe: reference counts of handles (Handle,
+// Handle_for: Gmpq, Lazy_exact_nt) are std::atomic (mpq_class and Boost's gmp_rational, the other
+// choices of exact field type, are plain values); the lazy kernel (Epeck) computes a lazy
+// object's exact value under std::call_once and keeps its shared zero objects thread_local
+// (CGAL_STATIC_THREAD_LOCAL_VARIABLE); the only static data of Nef_3 and Box_intersection_d are
+// std::atomic index counters (Nef_3/Index_generator, Box_d ids); the FPU rounding mode that the
+// interval filters switch (Protect_FPU_rounding) is per thread; GMP is reentrant on distinct
+// numbers, and MPFR's exponent range, which Gmpq's to_interval() sets and restores, is thread-local
+// in Debian's MPFR 4 (built thread-safe: mpfr_buildopt_tls_p() is 1). (Nef_2's debug counter is only used with
+// CGAL_NEF_DEBUG.)
+#if !defined(CGAL_HAS_THREADS)
+#error "gbt decomposes components in parallel: CGAL must be built with CGAL_HAS_THREADS"
+#endif
+
 namespace gbt::geometry
 {
 /// Exact convex decomposition of a closed, outward-oriented triangle mesh: vertex sets of the
-/// convex parts. Throws std::runtime_error if CGAL cannot do it.
+/// convex parts. Throws std::runtime_error if CGAL cannot do it. Thread-safe (see above).
 std::vector<std::vector<Eigen::Vector3d>> convexDecompositionCgal(const TriangleMesh &mesh)
 {
     using K = CGAL::Exact_predicates_exact_constructions_kernel;
