@@ -23,6 +23,8 @@ namespace fs = std::filesystem;
 
 /// Bump whenever the file layout or the meaning of a decomposition changes.
 constexpr std::uint32_t kFormatVersion = 4;
+/// Kinds of cache entry of decomposeFile() and footprintFile().
+constexpr char kFileKind3 = 'M', kFileKind2 = 'F';
 constexpr char kMagic[8] = {'G', 'B', 'T', 'D', 'C', 'A', 'C', 'H'};
 
 /// Two independent 64-bit hashes (a multiply-xor and a multiply-rotate mix) over the same bytes,
@@ -669,6 +671,32 @@ std::string DecompositionCache::fileFor(const TriangleMesh &mesh, const Footprin
     return directory_.empty() ? "" : (fs::path(directory_) / (fingerprint(mesh, options).key() + ".gbtdc")).string();
 }
 
+namespace
+{
+template <class Options>
+std::string cacheFileOf(const std::string &directory, char kind, const std::string &path,
+                        const MeshPlacement &placement, const RepairOptions &repair, const Options &options)
+{
+    std::string bytes;
+    if (directory.empty() || !readBytes(path, bytes))
+        return "";
+    return (fs::path(directory) / (fileFingerprint(kind, bytes, path, placement, repair, options).key() + ".gbtdc"))
+        .string();
+}
+} // namespace
+
+std::string DecompositionCache::fileFor(const std::string &path, const MeshPlacement &placement,
+                                        const RepairOptions &repair, const DecompositionOptions &options) const
+{
+    return cacheFileOf(directory_, kFileKind3, path, placement, repair, options);
+}
+
+std::string DecompositionCache::fileFor(const std::string &path, const MeshPlacement &placement,
+                                        const RepairOptions &repair, const FootprintOptions &options) const
+{
+    return cacheFileOf(directory_, kFileKind2, path, placement, repair, options);
+}
+
 Decomposition DecompositionCache::decompose(const TriangleMesh &mesh, const DecompositionOptions &options, bool *hit)
 {
     return cached<Decomposition>(directory_, fingerprint(mesh, options), hit,
@@ -697,7 +725,7 @@ MeshDecomposition DecompositionCache::decomposeFile(const std::string &path, con
 MeshFootprint DecompositionCache::footprintFile(const std::string &path, const MeshPlacement &placement,
                                                 const RepairOptions &repair, const FootprintOptions &options, bool *hit)
 {
-    return cachedFile<MeshFootprint>(directory_, 'F', path, placement, repair, options, hit,
+    return cachedFile<MeshFootprint>(directory_, kFileKind2, path, placement, repair, options, hit,
                                      [&](const TriangleMesh &mesh, const RepairReport &)
                                      { return footprintPartition(mesh, options); });
 }

@@ -146,18 +146,17 @@ TEST(CorpusTest, DoubleSidedSolidKeepsItsNotchFree)
     EXPECT_FALSE(d.covered(Eigen::Vector3d(11, 11, 5))) << d.decomposition.components.front().method;
 }
 
-// The cracked cube (1 mm crack, T-junctions). The crack is wider than the default weld tolerance
-// (1e-6 of the 17 m diagonal), so its two halves stay open shells, covered as slabs; a weld
-// tolerance above the crack (1e-4 of the diagonal, 1.7 mm) closes it into one solid whose inside
-// is covered.
+// The cracked cube (1 mm crack, T-junctions). The default weld tolerance (1e-4 of the 17 m
+// diagonal, 1.7 mm) closes it into one solid whose inside is covered; a tolerance below the crack
+// (1e-6) leaves its two halves open shells, covered as slabs.
 TEST(CorpusTest, CrackedCubeInsideIsCoveredOnceTheCrackIsWelded)
 {
-    RepairOptions repair;
-    repair.weldTolerance = 1e-4;
-    const Decomposed d("cracked", {}, repair);
+    const Decomposed d("cracked", {});
     EXPECT_TRUE(d.covered(Eigen::Vector3d(5, 5, 5)));
     EXPECT_TRUE(d.covered(Eigen::Vector3d(9.9, 0.1, 9.9)));
-    const Decomposed open("cracked", {});
+    RepairOptions tight;
+    tight.weldTolerance = 1e-6;
+    const Decomposed open("cracked", {}, tight);
     EXPECT_FALSE(open.covered(Eigen::Vector3d(5, 5, 5)));
 }
 

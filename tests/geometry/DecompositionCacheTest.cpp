@@ -353,22 +353,19 @@ TEST(DecompositionCacheTest, TestRunDoesNotTouchTheUsersCache)
     // of the same name in ~/.cache/gbt is neither created nor rewritten.
     ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
     ASSERT_EQ(defaultCacheDirectory(), gbt::test::testCacheDirectory());
-    // The mesh and options exactly as `gbt decompose` builds them (repaired, parts grown by the
-    // repair's largest displacement), so that its cache file is the one named here.
-    RepairReport repairs;
-    const TriangleMesh mesh = loadMesh(meshPath("l_building.obj"), MeshPlacement{}, RepairOptions{}, &repairs);
-    DecompositionOptions options;
-    options.margin = std::max(options.margin, repairs.maxDisplacement);
+    // The file and options exactly as `gbt decompose` gives them, so that its cache file is the one
+    // named here.
+    const std::string mesh = meshPath("l_building.obj");
     CacheSettings settings;
     settings.directory = gbt::test::testCacheDirectory();
-    const fs::path testFile = DecompositionCache(settings).fileFor(mesh, options);
+    const fs::path testFile = DecompositionCache(settings).fileFor(mesh, {}, {}, DecompositionOptions{});
     fs::remove(testFile);
     const char *home = std::getenv("HOME");
     const fs::path userFile =
         fs::path(home != nullptr ? home : "/nonexistent") / ".cache" / "gbt" / testFile.filename();
     const std::string before = stamp(userFile);
 
-    DecompositionCache().decompose(mesh, options);
+    DecompositionCache().decomposeFile(mesh, {}, {}, {});
     EXPECT_TRUE(fs::exists(testFile));
     fs::remove(testFile);
     const auto r = gbt::test::runCli("decompose " + meshPath("l_building.obj"));

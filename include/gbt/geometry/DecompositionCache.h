@@ -85,6 +85,13 @@ public:
     std::string fileFor(const TriangleMesh &mesh, const DecompositionOptions &options) const;
     /// \brief The cache file that holds the footprint partition of \a mesh with \a options.
     std::string fileFor(const TriangleMesh &mesh, const FootprintOptions &options) const;
+    /// \brief The cache file that holds decomposeFile(path, placement, repair, options) ("" if the
+    /// file cannot be read).
+    std::string fileFor(const std::string &path, const MeshPlacement &placement, const RepairOptions &repair,
+                        const DecompositionOptions &options) const;
+    /// \brief The cache file that holds footprintFile(path, placement, repair, options).
+    std::string fileFor(const std::string &path, const MeshPlacement &placement, const RepairOptions &repair,
+                        const FootprintOptions &options) const;
 
 private:
     std::string directory_;
