@@ -89,6 +89,7 @@ int runDecompose(const DecomposeArgs &args)
         std::cerr << "gbt: error: " << e.what() << '\n';
         return kBadInput;
     }
+    const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     std::cout << "mesh " << args.mesh << ": " << mesh.vertices.size() << " vertices, " << mesh.triangles.size()
               << " triangles after repair (" << repairs.seconds << " s, snapping tolerance " << repairs.tolerance
               << " m, surface moved by at most " << repairs.maxDisplacement << " m";
@@ -115,7 +116,6 @@ int runDecompose(const DecomposeArgs &args)
             std::cout << '\n';
         }
     }
-    const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     std::cout << "total: " << parts.size() << " convex parts in " << seconds << " s ("
               << (hit ? "cache hit; computed in " + std::to_string(computeSeconds) + " s"
                       : (cache.directory().empty() ? std::string("no cache")
