@@ -85,10 +85,10 @@ double boxDistance(const geometry::ConvexPolytope &p, const risk::WorkspaceVecto
     return std::sqrt(s);
 }
 
-std::vector<Belief> sampleBeliefs(const io::Scene &scene, const risk::ObstacleSetPtr &obstaclesPtr,
+std::vector<Belief> sampleBeliefs(const io::Scene &scene, const geometry::ObstacleSetPtr &obstaclesPtr,
                                   const CheckArgs &args)
 {
-    const risk::ObstacleSet &obstacles = *obstaclesPtr;
+    const geometry::ObstacleSet &obstacles = *obstaclesPtr;
     const unsigned d = scene.workspaceDim();
     belief::CovarianceSamplingOptions cov;
     Eigen::VectorXd lambdaMax = scene.planner.lambdaMax;
@@ -209,7 +209,7 @@ int runCheck(const CheckArgs &args)
         throw std::invalid_argument("--mc-samples must be positive");
     const io::Scene scene = io::loadScene(args.scene);
     const double delta = 1.0 - scene.pSafe;
-    const risk::ObstacleSetPtr obstacles = planning::sceneObstacles(scene);
+    const geometry::ObstacleSetPtr obstacles = planning::sceneObstacles(scene);
 
     std::vector<Belief> beliefs = sampleBeliefs(scene, obstacles, args);
     if (!args.plan.empty())

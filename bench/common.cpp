@@ -95,7 +95,7 @@ unsigned cellsPerAxis(std::size_t n, unsigned d)
     return static_cast<unsigned>(std::ceil(std::pow(static_cast<double>(n), 1.0 / d) - 1e-9));
 }
 
-risk::ObstacleSetPtr gridWorld(GridShape shape, std::size_t n)
+geometry::ObstacleSetPtr gridWorld(GridShape shape, std::size_t n)
 {
     const unsigned d = dimensionOf(shape), m = cellsPerAxis(n, d);
     std::mt19937_64 rng(1000 + n);
@@ -133,7 +133,7 @@ risk::ObstacleSetPtr gridWorld(GridShape shape, std::size_t n)
             parts.push_back(geometry::ConvexPolytope::box(lo, hi));
         }
     }
-    return std::make_shared<risk::ObstacleSet>(std::move(parts), d);
+    return std::make_shared<geometry::ObstacleSet>(std::move(parts), d);
 }
 
 std::string corpusMeshPath(const std::string &name)

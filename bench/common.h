@@ -65,7 +65,7 @@ unsigned cellsPerAxis(std::size_t n, unsigned d);
 
 /// \brief \a n disjoint parts, one in each of the first n cells of a grid of kGridCell cells, at a
 /// random place inside their cell (fixed seed per n), W frame from the origin.
-risk::ObstacleSetPtr gridWorld(GridShape shape, std::size_t n);
+geometry::ObstacleSetPtr gridWorld(GridShape shape, std::size_t n);
 
 /// \brief Path of a corpus mesh (scripts/generate_corpus.py): the small ones are committed under
 /// meshes/, the full-size ones (twisted, city) generated into the build folder; "" if absent.

@@ -23,7 +23,7 @@ using Shape = bench::GridShape;
 constexpr std::size_t kMask = kInputs - 1;
 constexpr double kCell = bench::kGridCell;
 
-risk::ObstacleSetPtr world(Shape shape, std::size_t n)
+geometry::ObstacleSetPtr world(Shape shape, std::size_t n)
 {
     return bench::gridWorld(shape, n);
 }
@@ -101,7 +101,7 @@ void BM_Culling_City_Culled(benchmark::State &state)
         state.SkipWithError("city.obj not generated (needs Python 3 at configure time)");
         return;
     }
-    const auto obstacles = std::make_shared<risk::ObstacleSet>(bench::corpusParts(path), 3);
+    const auto obstacles = std::make_shared<geometry::ObstacleSet>(bench::corpusParts(path), 3);
     Eigen::VectorXd lo(3), hi(3);
     lo.setConstant(std::numeric_limits<double>::infinity());
     hi.setConstant(-std::numeric_limits<double>::infinity());

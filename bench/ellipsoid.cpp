@@ -20,7 +20,7 @@ constexpr std::size_t kMask = kInputs - 1;
 
 struct World
 {
-    risk::ObstacleSetPtr obstacles;
+    geometry::ObstacleSetPtr obstacles;
     std::vector<risk::WorkspaceBelief> beliefs;
 };
 

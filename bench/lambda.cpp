@@ -25,7 +25,7 @@ io::Scene gridScene(std::size_t n)
 }
 
 /// autoLambdaMax() as it was before issue 10 (position axes only).
-Eigen::VectorXd referenceAutoLambdaMax(const io::Scene &scene, const risk::ObstacleSetPtr &obstacles,
+Eigen::VectorXd referenceAutoLambdaMax(const io::Scene &scene, const geometry::ObstacleSetPtr &obstacles,
                                        unsigned gridPerAxis)
 {
     const unsigned d = scene.workspaceDim();

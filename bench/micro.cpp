@@ -286,12 +286,12 @@ BENCHMARK(BM_PropagateStep6D_OutOfRegion);
 // ---------------------------------------------------------------------------------------------
 
 /// The two boxes of the narrow passage, [0,43]x[50,80] and [50,100]x[50,80].
-risk::ObstacleSetPtr narrowPassageObstacles()
+geometry::ObstacleSetPtr narrowPassageObstacles()
 {
     std::vector<geometry::ConvexPolytope> parts;
     parts.push_back(geometry::ConvexPolytope::box(Eigen::Vector2d(0, 50), Eigen::Vector2d(43, 80)));
     parts.push_back(geometry::ConvexPolytope::box(Eigen::Vector2d(50, 50), Eigen::Vector2d(100, 80)));
-    return std::make_shared<risk::ObstacleSet>(std::move(parts), 2);
+    return std::make_shared<geometry::ObstacleSet>(std::move(parts), 2);
 }
 
 /// kInputs position beliefs near the gap: means in [40,53]x[45,85], sigma 0.2 .. 2 m.
@@ -347,7 +347,7 @@ BENCHMARK_TEMPLATE(BM_Check, risk::BlackmoreChecker, CheckKind::IsSafe)->Name("B
 BENCHMARK_TEMPLATE(BM_Check, risk::BlackmoreChecker, CheckKind::CollisionBound)->Name("BM_Blackmore_CollisionBound");
 
 /// \a n square obstacles of side 2 m scattered uniformly over [0,100]^2 (fixed seed).
-risk::ObstacleSetPtr scatteredSquares(std::size_t n)
+geometry::ObstacleSetPtr scatteredSquares(std::size_t n)
 {
     std::mt19937_64 rng(43);
     std::vector<geometry::ConvexPolytope> parts;
@@ -356,7 +356,7 @@ risk::ObstacleSetPtr scatteredSquares(std::size_t n)
         const Eigen::VectorXd lo = bench::randomInBox(rng, Eigen::Vector2d(0, 0), Eigen::Vector2d(98, 98));
         parts.push_back(geometry::ConvexPolytope::box(lo, lo + Eigen::Vector2d(2, 2)));
     }
-    return std::make_shared<risk::ObstacleSet>(std::move(parts), 2);
+    return std::make_shared<geometry::ObstacleSet>(std::move(parts), 2);
 }
 
 /// One chance check (SumOfBoundsChecker::isSafe, through the base class) against state.range(0)

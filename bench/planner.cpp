@@ -373,7 +373,7 @@ RateResult deterministicSst(const io::Scene &scene, double seconds)
     cspace->setBounds(cbounds);
     auto si = std::make_shared<ompl::control::SpaceInformation>(space, cspace);
     si->setStatePropagator(std::make_shared<LinearPropagator>(si, sys));
-    const auto obstacles = std::make_shared<risk::ObstacleSet>(planning::inflatedObstacleParts(scene), d);
+    const auto obstacles = std::make_shared<geometry::ObstacleSet>(planning::inflatedObstacleParts(scene), d);
     ompl::control::SpaceInformation *raw = si.get();
     si->setStateValidityChecker(
         [raw, obstacles](const ompl::base::State *s)

@@ -27,7 +27,7 @@ std::size_t bisectionSteps(double a, double b)
 }
 
 /// True if x_W lies in some part: the parts whose box holds x, from the culling world.
-bool inSomePart(const risk::ObstacleSet &obstacles, const double *x)
+bool inSomePart(const geometry::ObstacleSet &obstacles, const double *x)
 {
     const unsigned d = obstacles.dimension();
     return !obstacles.world().forEachOverlap(x, x,
@@ -50,11 +50,12 @@ bool inSomePart(const risk::ObstacleSet &obstacles, const double *x)
 
 Eigen::VectorXd autoLambdaMax(const io::Scene &scene, unsigned gridPerAxis)
 {
-    return autoLambdaMax(scene, std::make_shared<risk::ObstacleSet>(inflatedObstacleParts(scene), scene.workspaceDim()),
+    return autoLambdaMax(scene,
+                         std::make_shared<geometry::ObstacleSet>(inflatedObstacleParts(scene), scene.workspaceDim()),
                          gridPerAxis);
 }
 
-Eigen::VectorXd autoLambdaMax(const io::Scene &scene, const risk::ObstacleSetPtr &obstacles, unsigned gridPerAxis,
+Eigen::VectorXd autoLambdaMax(const io::Scene &scene, const geometry::ObstacleSetPtr &obstacles, unsigned gridPerAxis,
                               const util::ProgressSink &progress)
 {
     const unsigned d = scene.workspaceDim();

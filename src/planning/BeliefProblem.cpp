@@ -96,10 +96,10 @@ std::vector<geometry::ConvexPolytope> inflatedObstacleParts(const io::Scene &sce
     return parts;
 }
 
-risk::ObstacleSetPtr sceneObstacles(const io::Scene &scene)
+geometry::ObstacleSetPtr sceneObstacles(const io::Scene &scene)
 {
     std::vector<geometry::ConvexPolytope> parts;
-    std::vector<risk::ClosedMesh> closed;
+    std::vector<geometry::ClosedMesh> closed;
     for (std::size_t k = 0; k < scene.obstacles.size(); ++k)
     {
         const io::ObstacleSpec &obstacle = scene.obstacles[k];
@@ -146,7 +146,7 @@ risk::ObstacleSetPtr sceneObstacles(const io::Scene &scene)
             throw io::SceneError(scene.sourcePath, "obstacles[" + std::to_string(k) + "]", e.what());
         }
     }
-    return std::make_shared<risk::ObstacleSet>(std::move(parts), scene.workspaceDim(), std::move(closed));
+    return std::make_shared<geometry::ObstacleSet>(std::move(parts), scene.workspaceDim(), std::move(closed));
 }
 
 BeliefProblem::BeliefProblem(const io::Scene &scene) : scene_(scene)

@@ -13,7 +13,7 @@
 
 namespace gbt::risk
 {
-BlackmoreChecker::BlackmoreChecker(ObstacleSetPtr obstacles, double delta)
+BlackmoreChecker::BlackmoreChecker(geometry::ObstacleSetPtr obstacles, double delta)
   : ChanceChecker(std::move(obstacles), delta), threshold_(0.0)
 {
     const std::size_t N = obstacles_->size();
@@ -46,7 +46,7 @@ bool BlackmoreChecker::isSafe(const WorkspaceBelief &belief) const
     return true;
 }
 
-SumOfBoundsChecker::SumOfBoundsChecker(ObstacleSetPtr obstacles, double delta)
+SumOfBoundsChecker::SumOfBoundsChecker(geometry::ObstacleSetPtr obstacles, double delta)
   : ChanceChecker(std::move(obstacles), delta)
 {
 }
@@ -80,7 +80,7 @@ bool SumOfBoundsChecker::withinBudget(const WorkspaceBelief &belief, double budg
     return std::min(1.0, sum) <= budget;
 }
 
-CulledSumOfBoundsChecker::CulledSumOfBoundsChecker(ObstacleSetPtr obstacles, double delta, double tailShare,
+CulledSumOfBoundsChecker::CulledSumOfBoundsChecker(geometry::ObstacleSetPtr obstacles, double delta, double tailShare,
                                                    double minTailShare)
   : ChanceChecker(std::move(obstacles), delta), world_(nullptr), alpha_(tailShare * delta), k_(0.0), tail0_(0.0)
 {
@@ -181,8 +181,8 @@ MonteCarloEstimate clopperPearson(std::size_t hits, std::size_t n, double confid
     return e;
 }
 
-MonteCarloChecker::MonteCarloChecker(ObstacleSetPtr obstacles, double delta, std::size_t samples, double confidence,
-                                     std::uint64_t seed)
+MonteCarloChecker::MonteCarloChecker(geometry::ObstacleSetPtr obstacles, double delta, std::size_t samples,
+                                     double confidence, std::uint64_t seed)
   : ChanceChecker(std::move(obstacles), delta), samples_(samples), confidence_(confidence), seed_(seed)
 {
     if (samples_ == 0)

@@ -169,13 +169,14 @@ struct EllipsoidChecker::Impl
     }
 };
 
-EllipsoidChecker::EllipsoidChecker(ObstacleSetPtr obstacles, double delta, const EllipsoidCheckerOptions &options)
+EllipsoidChecker::EllipsoidChecker(geometry::ObstacleSetPtr obstacles, double delta,
+                                   const EllipsoidCheckerOptions &options)
   : ChanceChecker(std::move(obstacles), delta), options_(options)
 {
     if (!(options_.kTolerance > 0.0) || !(options_.minTail > 0.0 && options_.minTail < delta_) ||
         !(options_.slack >= 0.0))
         throw std::invalid_argument("EllipsoidChecker: need kTolerance > 0, 0 < minTail < Delta and slack >= 0");
-    const ObstacleSet &obs = *obstacles_;
+    const geometry::ObstacleSet &obs = *obstacles_;
     const unsigned d = obs.dimension();
     auto impl = std::make_unique<Impl>();
     impl->d = d;
@@ -259,7 +260,7 @@ double EllipsoidChecker::tail(double k, unsigned d)
 
 namespace
 {
-bool meanInside(const ObstacleSet &obs, const WorkspaceBelief &b, const Query &q)
+bool meanInside(const geometry::ObstacleSet &obs, const WorkspaceBelief &b, const Query &q)
 {
     for (std::size_t j = 0; j < obs.size(); ++j)
         if (!obs.coveredByClosedMesh(j) && obs.parts()[j].contains(b.mean))

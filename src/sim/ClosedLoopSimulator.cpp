@@ -167,7 +167,7 @@ bool segmentCrossesTriangle(const Eigen::Vector3d &a, const Eigen::Vector3d &b, 
 /// it meets the solid at an end point or where it crosses the surface, and comes within the
 /// inflation of the surface at an end point, across a triangle or at a triangle's edge (the
 /// closest points of a segment and a triangle that do not meet lie at one of these).
-bool segmentMeetsClosedMesh(const risk::ClosedMesh &mesh, const double *a, const double *b)
+bool segmentMeetsClosedMesh(const geometry::ClosedMesh &mesh, const double *a, const double *b)
 {
     if (mesh.contains(a) || mesh.contains(b))
         return true;

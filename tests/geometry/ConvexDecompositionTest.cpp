@@ -1,10 +1,10 @@
 // Convex decomposition: parts cover the mesh, exact decompositions keep the volume, fallbacks
 // over-approximate.
 #include "gbt/geometry/ConvexDecomposition.h"
+#include "gbt/geometry/ClosedMesh.h"
 #include "gbt/geometry/MeshLoader.h"
 #include "gbt/geometry/MeshRepair.h"
 #include "gbt/geometry/SolidCover.h"
-#include "gbt/risk/ChanceChecker.h"
 #include "support/SyntheticMeshes.h"
 
 #include <gtest/gtest.h>
@@ -143,7 +143,7 @@ TEST(ConvexDecompositionTest, LargeNonConvexSolidGetsASoundCover)
     EXPECT_TRUE(d.components[0].closed);
     EXPECT_NE(d.components[0].method.find("cover (1920 faces > max_exact_faces 1000)"), std::string::npos)
         << d.components[0].method;
-    const risk::ClosedMesh solid(star, 0.0, {});
+    const ClosedMesh solid(star, 0.0, {});
     // Every point of the solid is covered; points farther than a cell diagonal are not.
     const double cell = 4.0 / 64.0;
     std::mt19937 rng(9);

@@ -50,7 +50,7 @@ TEST(AutoLambdaMaxTest, ReturnedValueIsUnsafeEverywhereAndJustBelowIsSafeSomewhe
             for (int k = 0; k < 4; ++k)
                 parts.push_back(geometry::ConvexPolytope::box(Eigen::Vector3d(25 * i + 5, 25 * j + 8, 7.5 * k + 2),
                                                               Eigen::Vector3d(25 * i + 15, 25 * j + 14, 7.5 * k + 4)));
-    const auto obstacles = std::make_shared<risk::ObstacleSet>(parts, 3);
+    const auto obstacles = std::make_shared<geometry::ObstacleSet>(parts, 3);
     const unsigned g = 9;
     const Eigen::VectorXd lm = autoLambdaMax(scene, obstacles, g, {});
     // The definition, checked over the same grid with the planner's checker.

@@ -51,7 +51,7 @@ void expectPlanSatisfiesChanceConstraints(const BeliefProblem &problem, const Pl
             parts.push_back(p.inflated(scene.robotRadius));
     // The planner's sum_of_bounds (culled in worlds of 16 parts or more, as makeChecker() decides),
     // built anew from the parts.
-    const auto freshChecker = risk::makeChecker("sum_of_bounds", std::make_shared<risk::ObstacleSet>(parts, d), delta);
+    const auto freshChecker = risk::makeChecker("sum_of_bounds", std::make_shared<geometry::ObstacleSet>(parts, d), delta);
     const risk::ChanceChecker &fresh = *freshChecker;
 
     std::vector<double> x(n + 2 * n * n);

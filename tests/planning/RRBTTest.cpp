@@ -72,7 +72,7 @@ void expectEveryStepSafe(const BeliefProblem &problem, const Plan &plan)
     for (const auto &o : scene.obstacles)
         for (const auto &p : obstacleParts(o))
             parts.push_back(p.inflated(scene.robotRadius));
-    const risk::SumOfBoundsChecker fresh(std::make_shared<risk::ObstacleSet>(parts, d), delta);
+    const risk::SumOfBoundsChecker fresh(std::make_shared<geometry::ObstacleSet>(parts, d), delta);
 
     std::vector<double> x(belief::BeliefStateSpace::valueCount(n)), next(x.size());
     Eigen::Map<Eigen::VectorXd>(x.data(), n) = scene.startMean;

@@ -60,7 +60,7 @@ std::size_t expectTreeValidIn(const BeliefProblem &problem, const io::Scene &wor
     for (const auto &o : world.obstacles)
         for (const auto &p : obstacleParts(o))
             parts.push_back(p.inflated(world.robotRadius));
-    const risk::SumOfBoundsChecker checker(std::make_shared<risk::ObstacleSet>(parts, d), delta);
+    const risk::SumOfBoundsChecker checker(std::make_shared<geometry::ObstacleSet>(parts, d), delta);
     auto bound = [&](const Values &x)
     {
         risk::WorkspaceBelief b;

@@ -17,6 +17,8 @@ namespace gbt::risk
 namespace
 {
 using geometry::ConvexPolytope;
+using geometry::ObstacleSet;
+using geometry::ObstacleSetPtr;
 
 /// A random convex polygon: a regular k-gon, stretched and rotated, around centre c.
 ConvexPolytope randomConvexPolygon(std::mt19937 &rng, const Eigen::Vector2d &c)

@@ -15,6 +15,8 @@ namespace gbt::risk
 namespace
 {
 using geometry::ConvexPolytope;
+using geometry::ObstacleSet;
+using geometry::ObstacleSetPtr;
 
 /// Boxes and inscribed-ball polytopes, \a count of them in [0, 60]^d.
 ObstacleSetPtr randomWorld(std::mt19937 &rng, unsigned d, int count)

@@ -18,7 +18,10 @@ namespace gbt::risk
 {
 namespace
 {
+using geometry::ClosedMesh;
 using geometry::ConvexPolytope;
+using geometry::ObstacleSet;
+using geometry::ObstacleSetPtr;
 
 std::string meshPath(const std::string &name)
 {

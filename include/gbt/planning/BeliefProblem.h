@@ -4,6 +4,7 @@
 
 #include "gbt/belief/BeliefStateSpace.h"
 #include "gbt/geometry/DecompositionCache.h"
+#include "gbt/geometry/ObstacleSet.h"
 #include "gbt/io/Scene.h"
 #include "gbt/model/BeliefPropagator.h"
 #include "gbt/planning/Plan.h"
@@ -32,10 +33,10 @@ std::vector<geometry::ConvexPolytope> obstacleParts(const io::ObstacleSpec &obst
 std::vector<geometry::ConvexPolytope> inflatedObstacleParts(const io::Scene &scene);
 
 /// \brief The scene's obstacle set: inflatedObstacleParts() plus, for every closed mesh component
-/// (decomposed exactly or not), its raw surface as a risk::ClosedMesh covering its parts, so that
+/// (decomposed exactly or not), its raw surface as a geometry::ClosedMesh covering its parts, so that
 /// the ellipsoid checker and the Monte Carlo truth use the exact inflated solid.
 /// \throws io::SceneError naming the obstacle's key for a broken mesh or polygon.
-risk::ObstacleSetPtr sceneObstacles(const io::Scene &scene);
+geometry::ObstacleSetPtr sceneObstacles(const io::Scene &scene);
 
 /// \brief lambda_max by the paper's definition (section IV-A): for each state axis i, the smallest
 /// lambda such that the belief with variance lambda on axis i and a tiny epsilon on the others
@@ -48,8 +49,8 @@ risk::ObstacleSetPtr sceneObstacles(const io::Scene &scene);
 Eigen::VectorXd autoLambdaMax(const io::Scene &scene, unsigned gridPerAxis = 41);
 /// \brief autoLambdaMax() with the scene's obstacle parts already built (inflatedObstacleParts());
 /// progress (bisection steps done / total) goes to \a progress at most once a second.
-Eigen::VectorXd autoLambdaMax(const io::Scene &scene, const risk::ObstacleSetPtr &obstacles, unsigned gridPerAxis = 41,
-                              const util::ProgressSink &progress = util::omplProgressSink());
+Eigen::VectorXd autoLambdaMax(const io::Scene &scene, const geometry::ObstacleSetPtr &obstacles,
+                              unsigned gridPerAxis = 41, const util::ProgressSink &progress = util::omplProgressSink());
 
 /// \brief The belief-A planning problem of a scene: belief state space with its metric and
 /// covariance sampling, control space and bounds, propagator (step size dt, steps per control
@@ -106,7 +107,7 @@ public:
     /// \brief The propagator.
     const std::shared_ptr<model::BeliefPropagator> &propagator() const { return propagator_; }
     /// \brief The obstacle parts (inflated by the robot radius).
-    const risk::ObstacleSetPtr &obstacles() const { return obstacles_; }
+    const geometry::ObstacleSetPtr &obstacles() const { return obstacles_; }
     /// \brief The scene.
     const io::Scene &scene() const { return scene_; }
 
@@ -119,7 +120,7 @@ private:
     std::shared_ptr<belief::BeliefStateSpace> space_;
     ompl::control::SpaceInformationPtr si_;
     std::shared_ptr<model::BeliefPropagator> propagator_;
-    risk::ObstacleSetPtr obstacles_;
+    geometry::ObstacleSetPtr obstacles_;
     std::shared_ptr<risk::BeliefValidityChecker> checker_;
     std::shared_ptr<risk::ChanceGoal> goal_;
     ompl::base::ProblemDefinitionPtr pdef_;

@@ -2,21 +2,14 @@
 /// \brief Collision-probability checkers for Gaussian beliefs against convex obstacle parts.
 #pragma once
 
-#include "gbt/geometry/ConvexPolytope.h"
-#include "gbt/geometry/TriangleMesh.h"
+#include "gbt/geometry/ObstacleSet.h"
 
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <vector>
-
-namespace gbt::geometry
-{
-class CollisionWorld;
-}
 
 namespace gbt::risk
 {
@@ -40,86 +33,6 @@ struct WorkspaceBelief
 /// \throws std::invalid_argument if the mean or the covariance is not of dimension \a d.
 bool isValidBelief(const WorkspaceBelief &belief, unsigned d);
 
-/// \brief A closed obstacle mesh component kept as its raw surface (W frame, not inflated): the
-/// exact solid for the ground truth and the ellipsoid checker. The obstacle is every point within
-/// \a inflation (the robot radius) of the solid the surface encloses.
-class ClosedMesh
-{
-public:
-    /// \brief The solid bounded by \a surface (closed and consistently oriented, either
-    /// orientation) grown by \a inflation >= 0; \a parts are the indices (into the ObstacleSet) of
-    /// the convex parts decomposed from it, which this mesh replaces where the exact solid is used.
-    /// \throws std::invalid_argument if the surface is not closed or the inflation is negative.
-    ClosedMesh(geometry::TriangleMesh surface, double inflation, std::vector<std::size_t> parts);
-    /// \brief The raw surface in W.
-    const geometry::TriangleMesh &surface() const { return surface_; }
-    /// \brief The inflation radius r (metres).
-    double inflation() const { return inflation_; }
-    /// \brief Indices of the convex parts it replaces.
-    const std::vector<std::size_t> &parts() const { return parts_; }
-    /// \brief True if x_W (3 values) lies inside the surface (generalised winding number >= 1/2).
-    bool solidContains(const double *x_W) const;
-    /// \brief True if x_W lies in the solid or within the inflation radius of its surface.
-    bool contains(const double *x_W) const;
-
-private:
-    geometry::TriangleMesh surface_;
-    double inflation_;
-    std::vector<std::size_t> parts_;
-    Eigen::Vector3d lower_, upper_; // bounds of the surface grown by the inflation
-};
-
-/// \brief Obstacles as convex parts (already inflated by the robot radius), W frame, with their
-/// faces stored flat for the hot loops; optionally with the raw closed meshes the parts came from.
-class ObstacleSet
-{
-public:
-    /// \brief Parts in W, each bounded; all of one dimension.
-    explicit ObstacleSet(std::vector<geometry::ConvexPolytope> parts, unsigned dimension);
-    /// \brief Parts as above plus closed meshes (3D only) whose solids the listed parts cover.
-    /// \throws std::invalid_argument on a part index out of range or a closed mesh in 2D.
-    ObstacleSet(std::vector<geometry::ConvexPolytope> parts, unsigned dimension, std::vector<ClosedMesh> closedMeshes);
-    /// \brief Number of convex parts N.
-    std::size_t size() const { return parts_.size(); }
-    /// \brief Workspace dimension d.
-    unsigned dimension() const { return d_; }
-    /// \brief The parts.
-    const std::vector<geometry::ConvexPolytope> &parts() const { return parts_; }
-    /// \brief Index of the first face of part j in the flat arrays (faceBegin(N) = total faces).
-    std::size_t faceBegin(std::size_t j) const { return faceBegin_[j]; }
-    /// \brief Unit normal of face f (d values).
-    const double *normal(std::size_t f) const { return normals_.data() + f * d_; }
-    /// \brief Offset of face f.
-    double offset(std::size_t f) const { return offsets_[f]; }
-    /// \brief True if the point lies in some part.
-    bool containsPoint(const double *x_W) const;
-    /// \brief The closed meshes (empty unless given).
-    const std::vector<ClosedMesh> &closedMeshes() const { return closedMeshes_; }
-    /// \brief True if part j is replaced by a closed mesh's exact solid.
-    bool coveredByClosedMesh(std::size_t j) const { return !covered_.empty() && covered_[j]; }
-    /// \brief True if the point lies in the exact obstacle: in a part not covered by a closed
-    /// mesh, or in a closed mesh's inflated solid (equals containsPoint() without closed meshes).
-    bool insideObstacle(const double *x_W) const;
-
-    /// \brief The parts in an FCL AABB tree (broadphase culling, segment tests), built on first use
-    /// (thread-safe) and shared by every checker of this set.
-    const geometry::CollisionWorld &world() const;
-    /// \brief world() as a shared pointer (for owners that outlive this set's users).
-    std::shared_ptr<const geometry::CollisionWorld> worldPtr() const;
-
-private:
-    std::vector<geometry::ConvexPolytope> parts_;
-    std::vector<ClosedMesh> closedMeshes_;
-    std::vector<char> covered_;
-    mutable std::once_flag worldOnce_;
-    mutable std::shared_ptr<const geometry::CollisionWorld> world_;
-    unsigned d_;
-    std::vector<std::size_t> faceBegin_;
-    std::vector<double> normals_;
-    std::vector<double> offsets_;
-};
-using ObstacleSetPtr = std::shared_ptr<const ObstacleSet>;
-
 /// \brief An upper bound on P(collision) of a Gaussian position belief with the obstacle set,
 /// compared against the risk budget Delta = 1 - p_safe. Implementations are thread-safe.
 /// Every bound must over-approximate the true probability.
@@ -127,7 +40,7 @@ class ChanceChecker
 {
 public:
     /// \brief A checker for \a obstacles with budget \a delta in (0, 1).
-    ChanceChecker(ObstacleSetPtr obstacles, double delta);
+    ChanceChecker(geometry::ObstacleSetPtr obstacles, double delta);
     virtual ~ChanceChecker() = default;
     /// \brief Name used in scene files ("sum_of_bounds", "blackmore", "ellipsoid", "monte_carlo").
     virtual std::string name() const = 0;
@@ -143,14 +56,14 @@ public:
     /// \brief The risk budget Delta.
     double delta() const { return delta_; }
     /// \brief The obstacles.
-    const ObstacleSetPtr &obstacles() const { return obstacles_; }
+    const geometry::ObstacleSetPtr &obstacles() const { return obstacles_; }
 
 protected:
     /// \brief For part j: min over faces of t_i = (b_i - a_i^T mu) / sigma_i, so that
     /// P(x in part j) <= Phi(t_min) (each face's halfspace contains the part).
     double minStandardisedMargin(std::size_t j, const WorkspaceBelief &belief) const;
 
-    ObstacleSetPtr obstacles_;
+    geometry::ObstacleSetPtr obstacles_;
     double delta_;
 };
 using ChanceCheckerPtr = std::shared_ptr<const ChanceChecker>;
@@ -184,6 +97,6 @@ struct CheckerOptions
 /// least options.cullingMinParts parts, SumOfBoundsChecker below), "blackmore", "ellipsoid" or
 /// "monte_carlo". \throws std::invalid_argument for other names, a Delta outside (0, 1) or a culling
 /// tail share outside (0, 1).
-ChanceCheckerPtr makeChecker(const std::string &name, ObstacleSetPtr obstacles, double delta,
+ChanceCheckerPtr makeChecker(const std::string &name, geometry::ObstacleSetPtr obstacles, double delta,
                              const CheckerOptions &options = {});
 } // namespace gbt::risk

@@ -19,7 +19,7 @@ class BlackmoreChecker : public ChanceChecker
 {
 public:
     /// \brief A checker for \a obstacles with budget \a delta.
-    BlackmoreChecker(ObstacleSetPtr obstacles, double delta);
+    BlackmoreChecker(geometry::ObstacleSetPtr obstacles, double delta);
     /// \brief "blackmore".
     std::string name() const override { return "blackmore"; }
     /// \brief N max_j p_j.
@@ -37,7 +37,7 @@ class SumOfBoundsChecker : public ChanceChecker
 {
 public:
     /// \brief A checker for \a obstacles with budget \a delta.
-    SumOfBoundsChecker(ObstacleSetPtr obstacles, double delta);
+    SumOfBoundsChecker(geometry::ObstacleSetPtr obstacles, double delta);
     /// \brief "sum_of_bounds".
     std::string name() const override { return "sum_of_bounds"; }
     /// \brief sum_j p_j.
@@ -77,7 +77,8 @@ public:
     /// \brief A checker for \a obstacles with budget \a delta, alpha = \a tailShare delta and the
     /// tail floor \a minTailShare delta. \throws std::invalid_argument unless 0 < tailShare < 1 and
     /// 0 < minTailShare <= tailShare.
-    CulledSumOfBoundsChecker(ObstacleSetPtr obstacles, double delta, double tailShare, double minTailShare = 1e-6);
+    CulledSumOfBoundsChecker(geometry::ObstacleSetPtr obstacles, double delta, double tailShare,
+                             double minTailShare = 1e-6);
     /// \brief "sum_of_bounds" (the same bound family; culling is an implementation choice).
     std::string name() const override { return "sum_of_bounds"; }
     /// \brief The smaller bound of the two boxes (the plain sum if nothing is culled).
@@ -134,7 +135,7 @@ class MonteCarloChecker : public ChanceChecker
 {
 public:
     /// \brief An estimator with \a samples draws per check at two-sided \a confidence.
-    MonteCarloChecker(ObstacleSetPtr obstacles, double delta, std::size_t samples, double confidence,
+    MonteCarloChecker(geometry::ObstacleSetPtr obstacles, double delta, std::size_t samples, double confidence,
                       std::uint64_t seed);
     /// \brief "monte_carlo".
     std::string name() const override { return "monte_carlo"; }

@@ -44,7 +44,7 @@ class EllipsoidChecker : public ChanceChecker
 {
 public:
     /// \brief A checker for \a obstacles with budget \a delta in (0, 1).
-    EllipsoidChecker(ObstacleSetPtr obstacles, double delta, const EllipsoidCheckerOptions &options = {});
+    EllipsoidChecker(geometry::ObstacleSetPtr obstacles, double delta, const EllipsoidCheckerOptions &options = {});
     ~EllipsoidChecker() override;
     /// \brief "ellipsoid".
     std::string name() const override { return "ellipsoid"; }

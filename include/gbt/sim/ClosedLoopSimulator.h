@@ -2,6 +2,7 @@
 /// \brief Monte Carlo execution of a plan with the paper's controller, to check its chance constraints.
 #pragma once
 
+#include "gbt/geometry/ObstacleSet.h"
 #include "gbt/io/Scene.h"
 #include "gbt/planning/Plan.h"
 #include "gbt/risk/Checkers.h"
@@ -87,8 +88,8 @@ public:
 private:
     io::Scene scene_;
     planning::Plan plan_;
-    risk::ObstacleSetPtr meshObstacles_; // the mesh obstacles: closed ones as solids grown by the radius
-    std::vector<char> measured_;         // per step: the plan counts on a measurement there
+    geometry::ObstacleSetPtr meshObstacles_; // the mesh obstacles: closed ones as solids grown by the radius
+    std::vector<char> measured_;             // per step: the plan counts on a measurement there
 };
 
 /// \brief True if the robot (a disc/sphere of radius r around x_W) touches the region.
