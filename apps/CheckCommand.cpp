@@ -230,7 +230,7 @@ int runCheck(const CheckArgs &args)
     }
 
     std::vector<risk::ChanceCheckerPtr> checkers;
-    for (const char *name : {"sum_of_bounds", "blackmore", "ellipsoid"})
+    for (const std::string &name : risk::boundCheckerNames())
     {
         try
         {

@@ -1,5 +1,7 @@
 #include "gbt/belief/BeliefMetric.h"
 
+#include "gbt/util/Names.h"
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -100,12 +102,50 @@ double EuclideanMetric::distance(const double *mu1, const double *, const double
     return std::sqrt(d2);
 }
 
+const std::vector<MetricInfo> &metricRegistry()
+{
+    static const std::vector<MetricInfo> registry{
+        {"wasserstein",
+         {"w2"},
+         "the 2-Wasserstein distance of the beliefs",
+         [] { return std::make_shared<WassersteinMetric>(); }},
+        {"euclidean", {"l2"}, "the distance of the means", [] { return std::make_shared<EuclideanMetric>(); }}};
+    return registry;
+}
+
+std::vector<std::string> metricNames()
+{
+    std::vector<std::string> names;
+    for (const MetricInfo &m : metricRegistry())
+        names.push_back(m.name);
+    return names;
+}
+
+std::vector<std::string> metricNamesAndAliases()
+{
+    std::vector<std::string> names;
+    for (const MetricInfo &m : metricRegistry())
+    {
+        names.push_back(m.name);
+        names.insert(names.end(), m.aliases.begin(), m.aliases.end());
+    }
+    return names;
+}
+
+std::string canonicalMetricName(const std::string &name)
+{
+    for (const MetricInfo &m : metricRegistry())
+        if (m.name == name || std::find(m.aliases.begin(), m.aliases.end(), name) != m.aliases.end())
+            return m.name;
+    return "";
+}
+
 BeliefMetricPtr makeMetric(const std::string &name)
 {
-    if (name == "wasserstein" || name == "w2")
-        return std::make_shared<WassersteinMetric>();
-    if (name == "euclidean" || name == "l2")
-        return std::make_shared<EuclideanMetric>();
-    throw std::invalid_argument("unknown metric '" + name + "' (expected wasserstein or euclidean)");
+    const std::string canonical = canonicalMetricName(name);
+    for (const MetricInfo &m : metricRegistry())
+        if (m.name == canonical)
+            return m.make();
+    throw std::invalid_argument("unknown metric '" + name + "' (expected " + util::listOf(metricNames()) + ")");
 }
 } // namespace gbt::belief

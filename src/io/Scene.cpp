@@ -3,7 +3,10 @@
 #include "gbt/io/Scene.h"
 #include "gbt/planning/PlannerFactory.h"
 
+#include "gbt/belief/BeliefMetric.h"
 #include "gbt/model/LinearizedUnicycle.h"
+#include "gbt/risk/ChanceChecker.h"
+#include "gbt/util/Names.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -56,20 +59,10 @@ std::string formatNumber(double v)
     return out.str();
 }
 
-std::string listOf(const std::vector<std::string> &names, const std::string &conjunction = "or")
-{
-    std::string s;
-    for (std::size_t i = 0; i < names.size(); ++i)
-    {
-        if (i > 0)
-            s += i + 1 == names.size() ? " " + conjunction + " " : ", ";
-        s += names[i];
-    }
-    return s;
-}
+using util::listOf;
 
-const std::vector<std::string> kModels{"single_integrator", "double_integrator", "linearized_unicycle", "linear"};
-const std::vector<std::string> kCheckers{"sum_of_bounds", "blackmore", "ellipsoid", "monte_carlo"};
+/// \brief The system keys every model reads.
+const std::set<std::string> kCommonSystemKeys{"model", "dt", "control_bounds", "steps"};
 
 /// \brief Reads the scene document into a Scene, naming the offending key on every error.
 class SceneParser
@@ -428,115 +421,27 @@ private:
     {
         const std::string path = "system";
         requireMap(node, path);
-        checkKeys(node, path,
-                  {"model", "dt", "process_noise", "feedback_gain", "control_bounds", "steps", "velocity_bounds", "A",
-                   "B", "C", "Q", "K", "min_speed"});
+        std::set<std::string> systemKeys = kCommonSystemKeys;
+        for (const ModelEntry &m : models())
+            systemKeys.insert(m.info.keys.begin(), m.info.keys.end());
+        checkKeys(node, path, systemKeys);
         const std::string modelName = string(require(node, path, "model"), "system.model");
-        if (std::find(kModels.begin(), kModels.end(), modelName) == kModels.end())
-            fail("system.model", "unknown model '" + modelName + "' (expected " + listOf(kModels) + ")");
+        const ModelEntry *entry = findModel(modelName);
+        if (entry == nullptr)
+            fail("system.model", "unknown model '" + modelName + "' (expected " + listOf(modelNames()) + ")");
 
-        std::set<std::string> used{"model", "dt", "control_bounds", "steps"};
-        if (modelName == "linear")
-            used.insert({"A", "B", "C", "Q", "K"});
-        else
-            used.insert({"process_noise", "feedback_gain"});
-        if (modelName == "double_integrator" || modelName == "linearized_unicycle" || modelName == "linear")
-            used.insert("velocity_bounds");
-        if (modelName == "linearized_unicycle")
-            used.insert("min_speed");
         for (auto it = node.begin(); it != node.end(); ++it)
         {
             const std::string key = it->first.Scalar();
-            if (used.count(key) == 0)
-            {
-                std::string hint;
-                if (key == "velocity_bounds")
-                    hint = " (only double_integrator, linearized_unicycle and linear have non-position states)";
-                else if (key == "min_speed")
-                    hint = " (only linearized_unicycle has a speed singularity)";
-                else if (modelName == "linear")
-                    hint = " (model linear takes the matrices A, B, C, Q and K)";
-                else if (key.size() == 1)
-                    hint = " (matrices A, B, C, Q and K are for model linear)";
-                fail(join(path, key), "not used by model " + modelName + hint);
-            }
+            if (kCommonSystemKeys.count(key) == 0 && entry->info.keys.count(key) == 0)
+                fail(join(path, key), "not used by model " + modelName + unusedKeyHint(*entry, key));
         }
 
         const double dt = positive(require(node, path, "dt"), "system.dt");
-        const unsigned d = d_;
         model::LinearSystem system;
         try
         {
-            if (modelName == "single_integrator")
-            {
-                const Eigen::MatrixXd Q =
-                    spdScalarOrMatrix(require(node, path, "process_noise"), "system.process_noise", d);
-                const YAML::Node gain = require(node, path, "feedback_gain");
-                Eigen::MatrixXd K;
-                if (gain.IsScalar())
-                    K = number(gain, "system.feedback_gain") * Eigen::MatrixXd::Identity(d, d);
-                else if (gain.IsSequence())
-                    K = matrix(gain, "system.feedback_gain", d, d);
-                else
-                    fail("system.feedback_gain", "expected a number (1/s) or a " + shape(d, d) + " matrix");
-                system = model::singleIntegrator(d, dt, Q, K);
-            }
-            else if (modelName == "double_integrator" || modelName == "linearized_unicycle")
-            {
-                if (modelName == "linearized_unicycle" && d != 2)
-                    fail("system.model",
-                         "linearized_unicycle needs a 2D workspace (got " + std::to_string(d) + " axes)");
-                const Eigen::MatrixXd Q =
-                    spdScalarOrMatrix(require(node, path, "process_noise"), "system.process_noise", 2 * d);
-                const std::string gainPath = "system.feedback_gain";
-                const YAML::Node gain = require(node, path, "feedback_gain");
-                if (!gain.IsMap())
-                    fail(gainPath, modelName + " takes LQR weights: {state_weight: ..., control_weight: ...}");
-                checkKeys(gain, gainPath, {"state_weight", "control_weight"});
-                const Eigen::MatrixXd Wx =
-                    psdScalarOrMatrix(require(gain, gainPath, "state_weight"), join(gainPath, "state_weight"), 2 * d);
-                const Eigen::MatrixXd Wu =
-                    spdScalarOrMatrix(require(gain, gainPath, "control_weight"), join(gainPath, "control_weight"), d);
-                try
-                {
-                    system = modelName == "linearized_unicycle" ? model::linearizedUnicycle(dt, Q, Wx, Wu)
-                                                                : model::doubleIntegrator(d, dt, Q, Wx, Wu);
-                }
-                catch (const std::runtime_error &e)
-                {
-                    fail(gainPath, std::string("LQR design failed: ") + e.what());
-                }
-            }
-            else
-            {
-                const Eigen::MatrixXd A = matrix(require(node, path, "A"), "system.A", -1, -1);
-                if (A.rows() != A.cols())
-                    fail("system.A", "expected a square matrix, got " + shape(A.rows(), A.cols()));
-                const Eigen::Index n = A.rows();
-                if (n < static_cast<Eigen::Index>(d))
-                    fail("system.A", "the state must hold the " + std::to_string(d) +
-                                         " workspace coordinates first, but A is " + shape(n, n));
-                const YAML::Node bNode = require(node, path, "B");
-                if (!bNode.IsSequence() || bNode.size() == 0 || !bNode[0].IsSequence() || bNode[0].size() == 0)
-                    fail("system.B", "expected a " + std::to_string(n) + "xm matrix (a list of rows)");
-                const Eigen::MatrixXd B = matrix(bNode, "system.B", n, static_cast<Eigen::Index>(bNode[0].size()));
-                const Eigen::Index m = B.cols();
-                const YAML::Node cNode = require(node, path, "C");
-                if (!cNode.IsSequence() || cNode.size() == 0)
-                    fail("system.C", "expected a px" + std::to_string(n) + " matrix (a list of rows)");
-                const Eigen::MatrixXd C = matrix(cNode, "system.C", static_cast<Eigen::Index>(cNode.size()), n);
-                const Eigen::MatrixXd Q =
-                    spdScalarOrMatrix(require(node, path, "Q"), "system.Q", static_cast<unsigned>(n));
-                const Eigen::MatrixXd K = matrix(require(node, path, "K"), "system.K", m, n);
-                system.model = "linear";
-                system.A = A;
-                system.B = B;
-                system.C = C;
-                system.Q = Q;
-                system.K = K;
-                system.dt = dt;
-                system.workspaceDim = d;
-            }
+            system = (this->*entry->build)(node, dt);
             system.validate();
         }
         catch (const std::invalid_argument &e)
@@ -567,16 +472,243 @@ private:
             scene.maxSteps = static_cast<unsigned>(hi);
         }
 
-        if (modelName == "double_integrator" || modelName == "linearized_unicycle")
-            perAxisBounds(require(node, path, "velocity_bounds"), "system.velocity_bounds", d, "axis",
-                          scene.velocityLower, scene.velocityUpper);
-        if (modelName == "linearized_unicycle")
-            parseMinSpeed(node["min_speed"], scene);
+        if (entry->finish != nullptr)
+            (this->*entry->finish)(node, scene);
+        scene.stateLayout = entry->info.stateLayout(d_, scene.system.stateDim());
+    }
+
+    // ---------------------------------------------------------------- models
+
+    /// \brief A model of the scene format: what the registry shows (io::modelRegistry()) and the
+    /// parser's functions that read its keys.
+    struct ModelEntry
+    {
+        ModelInfo info;
+        /// \brief Reads the model's own system keys and builds the system (before validation).
+        model::LinearSystem (SceneParser::*build)(const YAML::Node &system, double dt) const;
+        /// \brief After the control bounds: the keys that depend on them (velocity bounds, minimum speed).
+        void (SceneParser::*finish)(const YAML::Node &system, Scene &scene) const;
+    };
+
+    static const std::vector<ModelEntry> &models()
+    {
+        static const std::vector<ModelEntry> entries{
+            {{"single_integrator",
+              "x' = u with a feedback gain: the state is the position",
+              {"process_noise", "feedback_gain"},
+              false,
+              positionLayout},
+             &SceneParser::buildSingleIntegrator,
+             nullptr},
+            {{"double_integrator",
+              "x'' = u with an LQR gain: position and velocity",
+              {"process_noise", "feedback_gain", "velocity_bounds"},
+              true,
+              positionVelocityLayout},
+             &SceneParser::buildDoubleIntegrator,
+             &SceneParser::finishSecondOrder},
+            {{"linearized_unicycle",
+              "a unicycle, feedback-linearized (2D): position and velocity",
+              {"process_noise", "feedback_gain", "velocity_bounds", "min_speed"},
+              false,
+              positionVelocityLayout},
+             &SceneParser::buildLinearizedUnicycle,
+             &SceneParser::finishUnicycle},
+            {{"linear",
+              "any discrete linear system given by its matrices A, B, C, Q and K",
+              {"A", "B", "C", "Q", "K", "velocity_bounds"},
+              false,
+              linearLayout},
+             &SceneParser::buildLinear,
+             &SceneParser::finishLinear}};
+        return entries;
+    }
+
+public:
+    static const ModelEntry *findModel(const std::string &name)
+    {
+        for (const ModelEntry &m : models())
+            if (m.info.name == name)
+                return &m;
+        return nullptr;
+    }
+
+    static std::vector<std::string> modelNames()
+    {
+        std::vector<std::string> names;
+        for (const ModelEntry &m : models())
+            names.push_back(m.info.name);
+        return names;
+    }
+
+    static std::vector<ModelInfo> modelInfos()
+    {
+        std::vector<ModelInfo> infos;
+        for (const ModelEntry &m : models())
+            infos.push_back(m.info);
+        return infos;
+    }
+
+private:
+    static std::vector<std::string> positionLayout(unsigned d, unsigned)
+    {
+        static const char *axes[] = {"x", "y", "z"};
+        return std::vector<std::string>(axes, axes + d);
+    }
+
+    static std::vector<std::string> positionVelocityLayout(unsigned d, unsigned)
+    {
+        static const char *axes[] = {"x", "y", "z", "vx", "vy", "vz"};
+        std::vector<std::string> names(axes, axes + d);
+        names.insert(names.end(), axes + 3, axes + 3 + d);
+        return names;
+    }
+
+    static std::vector<std::string> linearLayout(unsigned d, unsigned n)
+    {
+        std::vector<std::string> names = positionLayout(d, n);
+        for (unsigned i = d; i < n; ++i)
+            names.push_back("s" + std::to_string(i));
+        return names;
+    }
+
+    /// \brief Why \a key is not a key of the model \a entry: the models that take it.
+    static std::string unusedKeyHint(const ModelEntry &entry, const std::string &key)
+    {
+        if (key == "velocity_bounds")
+            return " (only " + listOf(modelsWith(key), "and") + " have non-position states)";
+        if (key == "min_speed")
+            return " (only " + listOf(modelsWith(key), "and") + " has a speed singularity)";
+        if (entry.info.name == "linear")
+            return " (model linear takes the matrices A, B, C, Q and K)";
+        if (key.size() == 1)
+            return " (matrices A, B, C, Q and K are for model linear)";
+        return "";
+    }
+
+    static std::vector<std::string> modelsWith(const std::string &key)
+    {
+        std::vector<std::string> names;
+        for (const ModelEntry &m : models())
+            if (m.info.keys.count(key) > 0)
+                names.push_back(m.info.name);
+        return names;
+    }
+
+    model::LinearSystem buildSingleIntegrator(const YAML::Node &node, double dt) const
+    {
+        const unsigned d = d_;
+        const Eigen::MatrixXd Q =
+            spdScalarOrMatrix(require(node, "system", "process_noise"), "system.process_noise", d);
+        const YAML::Node gain = require(node, "system", "feedback_gain");
+        Eigen::MatrixXd K;
+        if (gain.IsScalar())
+            K = number(gain, "system.feedback_gain") * Eigen::MatrixXd::Identity(d, d);
+        else if (gain.IsSequence())
+            K = matrix(gain, "system.feedback_gain", d, d);
+        else
+            fail("system.feedback_gain", "expected a number (1/s) or a " + shape(d, d) + " matrix");
+        return model::singleIntegrator(d, dt, Q, K);
+    }
+
+    /// \brief Q and the LQR weights of a second-order model (double integrator, linearized unicycle).
+    void lqrWeights(const YAML::Node &node, const std::string &modelName, Eigen::MatrixXd &Q, Eigen::MatrixXd &Wx,
+                    Eigen::MatrixXd &Wu) const
+    {
+        const unsigned d = d_;
+        Q = spdScalarOrMatrix(require(node, "system", "process_noise"), "system.process_noise", 2 * d);
+        const std::string gainPath = "system.feedback_gain";
+        const YAML::Node gain = require(node, "system", "feedback_gain");
+        if (!gain.IsMap())
+            fail(gainPath, modelName + " takes LQR weights: {state_weight: ..., control_weight: ...}");
+        checkKeys(gain, gainPath, {"state_weight", "control_weight"});
+        Wx = psdScalarOrMatrix(require(gain, gainPath, "state_weight"), join(gainPath, "state_weight"), 2 * d);
+        Wu = spdScalarOrMatrix(require(gain, gainPath, "control_weight"), join(gainPath, "control_weight"), d);
+    }
+
+    model::LinearSystem buildDoubleIntegrator(const YAML::Node &node, double dt) const
+    {
+        Eigen::MatrixXd Q, Wx, Wu;
+        lqrWeights(node, "double_integrator", Q, Wx, Wu);
+        try
+        {
+            return model::doubleIntegrator(d_, dt, Q, Wx, Wu);
+        }
+        catch (const std::runtime_error &e)
+        {
+            fail("system.feedback_gain", std::string("LQR design failed: ") + e.what());
+        }
+    }
+
+    model::LinearSystem buildLinearizedUnicycle(const YAML::Node &node, double dt) const
+    {
+        if (d_ != 2)
+            fail("system.model", "linearized_unicycle needs a 2D workspace (got " + std::to_string(d_) + " axes)");
+        Eigen::MatrixXd Q, Wx, Wu;
+        lqrWeights(node, "linearized_unicycle", Q, Wx, Wu);
+        try
+        {
+            return model::linearizedUnicycle(dt, Q, Wx, Wu);
+        }
+        catch (const std::runtime_error &e)
+        {
+            fail("system.feedback_gain", std::string("LQR design failed: ") + e.what());
+        }
+    }
+
+    model::LinearSystem buildLinear(const YAML::Node &node, double dt) const
+    {
+        const std::string path = "system";
+        const unsigned d = d_;
+        const Eigen::MatrixXd A = matrix(require(node, path, "A"), "system.A", -1, -1);
+        if (A.rows() != A.cols())
+            fail("system.A", "expected a square matrix, got " + shape(A.rows(), A.cols()));
+        const Eigen::Index n = A.rows();
+        if (n < static_cast<Eigen::Index>(d))
+            fail("system.A", "the state must hold the " + std::to_string(d) +
+                                 " workspace coordinates first, but A is " + shape(n, n));
+        const YAML::Node bNode = require(node, path, "B");
+        if (!bNode.IsSequence() || bNode.size() == 0 || !bNode[0].IsSequence() || bNode[0].size() == 0)
+            fail("system.B", "expected a " + std::to_string(n) + "xm matrix (a list of rows)");
+        const Eigen::MatrixXd B = matrix(bNode, "system.B", n, static_cast<Eigen::Index>(bNode[0].size()));
+        const Eigen::Index m = B.cols();
+        const YAML::Node cNode = require(node, path, "C");
+        if (!cNode.IsSequence() || cNode.size() == 0)
+            fail("system.C", "expected a px" + std::to_string(n) + " matrix (a list of rows)");
+        const Eigen::MatrixXd C = matrix(cNode, "system.C", static_cast<Eigen::Index>(cNode.size()), n);
+        const Eigen::MatrixXd Q = spdScalarOrMatrix(require(node, path, "Q"), "system.Q", static_cast<unsigned>(n));
+        const Eigen::MatrixXd K = matrix(require(node, path, "K"), "system.K", m, n);
+        model::LinearSystem system;
+        system.model = "linear";
+        system.A = A;
+        system.B = B;
+        system.C = C;
+        system.Q = Q;
+        system.K = K;
+        system.dt = dt;
+        system.workspaceDim = d;
+        return system;
+    }
+
+    void finishSecondOrder(const YAML::Node &node, Scene &scene) const
+    {
+        perAxisBounds(require(node, "system", "velocity_bounds"), "system.velocity_bounds", d_, "axis",
+                      scene.velocityLower, scene.velocityUpper);
+    }
+
+    void finishUnicycle(const YAML::Node &node, Scene &scene) const
+    {
+        finishSecondOrder(node, scene);
+        parseMinSpeed(node["min_speed"], scene);
+    }
+
+    void finishLinear(const YAML::Node &node, Scene &scene) const
+    {
         const unsigned extra = scene.system.stateDim() > d_ ? scene.system.stateDim() - d_ : 0;
-        if (modelName == "linear" && extra > 0)
-            perAxisBounds(require(node, path, "velocity_bounds"), "system.velocity_bounds", extra, "state",
+        if (extra > 0)
+            perAxisBounds(require(node, "system", "velocity_bounds"), "system.velocity_bounds", extra, "state",
                           scene.velocityLower, scene.velocityUpper);
-        else if (modelName == "linear" && node["velocity_bounds"].IsDefined())
+        else if (node["velocity_bounds"].IsDefined())
             fail("system.velocity_bounds", "the state has no entries beyond the position");
     }
 
@@ -740,7 +872,8 @@ private:
         checkKeys(node, "start", {"mean", "covariance"});
         const unsigned n = scene.system.stateDim();
         const bool unicycle = scene.system.model == "linearized_unicycle";
-        const bool secondOrder = scene.system.model == "double_integrator";
+        const ModelEntry *entry = findModel(scene.system.model);
+        const bool secondOrder = entry != nullptr && entry->info.positionOnlyStart;
         const YAML::Node mean = require(node, "start", "mean");
         if (unicycle && !(mean.IsSequence() && mean.size() == n))
             fail("start.mean", "linearized_unicycle needs the full start state [x, y, vx, vy] (" + std::to_string(n) +
@@ -812,8 +945,9 @@ private:
         if (node["checker"].IsDefined())
         {
             const std::string c = string(node["checker"], "chance.checker");
-            if (std::find(kCheckers.begin(), kCheckers.end(), c) == kCheckers.end())
-                fail("chance.checker", "unknown checker '" + c + "' (expected " + listOf(kCheckers) + ")");
+            const std::vector<std::string> checkers = risk::checkerNames();
+            if (std::find(checkers.begin(), checkers.end(), c) == checkers.end())
+                fail("chance.checker", "unknown checker '" + c + "' (expected " + listOf(checkers) + ")");
             scene.checker = c;
         }
         if (node["risk"].IsDefined())
@@ -849,12 +983,10 @@ private:
         if (node["metric"].IsDefined())
         {
             const std::string metric = string(node["metric"], "planner.metric");
-            if (metric == "wasserstein" || metric == "w2")
-                ps.metric = "wasserstein";
-            else if (metric == "euclidean" || metric == "l2")
-                ps.metric = "euclidean";
-            else
-                fail("planner.metric", "unknown metric '" + metric + "' (expected wasserstein, w2, euclidean or l2)");
+            ps.metric = belief::canonicalMetricName(metric);
+            if (ps.metric.empty())
+                fail("planner.metric",
+                     "unknown metric '" + metric + "' (expected " + listOf(belief::metricNamesAndAliases()) + ")");
         }
         if (node["time"].IsDefined())
             ps.time = positive(node["time"], "planner.time");
@@ -930,6 +1062,17 @@ Scene parseDocument(const std::string &yamlText, const std::string &file, const 
     }
 }
 } // namespace
+
+const std::vector<ModelInfo> &modelRegistry()
+{
+    static const std::vector<ModelInfo> infos = SceneParser::modelInfos();
+    return infos;
+}
+
+std::vector<std::string> modelNames()
+{
+    return SceneParser::modelNames();
+}
 
 Scene loadScene(const std::string &path)
 {

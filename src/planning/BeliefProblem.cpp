@@ -307,8 +307,11 @@ void BeliefProblem::setPlanner(const std::string &name)
     }
     if (scene_.pathRisk)
     {
+        const auto &registry = plannerRegistry();
+        const bool tracks = std::any_of(registry.begin(), registry.end(),
+                                        [&](const PlannerInfo &p) { return p.name == name && p.tracksPathRisk; });
         auto *sst = dynamic_cast<BeliefSST *>(planner_.get());
-        if (sst == nullptr)
+        if (!tracks || sst == nullptr)
             throw io::SceneError(scene_.sourcePath, "chance.risk",
                                  "path-wise risk needs a planner that tracks the risk along a branch (sst), not '" +
                                      name + "'");

@@ -2,6 +2,7 @@
 
 #include "gbt/risk/Checkers.h"
 #include "gbt/risk/EllipsoidChecker.h"
+#include "gbt/util/Names.h"
 
 #include <Eigen/Cholesky>
 #include <algorithm>
@@ -124,24 +125,61 @@ double ChanceChecker::minStandardisedMargin(std::size_t j, const WorkspaceBelief
     return best.any ? SmallestMargin::value(best.margin, best.var) : std::numeric_limits<double>::infinity();
 }
 
+const std::vector<CheckerInfo> &checkerRegistry()
+{
+    using Ptr = geometry::ObstacleSetPtr;
+    static const std::vector<CheckerInfo> registry{
+        {"sum_of_bounds", "the union bound: the sum over the parts of each part's single-face Gaussian bound", true,
+         [](Ptr obstacles, double delta, const CheckerOptions &options) -> ChanceCheckerPtr
+         {
+             if (obstacles && options.cullingMinParts > 0 && obstacles->size() >= options.cullingMinParts)
+                 return std::make_shared<CulledSumOfBoundsChecker>(
+                     std::move(obstacles), delta, options.cullingTailShare, options.cullingMinTailShare);
+             return std::make_shared<SumOfBoundsChecker>(std::move(obstacles), delta);
+         }},
+        {"blackmore", "Blackmore, Ono and Williams (2011): N times the largest part bound", true,
+         [](Ptr obstacles, double delta, const CheckerOptions &) -> ChanceCheckerPtr
+         { return std::make_shared<BlackmoreChecker>(std::move(obstacles), delta); }},
+        {"ellipsoid", "the tail mass outside the largest k-sigma ellipsoid that touches no obstacle", true,
+         [](Ptr obstacles, double delta, const CheckerOptions &) -> ChanceCheckerPtr
+         { return std::make_shared<EllipsoidChecker>(std::move(obstacles), delta); }},
+        {"monte_carlo", "sampled estimate with a Clopper-Pearson upper limit (the ground truth)", false,
+         [](Ptr obstacles, double delta, const CheckerOptions &options) -> ChanceCheckerPtr
+         {
+             return std::make_shared<MonteCarloChecker>(std::move(obstacles), delta, options.monteCarloSamples,
+                                                        options.monteCarloConfidence, options.seed);
+         }}};
+    return registry;
+}
+
+std::vector<std::string> checkerNames()
+{
+    std::vector<std::string> names;
+    for (const CheckerInfo &c : checkerRegistry())
+        names.push_back(c.name);
+    return names;
+}
+
+std::vector<std::string> boundCheckerNames()
+{
+    std::vector<std::string> names;
+    for (const CheckerInfo &c : checkerRegistry())
+        if (c.isBound)
+            names.push_back(c.name);
+    return names;
+}
+
+const std::string &defaultCheckerName()
+{
+    return checkerRegistry().front().name;
+}
+
 ChanceCheckerPtr makeChecker(const std::string &name, geometry::ObstacleSetPtr obstacles, double delta,
                              const CheckerOptions &options)
 {
-    if (name == "sum_of_bounds")
-    {
-        if (obstacles && options.cullingMinParts > 0 && obstacles->size() >= options.cullingMinParts)
-            return std::make_shared<CulledSumOfBoundsChecker>(std::move(obstacles), delta, options.cullingTailShare,
-                                                              options.cullingMinTailShare);
-        return std::make_shared<SumOfBoundsChecker>(std::move(obstacles), delta);
-    }
-    if (name == "blackmore")
-        return std::make_shared<BlackmoreChecker>(std::move(obstacles), delta);
-    if (name == "ellipsoid")
-        return std::make_shared<EllipsoidChecker>(std::move(obstacles), delta);
-    if (name == "monte_carlo")
-        return std::make_shared<MonteCarloChecker>(std::move(obstacles), delta, options.monteCarloSamples,
-                                                   options.monteCarloConfidence, options.seed);
-    throw std::invalid_argument("unknown checker '" + name +
-                                "' (expected sum_of_bounds, blackmore, ellipsoid or monte_carlo)");
+    for (const CheckerInfo &c : checkerRegistry())
+        if (c.name == name)
+            return c.make(std::move(obstacles), delta, options);
+    throw std::invalid_argument("unknown checker '" + name + "' (expected " + util::listOf(checkerNames()) + ")");
 }
 } // namespace gbt::risk

@@ -1,5 +1,6 @@
 // gbt check: the CSV it writes, that no sound checker is reported unsound (while the deliberately
 // unsound control is), and bad-input exit codes.
+#include "gbt/risk/ChanceChecker.h"
 #include "support/Cli.h"
 #include "support/TempDir.h"
 #include <cstdlib>
@@ -60,8 +61,10 @@ std::map<std::string, std::map<std::string, std::string>> readCsv(const fs::path
 void expectOnlyControlUnsound(const fs::path &csv, std::size_t beliefs)
 {
     const auto rows = readCsv(csv);
-    ASSERT_EQ(rows.size(), 4u) << "three checkers and the control";
-    for (const char *name : {"sum_of_bounds", "blackmore", "ellipsoid", "control_mean_only"})
+    std::vector<std::string> names = gbt::risk::boundCheckerNames();
+    ASSERT_EQ(rows.size(), names.size() + 1) << "every planning bound and the control";
+    names.push_back("control_mean_only");
+    for (const std::string &name : names)
     {
         ASSERT_TRUE(rows.count(name)) << name;
         const auto &r = rows.at(name);

@@ -569,4 +569,21 @@ TEST(BeliefMetricTest, MakeMetricUnknownNameThrows)
         EXPECT_NE(std::string(e.what()).find("hellinger"), std::string::npos) << e.what();
     }
 }
+TEST(BeliefMetricTest, RegistryNamesAndAliasesBuildTheirMetric)
+{
+    EXPECT_EQ(metricRegistry().front().name, "wasserstein") << "the default of planner.metric";
+    for (const MetricInfo &info : metricRegistry())
+    {
+        EXPECT_FALSE(info.description.empty()) << info.name;
+        EXPECT_EQ(makeMetric(info.name)->name(), info.name);
+        EXPECT_EQ(canonicalMetricName(info.name), info.name);
+        for (const std::string &alias : info.aliases)
+        {
+            EXPECT_EQ(makeMetric(alias)->name(), info.name) << alias;
+            EXPECT_EQ(canonicalMetricName(alias), info.name) << alias;
+        }
+    }
+    EXPECT_EQ(canonicalMetricName("hellinger"), "");
+    EXPECT_EQ(metricNamesAndAliases(), (std::vector<std::string>{"wasserstein", "w2", "euclidean", "l2"}));
+}
 } // namespace

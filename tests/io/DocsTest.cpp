@@ -255,8 +255,8 @@ TEST(DocsTest, EveryModelHasAnExampleScene)
     std::set<std::string> models;
     for (const fs::path &file : yamlFiles(sourceDir() / "examples" / "scenes"))
         models.insert(YAML::LoadFile(file.string())["system"]["model"].Scalar());
-    EXPECT_EQ(models,
-              (std::set<std::string>{"single_integrator", "double_integrator", "linearized_unicycle", "linear"}));
+    const std::vector<std::string> registered = io::modelNames();
+    EXPECT_EQ(models, std::set<std::string>(registered.begin(), registered.end()));
 }
 
 TEST(DocsTest, EveryExampleStudyKeyIsDocumented)

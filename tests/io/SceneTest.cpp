@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -268,6 +269,31 @@ TEST(SceneTest, PlannerAndChanceSettings)
     EXPECT_EQ(s.planner.lambdaMax.size(), 0);
     EXPECT_EQ(s.planner.selectionRadius, 0.5);
     EXPECT_EQ(s.planner.pruningRadius, 2.0) << "pruning_radius > selection_radius is allowed";
+}
+
+TEST(SceneTest, EveryModelDeclaresItsStateLayout)
+{
+    const std::filesystem::path dir = std::filesystem::path(GBT_SOURCE_DIR) / "examples" / "scenes";
+    std::set<std::string> seen;
+    for (const auto &entry : std::filesystem::directory_iterator(dir))
+    {
+        if (entry.path().extension() != ".yaml")
+            continue;
+        SCOPED_TRACE(entry.path().string());
+        const Scene s = loadScene(entry.path().string());
+        seen.insert(s.system.model);
+        ASSERT_EQ(s.stateLayout.size(), s.system.stateDim());
+        EXPECT_EQ(s.stateLayout.front(), "x");
+        if (s.system.model == "double_integrator" || s.system.model == "linearized_unicycle")
+            EXPECT_EQ(s.stateLayout[s.workspaceDim()], "vx");
+    }
+    for (const ModelInfo &info : modelRegistry())
+    {
+        EXPECT_FALSE(info.description.empty()) << info.name;
+        EXPECT_TRUE(seen.count(info.name)) << info.name << " has no example scene";
+    }
+    EXPECT_EQ(modelNames(),
+              (std::vector<std::string>{"single_integrator", "double_integrator", "linearized_unicycle", "linear"}));
 }
 
 TEST(SceneTest, BundledExamplesParse)

@@ -283,10 +283,39 @@ TEST_P(CheckerSuite, FarFromObstaclesIsSafe)
     EXPECT_LE(make(obs)->collisionBound(b), clopperPearson(0, 20000, 0.99).upper);
 }
 
-INSTANTIATE_TEST_SUITE_P(AllCheckers, CheckerSuite,
-                         ::testing::Values("sum_of_bounds", "sum_of_bounds_culled", "blackmore", "ellipsoid",
-                                           "monte_carlo"),
+/// Every registered checker, plus the culled sum of bounds forced on the suite's small worlds.
+std::vector<std::string> suiteCheckers()
+{
+    std::vector<std::string> names = checkerNames();
+    names.push_back("sum_of_bounds_culled");
+    return names;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllCheckers, CheckerSuite, ::testing::ValuesIn(suiteCheckers()),
                          [](const auto &info) { return info.param; });
+
+TEST(CheckerRegistry, EveryNameBuildsTheCheckerOfThatName)
+{
+    const auto obstacles = std::make_shared<ObstacleSet>(
+        std::vector<ConvexPolytope>{ConvexPolytope::box(Eigen::Vector2d(1, 1), Eigen::Vector2d(2, 2))}, 2);
+    ASSERT_FALSE(checkerNames().empty());
+    EXPECT_EQ(defaultCheckerName(), "sum_of_bounds");
+    for (const CheckerInfo &info : checkerRegistry())
+    {
+        EXPECT_FALSE(info.description.empty()) << info.name;
+        EXPECT_EQ(makeChecker(info.name, obstacles, 0.05)->name(), info.name);
+    }
+    try
+    {
+        makeChecker("optimistic", obstacles, 0.05);
+        FAIL() << "an unknown name must throw";
+    }
+    catch (const std::invalid_argument &e)
+    {
+        for (const std::string &name : checkerNames())
+            EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+}
 
 TEST(CheckerSuiteControl, DiagonalOnlyBoundIsCaughtAsUnsound)
 {

@@ -125,7 +125,7 @@ TEST_P(MeshWorldSuite, MeanInsideClosedMeshIsUnsafe)
     EXPECT_GT(checker->collisionBound(b), 0.99);
 }
 
-INSTANTIATE_TEST_SUITE_P(MeshCheckers, MeshWorldSuite, ::testing::Values("sum_of_bounds", "blackmore", "ellipsoid"),
+INSTANTIATE_TEST_SUITE_P(MeshCheckers, MeshWorldSuite, ::testing::ValuesIn(boundCheckerNames()),
                          [](const auto &info) { return info.param; });
 
 TEST(EllipsoidChecker, MeanInsideClosedSurfaceWithoutPartsIsUnsafe)

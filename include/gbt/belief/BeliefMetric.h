@@ -2,8 +2,10 @@
 /// \brief Distances between Gaussian beliefs: the 2-Wasserstein metric and Euclidean on means.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace gbt::belief
 {
@@ -81,7 +83,30 @@ public:
     void key(const double *mu, const double *P, unsigned n, double *k) const override;
 };
 
-/// \brief The metric of that name: "wasserstein" (or "w2") or "euclidean" (or "l2").
+/// \brief A metric of the registry (metricRegistry()): the single list that the scene parser
+/// (planner.metric), the CLI help and makeMetric() use.
+struct MetricInfo
+{
+    /// \brief Name used in scene files and plans.
+    std::string name;
+    /// \brief Other names accepted for it ("w2" for "wasserstein").
+    std::vector<std::string> aliases;
+    /// \brief One line for help texts.
+    std::string description;
+    /// \brief Builds the metric.
+    std::function<BeliefMetricPtr()> make;
+};
+
+/// \brief Every metric; the first one ("wasserstein") is the default of planner.metric.
+const std::vector<MetricInfo> &metricRegistry();
+/// \brief The metric names of metricRegistry(), in its order (without aliases).
+std::vector<std::string> metricNames();
+/// \brief Every accepted name, each metric's name followed by its aliases ("wasserstein", "w2", ...).
+std::vector<std::string> metricNamesAndAliases();
+/// \brief The metric name for a name or an alias ("w2" gives "wasserstein"); "" if unknown.
+std::string canonicalMetricName(const std::string &name);
+
+/// \brief The metric of that name or alias: "wasserstein" (or "w2") or "euclidean" (or "l2").
 /// \throws std::invalid_argument for other names.
 BeliefMetricPtr makeMetric(const std::string &name);
 } // namespace gbt::belief

@@ -7,10 +7,12 @@
 #include "gbt/geometry/Region.h"
 #include "gbt/model/LinearSystem.h"
 #include "gbt/model/MeasurementModel.h"
+#include "gbt/risk/ChanceChecker.h"
 
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -116,8 +118,8 @@ struct Scene
     geometry::Region goal;
     /// \brief Safety probability p_safe in (0, 1); Delta = 1 - p_safe.
     double pSafe{0.95};
-    /// \brief Checker name: "sum_of_bounds", "blackmore", "ellipsoid" or "monte_carlo".
-    std::string checker{"sum_of_bounds"};
+    /// \brief Checker name (risk::checkerNames()); default risk::defaultCheckerName().
+    std::string checker{risk::defaultCheckerName()};
     /// \brief Planning counts on a measurement only where the k-sigma box of the predicted
     /// position belief lies inside the region (k = this value; 0: at the nominal mean only, as in
     /// the paper). See model::MeasurementModel.
@@ -130,10 +132,35 @@ struct Scene
     bool pathRisk{false};
     /// \brief Planner settings.
     PlannerSettings planner;
+    /// \brief The name of every state entry, in state order, as the model declares it (ModelInfo::
+    /// stateLayout): "x", "y" (, "z"), then "vx", "vy" (, "vz") for the second-order models.
+    std::vector<std::string> stateLayout;
 
     /// \brief Workspace dimension d.
     unsigned workspaceDim() const { return static_cast<unsigned>(workspaceLower.size()); }
 };
+
+/// \brief A dynamics model of the scene format (system.model): the registry (modelRegistry()) that
+/// the parser, the CLI help and the tests use. Each model reads its own system keys.
+struct ModelInfo
+{
+    /// \brief Name (system.model).
+    std::string name;
+    /// \brief One line for help texts.
+    std::string description;
+    /// \brief The system keys it reads beside model, dt, control_bounds and steps (any other is an error).
+    std::set<std::string> keys;
+    /// \brief True if start.mean may give the position alone (zero velocity).
+    bool positionOnlyStart{false};
+    /// \brief The state layout: the name of every state entry for a workspace of dimension d and
+    /// a state of dimension n.
+    std::vector<std::string> (*stateLayout)(unsigned d, unsigned n){nullptr};
+};
+
+/// \brief Every model of the scene format, in the order of help texts.
+const std::vector<ModelInfo> &modelRegistry();
+/// \brief The names of modelRegistry(), in its order.
+std::vector<std::string> modelNames();
 
 /// \brief Loads and validates a scene file. Paths inside are relative to the file.
 /// \throws SceneError naming the key and reason on any problem (unknown keys, wrong shapes,

@@ -2,6 +2,7 @@
 /// \brief Belief planners by name: gbt's belief-SST and OMPL's own control planners.
 #pragma once
 
+#include <functional>
 #include <ompl/base/Planner.h>
 #include <ompl/control/SpaceInformation.h>
 #include <string>
@@ -20,10 +21,27 @@ struct PlannerConfig
     double pruningRadius{1.0};
 };
 
-/// \brief Names accepted by makePlanner(): "sst" (gbt::planning::BeliefSST), "rrt" (OMPL's
-/// oc::RRT), "est", "kpiece1", "pdst" (OMPL's oc::EST, oc::KPIECE1, oc::PDST) and "ompl_sst"
-/// (OMPL 1.5.2's oc::SST, kept for comparison: its pruning never removes nodes) and "rrbt"
-/// (gbt::planning::RRBT, the Rapidly-exploring Random Belief Tree baseline).
+/// \brief A planner of the registry (plannerRegistry()): the single list that the scene parser
+/// (planner.name), the CLI help, the studies and the planner tests use.
+struct PlannerInfo
+{
+    /// \brief Name used in scene files (planner.name) and on the command line.
+    std::string name;
+    /// \brief One line for help texts.
+    std::string description;
+    /// \brief True if it tracks the risk spent along a branch, as path-wise risk (chance.risk: path) needs.
+    bool tracksPathRisk{false};
+    /// \brief Builds the planner on a space information with the settings it has.
+    std::function<ompl::base::PlannerPtr(const ompl::control::SpaceInformationPtr &, const PlannerConfig &)> make;
+};
+
+/// \brief Every planner; the first one ("sst") is the default of planner.name.
+const std::vector<PlannerInfo> &plannerRegistry();
+
+/// \brief Names accepted by makePlanner(), in the order of plannerRegistry(): "sst"
+/// (gbt::planning::BeliefSST), "rrt" (OMPL's oc::RRT), "est", "kpiece1", "pdst" (OMPL's oc::EST,
+/// oc::KPIECE1, oc::PDST), "ompl_sst" (OMPL 1.5.2's oc::SST, kept for comparison: its pruning never
+/// removes nodes) and "rrbt" (gbt::planning::RRBT, the Rapidly-exploring Random Belief Tree baseline).
 const std::vector<std::string> &plannerNames();
 
 /// \brief The belief-A planner of that name on \a si, unmodified except for its settings.

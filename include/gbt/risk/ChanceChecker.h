@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -93,10 +94,35 @@ struct CheckerOptions
     static constexpr std::size_t kDefaultCullingMinParts = 16;
 };
 
-/// \brief The checker of that name: "sum_of_bounds" (CulledSumOfBoundsChecker for worlds of at
-/// least options.cullingMinParts parts, SumOfBoundsChecker below), "blackmore", "ellipsoid" or
-/// "monte_carlo". \throws std::invalid_argument for other names, a Delta outside (0, 1) or a culling
-/// tail share outside (0, 1).
+/// \brief A checker of the registry (checkerRegistry()): the single list that the scene parser
+/// (chance.checker), the CLI help, `gbt check` and the shared checker test suite use.
+struct CheckerInfo
+{
+    /// \brief Name used in scene files (chance.checker) and on the command line.
+    std::string name;
+    /// \brief One line for help texts.
+    std::string description;
+    /// \brief True for a planning bound (compared with the Monte Carlo truth by `gbt check`); false
+    /// for the Monte Carlo estimator itself.
+    bool isBound{true};
+    /// \brief Builds the checker for an obstacle set, a budget Delta in (0, 1) and the options.
+    std::function<ChanceCheckerPtr(geometry::ObstacleSetPtr, double, const CheckerOptions &)> make;
+};
+
+/// \brief Every checker; the first one is the default of chance.checker (defaultCheckerName()).
+const std::vector<CheckerInfo> &checkerRegistry();
+/// \brief The names of checkerRegistry(), in its order.
+std::vector<std::string> checkerNames();
+/// \brief The names of the planning bounds of checkerRegistry() (CheckerInfo::isBound: every
+/// checker but the Monte Carlo estimator), in its order.
+std::vector<std::string> boundCheckerNames();
+/// \brief The default checker: "sum_of_bounds".
+const std::string &defaultCheckerName();
+
+/// \brief The checker of that name (checkerRegistry()): "sum_of_bounds" (CulledSumOfBoundsChecker for
+/// worlds of at least options.cullingMinParts parts, SumOfBoundsChecker below), "blackmore",
+/// "ellipsoid" or "monte_carlo". \throws std::invalid_argument for other names, a Delta outside
+/// (0, 1) or a culling tail share outside (0, 1).
 ChanceCheckerPtr makeChecker(const std::string &name, geometry::ObstacleSetPtr obstacles, double delta,
                              const CheckerOptions &options = {});
 } // namespace gbt::risk
