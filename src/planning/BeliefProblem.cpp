@@ -96,10 +96,10 @@ std::vector<geometry::ConvexPolytope> inflatedObstacleParts(const io::Scene &sce
     return parts;
 }
 
-risk::ObstacleSetPtr sceneObstacles(const io::Scene &scene)
+geometry::ObstacleSetPtr sceneObstacles(const io::Scene &scene)
 {
     std::vector<geometry::ConvexPolytope> parts;
-    std::vector<risk::ClosedMesh> closed;
+    std::vector<geometry::ClosedMesh> closed;
     for (std::size_t k = 0; k < scene.obstacles.size(); ++k)
     {
         const io::ObstacleSpec &obstacle = scene.obstacles[k];
@@ -146,7 +146,7 @@ risk::ObstacleSetPtr sceneObstacles(const io::Scene &scene)
             throw io::SceneError(scene.sourcePath, "obstacles[" + std::to_string(k) + "]", e.what());
         }
     }
-    return std::make_shared<risk::ObstacleSet>(std::move(parts), scene.workspaceDim(), std::move(closed));
+    return std::make_shared<geometry::ObstacleSet>(std::move(parts), scene.workspaceDim(), std::move(closed));
 }
 
 BeliefProblem::BeliefProblem(const io::Scene &scene) : scene_(scene)
@@ -307,8 +307,11 @@ void BeliefProblem::setPlanner(const std::string &name)
     }
     if (scene_.pathRisk)
     {
+        const auto &registry = plannerRegistry();
+        const bool tracks = std::any_of(registry.begin(), registry.end(),
+                                        [&](const PlannerInfo &p) { return p.name == name && p.tracksPathRisk; });
         auto *sst = dynamic_cast<BeliefSST *>(planner_.get());
-        if (sst == nullptr)
+        if (!tracks || sst == nullptr)
             throw io::SceneError(scene_.sourcePath, "chance.risk",
                                  "path-wise risk needs a planner that tracks the risk along a branch (sst), not '" +
                                      name + "'");
