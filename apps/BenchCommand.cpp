@@ -8,20 +8,20 @@
 // the planners' and samplers' RNGs take their seeds from it when they are created), and a planner
 // that crashes loses one run, not the study. Runs with a time limit still depend on the machine's
 // speed and load; runs with max_iterations (and a generous time) are exactly repeatable.
+#include "CliSupport.h"
 #include "Commands.h"
 
 #include "bench/Study.h"
 
-#include "gbt/belief/BeliefMetric.h"
 #include "gbt/io/Scene.h"
 #include "gbt/planning/BeliefProblem.h"
-#include "gbt/planning/PlannerFactory.h"
 
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -62,11 +62,25 @@ struct BenchArgs
     std::vector<std::string> merge;
     /// No per-run progress lines.
     bool quiet{false};
+    /// The override options (given or not).
+    CLI::Option *runsOption{nullptr}, *timeOption{nullptr};
 };
+
+/// The current time, UTC, ISO 8601 ("2026-01-31T12:00:00").
+std::string utcNow()
+{
+    char date[64];
+    const std::time_t now = std::time(nullptr);
+    std::tm utc{};
+    gmtime_r(&now, &utc);
+    std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%S", &utc);
+    return date;
+}
 
 /// One run in this process: the scene with the configuration's planner settings, seeded first.
 bench::RunResult runOne(const bench::Study &study, const bench::RunSpec &spec, const io::Scene &base)
 {
+    const std::string paramsKey = "configs[" + std::to_string(spec.config) + "].params";
     const bench::StudyConfig &cfg = study.configs[spec.config];
     io::Scene scene = base;
     scene.planner.name = cfg.planner;
@@ -78,9 +92,11 @@ bench::RunResult runOne(const bench::Study &study, const bench::RunSpec &spec, c
     ompl::RNG::setSeed(spec.seed);
 
     planning::BeliefProblem problem(scene);
+    applyPlannerParams(*problem.planner(), cfg.params, paramsKey);
     const planning::Plan plan = problem.solve(study.time, {}, study.maxIterations);
 
     bench::RunResult r;
+    r.plannerParams = plannerParams(*problem.planner());
     r.solved = plan.exact;
     r.status = plan.exact ? "exact" : plan.solved ? "approximate" : "timeout";
     if (plan.exact)
@@ -105,8 +121,10 @@ bench::RunResult runOne(const bench::Study &study, const bench::RunSpec &spec, c
 }
 
 /// Fills the run's identity (scene, configuration, seed) into \a r.
-void identify(bench::RunResult &r, const bench::Study &study, const bench::RunSpec &spec, double pBias)
+void identify(bench::RunResult &r, const bench::Study &study, const bench::RunSpec &spec, double pBias,
+              const io::Provenance &origin)
 {
+    r.provenance = origin;
     const bench::StudyConfig &cfg = study.configs[spec.config];
     r.index = spec.index;
     r.scene = study.scenes[spec.scene].name;
@@ -129,7 +147,7 @@ bench::RunResult failedRun(const std::string &status)
 
 /// The child process of one run: writes its row to \a file and exits (never returns).
 [[noreturn]] void childRun(const bench::Study &study, const bench::RunSpec &spec, const io::Scene &scene,
-                           const std::string &file)
+                           const io::Provenance &origin, const std::string &file)
 {
     int code = 0;
     bench::RunResult r;
@@ -147,7 +165,7 @@ bench::RunResult failedRun(const std::string &status)
         code = badInput ? 2 : 1;
         std::cerr << "gbt: error in run " << spec.index << ": " << msg << '\n';
     }
-    identify(r, study, spec, scene.planner.samplingBias);
+    identify(r, study, spec, scene.planner.samplingBias, origin);
     r.costAt.resize(study.costTimes.size(), kNaN);
     {
         std::ofstream out(file);
@@ -211,6 +229,7 @@ int runMerge(const BenchArgs &args)
 {
     if (args.outDir.empty())
         throw std::invalid_argument("--out-dir: required with --merge");
+    requireWritableDir("--out-dir", args.outDir);
     std::optional<bench::Study> study;
     std::string studyText;
     std::map<std::size_t, bench::RunResult> byIndex;
@@ -256,37 +275,59 @@ int runBench(const BenchArgs &args)
         return runMerge(args);
     if (args.config.empty())
         throw std::invalid_argument("gbt bench: give a study file (CONFIG.yaml) or --merge DIR...");
+    if (args.runsOption->count() > 0 && args.runs == 0)
+        throw std::invalid_argument("--runs: must be at least 1");
+    if (args.timeOption->count() > 0 && !(args.time > 0.0 && std::isfinite(args.time)))
+        throw std::invalid_argument("--time: must be > 0 seconds (got " + std::to_string(args.time) + ")");
+    requireWritableDir("--out-dir", args.outDir);
     bench::Study study = bench::loadStudy(args.config);
-    if (args.runs > 0)
+    if (args.runsOption->count() > 0)
         study.runs = args.runs;
-    if (args.time > 0.0)
+    if (args.timeOption->count() > 0)
     {
         study.time = args.time;
         bench::normaliseCostTimes(study);
     }
     for (std::size_t i = 0; i < study.configs.size(); ++i)
     {
-        const auto &names = planning::plannerNames();
-        if (std::find(names.begin(), names.end(), study.configs[i].planner) == names.end())
-        {
-            std::string list;
-            for (const std::string &n : names)
-                list += (list.empty() ? "" : ", ") + n;
-            throw io::SceneError(args.config, "configs[" + std::to_string(i) + "].planner",
-                                 "unknown planner '" + study.configs[i].planner + "' (known: " + list + ")");
-        }
+        const std::string key = "configs[" + std::to_string(i) + "]";
         try
         {
-            belief::makeMetric(study.configs[i].metric);
+            requireKnown(key + ".planner", "planner", study.configs[i].planner, plannerNameList());
+            requireKnown(key + ".metric", "metric", study.configs[i].metric, metricNameList());
         }
-        catch (const std::exception &e)
+        catch (const std::invalid_argument &e)
         {
-            throw io::SceneError(args.config, "configs[" + std::to_string(i) + "].metric", e.what());
+            const std::string what = e.what();
+            const auto colon = what.find(": ");
+            throw io::SceneError(args.config, what.substr(0, colon), what.substr(colon + 2));
         }
     }
     std::vector<io::Scene> scenes;
+    std::vector<io::Provenance> origins;
     for (const bench::StudyScene &s : study.scenes)
+    {
         scenes.push_back(io::loadScene(s.file));
+        origins.push_back(provenance(scenes.back()));
+    }
+    // Planner parameters are checked on the planner of the first scene, before any run.
+    for (std::size_t i = 0; i < study.configs.size(); ++i)
+        if (!study.configs[i].params.empty())
+        {
+            const std::string key = "configs[" + std::to_string(i) + "].params";
+            io::Scene scene = scenes.front();
+            scene.planner.name = study.configs[i].planner;
+            scene.planner.metric = study.configs[i].metric;
+            const planning::BeliefProblem problem(scene);
+            try
+            {
+                applyPlannerParams(*problem.planner(), study.configs[i].params, key);
+            }
+            catch (const std::invalid_argument &e)
+            {
+                throw io::SceneError(args.config, key, std::string(e.what()).substr(key.size() + 2));
+            }
+        }
 
     std::vector<bench::RunSpec> runs = bench::enumerateRuns(study);
     if (!args.shard.empty())
@@ -301,7 +342,7 @@ int runBench(const BenchArgs &args)
     const unsigned threads = args.threads > 0 ? args.threads : std::max(1u, std::thread::hardware_concurrency());
     fs::create_directories(args.outDir);
     std::cerr << "gbt: study '" << study.name << "': " << runs.size() << " runs"
-              << (args.shard.empty() ? "" : " (shard " + args.shard + ")") << ", " << study.time << " s each, "
+              << (args.shard.empty() ? "" : " (shard " + args.shard + ")") << ", " << seconds(study.time) << " s each, "
               << threads << " at a time (one single-threaded planner per process)\n";
 
     struct Active
@@ -309,6 +350,7 @@ int runBench(const BenchArgs &args)
         bench::RunSpec spec;
         std::string file;
         Clock::time_point start;
+        std::string started;
     };
     std::map<pid_t, Active> active;
     std::vector<bench::RunResult> results;
@@ -327,8 +369,8 @@ int runBench(const BenchArgs &args)
             if (pid < 0)
                 throw std::runtime_error("fork failed");
             if (pid == 0)
-                childRun(study, spec, scenes[spec.scene], file);
-            active[pid] = {spec, file, Clock::now()};
+                childRun(study, spec, scenes[spec.scene], origins[spec.scene], file);
+            active[pid] = {spec, file, Clock::now(), utcNow()};
         }
         int status = 0;
         rusage usage{};
@@ -365,9 +407,10 @@ int runBench(const BenchArgs &args)
         if (!ok)
         {
             r = failedRun(WIFSIGNALED(status) ? "crash (signal " + std::to_string(WTERMSIG(status)) + ")" : "crash");
-            identify(r, study, a.spec, scenes[a.spec.scene].planner.samplingBias);
+            identify(r, study, a.spec, scenes[a.spec.scene].planner.samplingBias, origins[a.spec.scene]);
             r.costAt.assign(study.costTimes.size(), kNaN);
         }
+        r.started = a.started;
         if (WIFEXITED(status) && WEXITSTATUS(status) == 2)
             badInput = true;
         else if (!ok || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
@@ -379,9 +422,14 @@ int runBench(const BenchArgs &args)
         {
             std::ostringstream line;
             line << "gbt: [" << results.size() + 1 << "/" << runs.size() << "] " << r.scene << " | " << r.config
-                 << " | seed " << r.seed << ": " << r.status;
+                 << " | seed " << r.seed << ": "
+                 << (r.status == "exact"         ? solvedText(true, true)
+                     : r.status == "approximate" ? solvedText(false, true)
+                     : r.status == "timeout"     ? solvedText(false, false)
+                                                 : r.status);
             if (r.solved)
-                line << ", first " << r.timeFirst << " s (cost " << r.costFirst << "), final cost " << r.costFinal;
+                line << ", first " << seconds(r.timeFirst) << " s (cost " << r.costFirst << "), final cost "
+                     << r.costFinal;
             line << ", " << r.iterations << " iterations, tree " << r.treeSize;
             std::cerr << line.str() << '\n';
         }
@@ -404,8 +452,8 @@ Command addBenchCommand(CLI::App &app)
                       "Output directory (runs.csv, table.md, <scene>.log, cost_<scene>.svg)");
     bench->add_option("--threads", args->threads, "Runs at a time (default: one per logical core)");
     bench->add_option("--shard", args->shard, "Run only shard i of N (i/N, 0-based: runs with index % N == i)");
-    bench->add_option("--runs", args->runs, "Override the study's runs per scene and configuration");
-    bench->add_option("--time", args->time, "Override the study's time limit per run (s)");
+    args->runsOption = bench->add_option("--runs", args->runs, "Override the study's runs per scene and configuration (>= 1)");
+    args->timeOption = bench->add_option("--time", args->time, "Override the study's time limit per run (s, > 0)");
     bench->add_option("--merge", args->merge, "Merge these study output directories into --out-dir instead of running")
         ->expected(1, -1);
     bench->add_flag("-q,--quiet", args->quiet, "No per-run progress lines");

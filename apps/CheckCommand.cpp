@@ -1,5 +1,6 @@
 // gbt check: checker conservatism. Every checker's bound against a Monte Carlo truth on sampled
 // beliefs of a scene (and the states of a plan), with the time per check.
+#include "CliSupport.h"
 #include "Commands.h"
 
 #include "gbt/belief/CovarianceSampler.h"
@@ -45,6 +46,7 @@ struct CheckArgs
     std::size_t mcSamples{100000};
     std::uint32_t seed{1};
     bool control{false};
+    bool force{false};
 };
 
 struct Belief
@@ -126,17 +128,19 @@ std::vector<Belief> sampleBeliefs(const io::Scene &scene, const risk::ObstacleSe
     return out;
 }
 
-std::vector<Belief> planBeliefs(const io::Scene &scene, const std::string &path)
+std::vector<Belief> planBeliefs(const io::Scene &scene, const std::string &path, bool force)
 {
     planning::Plan plan;
+    io::Provenance origin;
     try
     {
-        plan = io::readPlan(path);
+        plan = io::readPlan(path, &origin);
     }
     catch (const std::runtime_error &e)
     {
         throw std::invalid_argument(e.what()); // a missing or broken plan file is bad input
     }
+    checkPlanScene(origin, path, scene, force);
     const unsigned d = scene.workspaceDim(), n = scene.system.stateDim();
     std::vector<Belief> out;
     for (const auto &s : plan.states)
@@ -207,14 +211,17 @@ int runCheck(const CheckArgs &args)
         throw std::invalid_argument("--samples must be positive (or give --plan)");
     if (args.mcSamples == 0)
         throw std::invalid_argument("--mc-samples must be positive");
+    for (const auto &[option, path] : {std::pair{"--csv", &args.csv}, std::pair{"--csv-all", &args.csvAll}})
+        if (!path->empty())
+            requireWritable(option, *path);
     const io::Scene scene = io::loadScene(args.scene);
+    // The plan is read (and its scene checked) before the sampling and the Monte Carlo truth.
+    const std::vector<Belief> fromPlan = args.plan.empty() ? std::vector<Belief>{} : planBeliefs(scene, args.plan, args.force);
     const double delta = 1.0 - scene.pSafe;
     const risk::ObstacleSetPtr obstacles = planning::sceneObstacles(scene);
 
     std::vector<Belief> beliefs = sampleBeliefs(scene, obstacles, args);
-    if (!args.plan.empty())
-        for (auto &b : planBeliefs(scene, args.plan))
-            beliefs.push_back(std::move(b));
+    beliefs.insert(beliefs.end(), fromPlan.begin(), fromPlan.end());
     if (beliefs.empty())
         throw std::invalid_argument("no beliefs to check");
 
@@ -275,7 +282,7 @@ int runCheck(const CheckArgs &args)
     std::printf("%-18s %12s %12s %12s %12s %8s %10s\n", "checker", "mean_bound", "mean_mc", "ratio_mean",
                 "ratio_median", "unsound", "cpu_us");
     for (const auto &r : rows)
-        std::printf("%-18s %12.4g %12.4g %12.4g %12.4g %8zu %10.3g\n", r.checker.c_str(), r.meanBound, r.meanTruth,
+        std::printf("%-18s %12.4g %12.4g %12.4g %12.4g %8zu %10.3f\n", r.checker.c_str(), r.meanBound, r.meanTruth,
                     r.meanRatio, r.medianRatio, r.unsound, 1e6 * r.seconds / static_cast<double>(beliefs.size()));
     std::printf("ratio = bound / Monte Carlo estimate over the beliefs with hits; unsound = bound below the lower "
                 "confidence limit;\ncpu_us = thread CPU time per collisionBound call (fastest of %d passes)\n",
@@ -327,6 +334,8 @@ Command addCheckCommand(CLI::App &app)
     check->add_option("--mc-samples", args->mcSamples, "Monte Carlo samples per belief (the truth)");
     check->add_option("--seed", args->seed, "Random seed");
     check->add_flag("--control", args->control, "Add a deliberately unsound control checker (mean only)");
+    check->add_flag("--force", args->force,
+                    "Use --plan even if it records another scene file's hash than SCENE's (with a warning)");
     return {check, [args] { return runCheck(*args); }};
 }
 } // namespace gbt::cli

@@ -1,5 +1,6 @@
 // gbt decompose: decomposes a mesh into convex parts (3D: exact or fallback per component; 2D:
 // the partition of its footprint), reports what was done and writes the parts as a mesh.
+#include "CliSupport.h"
 #include "Commands.h"
 
 #include "gbt/geometry/DecompositionCache.h"
@@ -33,6 +34,11 @@ struct DecomposeArgs
 int runDecompose(const DecomposeArgs &args)
 {
     using Clock = std::chrono::steady_clock;
+    if (!args.out.empty())
+    {
+        io::exportFormat(args.out); // a bad extension is an error before any work
+        requireWritable("--out", args.out);
+    }
     geometry::MeshPlacement placement;
     placement.scale = args.scale;
     const util::ProgressSink progress = [quiet = args.quiet](const std::string &line)
@@ -64,7 +70,7 @@ int runDecompose(const DecomposeArgs &args)
     std::vector<geometry::ConvexPolytope> parts;
     double computeSeconds = 0.0;
     std::cout << "mesh " << args.mesh << ": " << mesh.vertices.size() << " vertices, " << mesh.triangles.size()
-              << " triangles after repair (" << repairs.seconds << " s, snapping tolerance " << repairs.tolerance
+              << " triangles after repair (" << seconds(repairs.seconds) << " s, snapping tolerance " << repairs.tolerance
               << " m, surface moved by at most " << repairs.maxDisplacement << " m";
     if (repairs.isolatedSlivers > 0)
         std::cout << ", " << repairs.isolatedSlivers << " collapsed triangles kept apart";
@@ -102,9 +108,9 @@ int runDecompose(const DecomposeArgs &args)
         parts = d.parts;
         computeSeconds = d.seconds;
     }
-    const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    std::cout << "total: " << parts.size() << " convex parts in " << seconds << " s ("
-              << (hit ? "cache hit; computed in " + std::to_string(computeSeconds) + " s"
+    const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+    std::cout << "total: " << parts.size() << " convex parts in " << seconds(elapsed) << " s ("
+              << (hit ? "cache hit; computed in " + seconds(computeSeconds) + " s"
                       : (cache.directory().empty() ? std::string("no cache")
                                                    : "computed, cached in " + cache.directory()))
               << ")\n";
@@ -113,8 +119,7 @@ int runDecompose(const DecomposeArgs &args)
         std::vector<io::ExportMesh> meshes;
         for (std::size_t i = 0; i < parts.size(); ++i)
             meshes.push_back({"part_" + std::to_string(i), io::polytopeMesh(parts[i]), {0.84, 0.15, 0.16, 1.0}});
-        io::writeMeshes(meshes, args.out);
-        std::cout << "wrote " << args.out << '\n';
+        std::cout << "wrote " << joinNames(io::writeMeshes(meshes, args.out)) << '\n';
     }
     return kSolved;
 }

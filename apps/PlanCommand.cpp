@@ -1,4 +1,5 @@
 // gbt plan: plans a scene and writes the plan and its picture.
+#include "CliSupport.h"
 #include "Commands.h"
 
 #include "gbt/io/PlanFile.h"
@@ -7,7 +8,9 @@
 #include "gbt/io/Svg.h"
 #include "gbt/planning/BeliefProblem.h"
 
+#include <cmath>
 #include <filesystem>
+#include <limits>
 #include <iostream>
 #include <memory>
 #include <ompl/util/Console.h>
@@ -52,15 +55,50 @@ struct PlanArgs
     std::string out{"plan.json"};
     std::string svg{"plan.svg"};
     std::string exportPath;
-    std::string planner, metric;
+    std::string planner, metric, checker;
     double time{-1.0};
     long long seed{-1};
     double samplingBias{-1.0};
+    std::vector<std::string> params;
     bool quiet{false};
+    /// The options whose values override the scene's (given or not).
+    CLI::Option *timeOption{nullptr}, *seedOption{nullptr}, *biasOption{nullptr};
 };
+
+/// Every option value is checked before the scene is loaded: a bad value or an output path that
+/// cannot be written is an error (exit 2) before any work.
+void validate(const PlanArgs &args)
+{
+    if (args.timeOption->count() > 0 && !(args.time > 0.0 && std::isfinite(args.time)))
+        throw std::invalid_argument("--time: must be > 0 seconds (got " + std::to_string(args.time) + ")");
+    if (args.seedOption->count() > 0 &&
+        (args.seed < 0 || args.seed > static_cast<long long>(std::numeric_limits<std::uint32_t>::max())))
+        throw std::invalid_argument("--seed: must be an integer in [0, 4294967295] (0: OMPL picks a random seed; got " +
+                                    std::to_string(args.seed) + ")");
+    if (args.biasOption->count() > 0 && !(args.samplingBias >= 0.0 && args.samplingBias <= 1.0))
+        throw std::invalid_argument("--sampling-bias: must lie in [0, 1] (got " + std::to_string(args.samplingBias) +
+                                    ")");
+    if (!args.planner.empty())
+        requireKnown("--planner", "planner", args.planner, plannerNameList());
+    if (!args.metric.empty())
+        requireKnown("--metric", "metric", args.metric, metricNameList());
+    if (!args.checker.empty())
+        requireKnown("--checker", "checker", args.checker, checkerNameList());
+    parsePlannerParams(args.params);
+    if (!args.out.empty())
+        requireWritable("--out", args.out);
+    if (!args.svg.empty())
+        requireWritable("--svg", args.svg);
+    if (!args.exportPath.empty())
+    {
+        gbt::io::exportFormat(args.exportPath); // a bad extension is an error before planning
+        requireWritable("--export", args.exportPath);
+    }
+}
 
 int runPlan(const PlanArgs &args)
 {
+    validate(args);
     if (args.quiet && ompl::msg::getLogLevel() == ompl::msg::LOG_WARN) // -v keeps OMPL's messages
         ompl::msg::setLogLevel(ompl::msg::LOG_ERROR); // no progress lines from loading and preprocessing
     gbt::io::Scene scene = gbt::io::loadScene(args.scene.empty() ? defaultScene() : args.scene);
@@ -68,22 +106,22 @@ int runPlan(const PlanArgs &args)
         scene.planner.name = args.planner;
     if (!args.metric.empty())
         scene.planner.metric = args.metric;
-    if (args.time > 0.0)
+    if (!args.checker.empty())
+        scene.checker = args.checker;
+    if (args.timeOption->count() > 0)
         scene.planner.time = args.time;
-    if (args.seed >= 0)
+    if (args.seedOption->count() > 0)
         scene.planner.seed = static_cast<std::uint32_t>(args.seed);
-    if (args.samplingBias >= 0.0)
+    if (args.biasOption->count() > 0)
         scene.planner.samplingBias = args.samplingBias;
     if (scene.planner.seed > 0)
         ompl::RNG::setSeed(scene.planner.seed);
 
-    if (!args.exportPath.empty())
-        gbt::io::exportFormat(args.exportPath); // a bad extension is an error before planning
-
     gbt::planning::BeliefProblem problem(scene);
+    applyPlannerParams(*problem.planner(), parsePlannerParams(args.params), "--param");
     std::cerr << "gbt: planning '" << scene.name << "' with " << scene.planner.name << " ("
               << problem.beliefSpace()->getMetric()->name() << ", p_safe " << scene.pSafe << ", " << scene.checker
-              << ") for " << scene.planner.time << " s\n";
+              << ") for " << seconds(scene.planner.time) << " s\n";
     auto progress = [&](const std::string &line)
     {
         if (!args.quiet)
@@ -91,8 +129,9 @@ int runPlan(const PlanArgs &args)
     };
     const gbt::planning::Plan plan = problem.solve(scene.planner.time, progress);
 
+    const gbt::io::Provenance origin = provenance(scene);
     if (!args.out.empty())
-        gbt::io::writePlan(plan, args.out);
+        gbt::io::writePlan(plan, args.out, &origin);
     bool wroteSvg = false;
     if (!args.svg.empty())
     {
@@ -106,13 +145,13 @@ int runPlan(const PlanArgs &args)
     }
     if (!args.exportPath.empty())
     {
-        gbt::io::writeSceneExport(scene, &plan, args.exportPath);
-        std::cerr << "gbt: exported the scene and plan to " << args.exportPath << '\n';
+        const std::vector<std::string> files = gbt::io::writeSceneExport(scene, &plan, args.exportPath);
+        std::cerr << "gbt: exported the scene and plan to " << joinNames(files) << '\n';
     }
-    std::cerr << "gbt: " << (plan.exact ? "solved" : "no solution") << ", cost " << plan.cost << ", first solution "
-              << plan.timeToFirstSolution << " s, " << plan.iterations << " iterations, tree " << plan.treeSize
-              << ", max collision bound " << plan.maxCollisionBound << ", goal miss bound " << plan.goalMissBound
-              << '\n';
+    std::cerr << "gbt: " << solvedText(plan.exact, plan.solved) << ", cost " << plan.cost << ", first solution "
+              << (plan.timeToFirstSolution >= 0.0 ? seconds(plan.timeToFirstSolution) + " s" : std::string("none"))
+              << ", " << plan.iterations << " iterations, tree " << plan.treeSize << ", max collision bound "
+              << plan.maxCollisionBound << ", goal miss bound " << plan.goalMissBound << '\n';
     if (!args.out.empty() || wroteSvg)
         std::cerr << "gbt: wrote " << (args.out.empty() ? "" : args.out)
                   << (!args.out.empty() && wroteSvg ? " and " : "") << (wroteSvg ? args.svg : "") << '\n';
@@ -129,11 +168,21 @@ Command addPlanCommand(CLI::App &app)
     plan->add_option("--svg", args->svg, "Picture to write (SVG, 2D scenes); empty to skip");
     plan->add_option("--export", args->exportPath,
                      "Export scene and plan for a 3D viewer (.gltf, .glb, .ply, .obj, .dae; 2D at z = 0)");
-    plan->add_option("--planner", args->planner, "Planner: sst, rrt, est, kpiece1, pdst, ompl_sst, rrbt");
-    plan->add_option("--metric", args->metric, "Metric: wasserstein or euclidean");
-    plan->add_option("--time", args->time, "Planning time in seconds");
-    plan->add_option("--seed", args->seed, "Random seed (positive)");
-    plan->add_option("--sampling-bias", args->samplingBias, "Covariance sampling bias p_bias in [0, 1]");
+    plan->add_option("--planner", args->planner,
+                     "Override the scene's planner (planner.name): " + joinNames(plannerNameList()));
+    plan->add_option("--metric", args->metric,
+                     "Override the scene's metric (planner.metric): " + joinNames(metricNameList()));
+    plan->add_option("--checker", args->checker,
+                     "Override the scene's checker (chance.checker): " + joinNames(checkerNameList()));
+    args->timeOption = plan->add_option("--time", args->time, "Override the scene's planning time (s, > 0)");
+    args->seedOption = plan->add_option(
+        "--seed", args->seed, "Override the scene's random seed (0 ... 4294967295; 0: OMPL picks a random seed)");
+    args->biasOption = plan->add_option("--sampling-bias", args->samplingBias,
+                                        "Override the scene's covariance sampling bias p_bias (in [0, 1])");
+    plan->add_option("--param", args->params,
+                     "Set a parameter of the planner's OMPL ParamSet, NAME=VALUE (repeatable; an unknown name "
+                     "lists the planner's parameters)")
+        ->take_all();
     plan->add_flag("-q,--quiet", args->quiet, "No progress lines");
 
     return {plan, [args] { return runPlan(*args); }};

@@ -1,4 +1,5 @@
 // gbt simulate: executes a plan in closed loop and reports empirical frequencies.
+#include "CliSupport.h"
 #include "Commands.h"
 
 #include "gbt/io/PlanFile.h"
@@ -24,20 +25,27 @@ struct SimulateArgs
     std::string svg;
     std::size_t draw{20};
     unsigned threads{0};
+    bool force{false};
 };
 
 int runSimulate(const SimulateArgs &args)
 {
+    if (args.rollouts == 0)
+        throw std::invalid_argument("--rollouts: must be positive");
+    if (!args.svg.empty())
+        requireWritable("--svg", args.svg);
     const gbt::io::Scene scene = gbt::io::loadScene(args.scene);
     gbt::planning::Plan plan;
+    gbt::io::Provenance origin;
     try
     {
-        plan = gbt::io::readPlan(args.plan);
+        plan = gbt::io::readPlan(args.plan, &origin);
     }
     catch (const std::runtime_error &e)
     {
         throw std::invalid_argument(e.what()); // a missing or broken plan file is bad input
     }
+    checkPlanScene(origin, args.plan, scene, args.force);
     const gbt::sim::ClosedLoopSimulator simulator(scene, plan);
     gbt::sim::SimulationOptions options;
     options.rollouts = args.rollouts;
@@ -51,7 +59,7 @@ int runSimulate(const SimulateArgs &args)
     double plannedMax = 0.0;
     for (const auto &s : r.steps)
         plannedMax = std::max(plannedMax, s.plannedBound);
-    std::printf("rollouts                        %zu (%.2f s)\n", args.rollouts, r.seconds);
+    std::printf("rollouts                        %zu (%s s)\n", args.rollouts, seconds(r.seconds).c_str());
     std::printf("chance constraint Delta         %.4f per step\n", delta);
     std::printf("planned max per-step bound      %.5f\n", plannedMax);
     std::printf("simulated max per-step freq.    %.5f  [%.5f, %.5f] at step %u (planned bound there %.5f)\n",
@@ -92,6 +100,8 @@ Command addSimulateCommand(CLI::App &app)
     simulate->add_option("--threads", args->threads, "Worker threads (0: all cores)");
     simulate->add_option("--svg", args->svg, "Picture of the plan with some rollouts (2D)");
     simulate->add_option("--draw", args->draw, "Rollouts drawn in the picture");
+    simulate->add_flag("--force", args->force,
+                       "Simulate even if the plan records another scene file's hash than SCENE's (with a warning)");
 
     return {simulate, [args] { return runSimulate(*args); }};
 }

@@ -10,7 +10,9 @@
 /// on writing (a plan like that is broken and JSON cannot hold them). Unknown keys are ignored
 /// on reading; "cost_history" may be missing (older plans lack it). Every plan
 /// starts with "format_version" (docs/plan-format.md); plans written before it existed have none
-/// and read as version 1, and a plan of a newer version than kFormatVersion is refused.
+/// and read as version 1, and a plan of a newer version than kFormatVersion is refused. Version 2
+/// gave "solved" the meaning it has everywhere in gbt (an exact, verified solution within the
+/// chance constraint) and replaced "exact" by "status"; version 1 plans read as before.
 #include "gbt/io/PlanFile.h"
 
 #include <nlohmann/json.hpp>
@@ -31,8 +33,7 @@ namespace
 {
 using Json = nlohmann::ordered_json;
 
-/// \brief The plan file format version this gbt writes and the newest it reads.
-constexpr unsigned kFormatVersion = 1;
+constexpr unsigned kFormatVersion = kPlanFormatVersion;
 
 // ---------------------------------------------------------------- writing
 
@@ -343,22 +344,57 @@ planning::PlanControl controlFromJson(const Json &j, const std::string &key)
     return c;
 }
 
+/// \brief "exact" (a solution), "approximate" (a path that is not one) or "none" (no path).
+std::string planStatus(const planning::Plan &plan)
+{
+    return plan.exact ? "exact" : plan.solved ? "approximate" : "none";
+}
+
+Provenance provenanceFromJson(const Json &j)
+{
+    const std::string key = "provenance";
+    object(j, key);
+    Provenance p;
+    p.gbtVersion = string(member(j, key, "gbt_version"), join(key, "gbt_version"));
+    p.gitRevision = string(member(j, key, "git_revision"), join(key, "git_revision"));
+    p.scenePath = string(member(j, key, "scene_file"), join(key, "scene_file"));
+    p.sceneHash = string(member(j, key, "scene_hash"), join(key, "scene_hash"));
+    p.dt = nullableNumber(member(j, key, "dt"), join(key, "dt"), std::numeric_limits<double>::quiet_NaN());
+    const std::string layoutKey = join(key, "state_layout");
+    const Json &layout = array(member(j, key, "state_layout"), layoutKey);
+    for (std::size_t i = 0; i < layout.size(); ++i)
+        p.stateLayout.push_back(string(layout[i], indexed(layoutKey, i)));
+    return p;
+}
+
 std::string fileError(const std::string &what, const std::string &path)
 {
     return what + " plan file '" + path + "': " + std::strerror(errno);
 }
 } // namespace
 
-std::string planToJson(const planning::Plan &plan)
+std::string planToJson(const planning::Plan &plan, const Provenance *provenance)
 {
     Json j;
     j["format_version"] = kFormatVersion;
+    j["provenance"] = nullptr; // unknown (a plan written by library code without it)
+    if (provenance != nullptr)
+    {
+        Json p;
+        p["gbt_version"] = provenance->gbtVersion;
+        p["git_revision"] = provenance->gitRevision;
+        p["scene_file"] = provenance->scenePath;
+        p["scene_hash"] = provenance->sceneHash;
+        p["dt"] = scalarToJson(provenance->dt);
+        p["state_layout"] = provenance->stateLayout;
+        j["provenance"] = std::move(p);
+    }
     j["scene"] = plan.scene;
     j["planner"] = plan.planner;
     j["metric"] = plan.metric;
     j["seed"] = plan.seed;
-    j["solved"] = plan.solved;
-    j["exact"] = plan.exact;
+    j["solved"] = plan.exact;
+    j["status"] = planStatus(plan);
     j["p_safe"] = scalarToJson(plan.pSafe);
     j["checker"] = plan.checker;
     j["time_to_first_solution"] =
@@ -424,7 +460,7 @@ std::string planToJson(const planning::Plan &plan)
     return out.str();
 }
 
-planning::Plan planFromJson(const std::string &json)
+planning::Plan planFromJson(const std::string &json, Provenance *provenance)
 {
     Json j;
     try
@@ -441,11 +477,15 @@ planning::Plan planFromJson(const std::string &json)
     }
 
     const auto version = j.find("format_version");
-    if (version != j.end() && unsignedInt(*version, "format_version") > kFormatVersion)
+    const unsigned formatVersion = version != j.end() ? unsignedInt(*version, "format_version") : 1;
+    if (formatVersion > kFormatVersion)
     {
-        bad("format_version", "version " + std::to_string(version->get<unsigned>()) +
-                                  " is newer than this gbt reads (" + std::to_string(kFormatVersion) + ")");
+        bad("format_version", "version " + std::to_string(formatVersion) + " is newer than this gbt reads (" +
+                                  std::to_string(kFormatVersion) + ")");
     }
+    if (provenance != nullptr)
+        *provenance = j.contains("provenance") && !j["provenance"].is_null() ? provenanceFromJson(j["provenance"])
+                                                                            : Provenance{};
 
     planning::Plan plan;
     plan.scene = string(member(j, "", "scene"), "scene");
@@ -453,8 +493,21 @@ planning::Plan planFromJson(const std::string &json)
     plan.metric = string(member(j, "", "metric"), "metric");
     plan.seed = static_cast<std::uint32_t>(
         nonNegativeInteger(member(j, "", "seed"), "seed", std::numeric_limits<std::uint32_t>::max()));
-    plan.solved = boolean(member(j, "", "solved"), "solved");
-    plan.exact = boolean(member(j, "", "exact"), "exact");
+    if (formatVersion == 1) // solved: a path; exact: a solution
+    {
+        plan.solved = boolean(member(j, "", "solved"), "solved");
+        plan.exact = boolean(member(j, "", "exact"), "exact");
+    }
+    else // solved: a solution; status: exact, approximate or none
+    {
+        plan.exact = boolean(member(j, "", "solved"), "solved");
+        const std::string status = string(member(j, "", "status"), "status");
+        if (status != "exact" && status != "approximate" && status != "none")
+            bad("status", "expected \"exact\", \"approximate\" or \"none\", got \"" + status + "\"");
+        if (plan.exact != (status == "exact"))
+            bad("solved", std::string(plan.exact ? "true" : "false") + " contradicts status \"" + status + "\"");
+        plan.solved = status != "none";
+    }
     const double nan = std::numeric_limits<double>::quiet_NaN();
     plan.pSafe = nullableNumber(member(j, "", "p_safe"), "p_safe", nan);
     plan.checker = string(member(j, "", "checker"), "checker");
@@ -536,9 +589,9 @@ planning::Plan planFromJson(const std::string &json)
     return plan;
 }
 
-void writePlan(const planning::Plan &plan, const std::string &path)
+void writePlan(const planning::Plan &plan, const std::string &path, const Provenance *provenance)
 {
-    const std::string text = planToJson(plan);
+    const std::string text = planToJson(plan, provenance);
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
     if (!out)
     {
@@ -552,7 +605,7 @@ void writePlan(const planning::Plan &plan, const std::string &path)
     }
 }
 
-planning::Plan readPlan(const std::string &path)
+planning::Plan readPlan(const std::string &path, Provenance *provenance)
 {
     std::ifstream in(path, std::ios::binary);
     if (!in)
@@ -567,7 +620,7 @@ planning::Plan readPlan(const std::string &path)
     }
     try
     {
-        return planFromJson(text.str());
+        return planFromJson(text.str(), provenance);
     }
     catch (const std::runtime_error &e)
     {

@@ -4,6 +4,7 @@
 #include "gbt/geometry/MeshLoader.h"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <algorithm>
 #include <array>
 #include <assimp/Exporter.hpp>
@@ -53,13 +54,14 @@ aiMesh *toAssimp(const ExportMesh &m)
     return out;
 }
 
+/// The colour goes in opaque and its alpha as the opacity: assimp's glTF exporter multiplies the
+/// base colour's alpha by the opacity, which would apply a translucent colour's alpha twice.
 aiMaterial *material(const std::string &name, const Eigen::Vector4d &c)
 {
     auto *mat = new aiMaterial;
     const aiString n(name);
     mat->AddProperty(&n, AI_MATKEY_NAME);
-    const aiColor4D color(static_cast<ai_real>(c[0]), static_cast<ai_real>(c[1]), static_cast<ai_real>(c[2]),
-                          static_cast<ai_real>(c[3]));
+    const aiColor4D color(static_cast<ai_real>(c[0]), static_cast<ai_real>(c[1]), static_cast<ai_real>(c[2]), 1);
     mat->AddProperty(&color, 1, AI_MATKEY_COLOR_DIFFUSE);
     mat->AddProperty(&color, 1, AI_MATKEY_BASE_COLOR);
     const float opacity = static_cast<float>(c[3]);
@@ -137,13 +139,35 @@ TriangleMesh tube(const std::vector<Eigen::Vector3d> &points, double r)
     return t;
 }
 
-std::vector<ExportMesh> regionMeshes(const geometry::Region &region, bool overApproximate, const std::string &name,
-                                     const Eigen::Vector4d &color)
+/// The region's convex parts clipped to the workspace [lo, hi], as one mesh.
+ExportMesh regionMesh(const geometry::Region &region, bool overApproximate, const Eigen::VectorXd &lo,
+                      const Eigen::VectorXd &hi, const std::string &name, const Eigen::Vector4d &color)
 {
     ExportMesh m{name, {}, color};
     for (const auto &p : geometry::convexParts(region, overApproximate))
-        append(m.mesh, polytopeMesh(p));
-    return {m};
+    {
+        const geometry::ConvexPolytope clipped = clipToBox(p, lo, hi);
+        if (!clipped.vertices().empty())
+            append(m.mesh, polytopeMesh(clipped));
+    }
+    return m;
+}
+
+/// The sigmaScale ellipsoid {x : (x - mu)^T P^-1 (x - mu) <= k^2} of a position belief (W, d = 2
+/// or 3; a flat disc of height \a flat in 2D).
+TriangleMesh ellipsoidMesh(const Eigen::VectorXd &mu, const Eigen::MatrixXd &P, double k, double flat)
+{
+    const auto d = mu.size();
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (P + P.transpose()));
+    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+    A.topLeftCorner(d, d) = k * eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+    if (d == 2)
+        A(2, 2) = flat;
+    TriangleMesh m = unitSphere();
+    const Eigen::Vector3d c = lift(mu);
+    for (auto &v : m.vertices)
+        v = c + A * v;
+    return m;
 }
 } // namespace
 
@@ -165,6 +189,68 @@ std::string exportFormat(const std::string &path)
         return "collada";
     throw std::invalid_argument("export: unknown file extension '" + ext + "' of " + path +
                                 " (expected .gltf, .glb, .obj, .ply, .stl or .dae)");
+}
+
+geometry::ConvexPolytope clipToBox(const geometry::ConvexPolytope &part, const Eigen::VectorXd &lo,
+                                   const Eigen::VectorXd &hi)
+{
+    const auto d = static_cast<Eigen::Index>(part.dimension());
+    if (lo.size() != d || hi.size() != d)
+        throw std::invalid_argument("export: clipping box of dimension " + std::to_string(lo.size()) +
+                                    " for a part of dimension " + std::to_string(d));
+    if ((part.lower().array() >= lo.array()).all() && (part.upper().array() <= hi.array()).all())
+        return part; // inside already
+    const Eigen::Index m = part.normals().rows();
+    Eigen::MatrixXd A(m + 2 * d, d);
+    Eigen::VectorXd b(m + 2 * d);
+    A.topRows(m) = part.normals();
+    b.head(m) = part.offsets();
+    for (Eigen::Index i = 0; i < d; ++i)
+    {
+        A.row(m + 2 * i) = Eigen::RowVectorXd::Unit(d, i);
+        b[m + 2 * i] = hi[i];
+        A.row(m + 2 * i + 1) = -Eigen::RowVectorXd::Unit(d, i);
+        b[m + 2 * i + 1] = -lo[i];
+    }
+    // The vertices of {x : A x <= b}: every feasible intersection of d of its planes.
+    const double scale = std::max({1.0, part.upper().cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff(),
+                                   lo.cwiseAbs().maxCoeff()});
+    const double tol = 1e-9 * scale;
+    std::vector<Eigen::VectorXd> vertices;
+    std::vector<Eigen::Index> rows(static_cast<std::size_t>(d));
+    const Eigen::Index n = A.rows();
+    auto consider = [&]()
+    {
+        Eigen::MatrixXd M(d, d);
+        Eigen::VectorXd r(d);
+        for (Eigen::Index k = 0; k < d; ++k)
+        {
+            M.row(k) = A.row(rows[static_cast<std::size_t>(k)]);
+            r[k] = b[rows[static_cast<std::size_t>(k)]];
+        }
+        const Eigen::FullPivLU<Eigen::MatrixXd> lu(M);
+        if (!lu.isInvertible())
+            return;
+        const Eigen::VectorXd x = lu.solve(r);
+        if (((A * x - b).array() > tol).any())
+            return;
+        for (const auto &v : vertices)
+            if ((v - x).cwiseAbs().maxCoeff() <= tol)
+                return;
+        vertices.push_back(x);
+    };
+    if (d == 2)
+        for (rows[0] = 0; rows[0] < n; ++rows[0])
+            for (rows[1] = rows[0] + 1; rows[1] < n; ++rows[1])
+                consider();
+    else
+        for (rows[0] = 0; rows[0] < n; ++rows[0])
+            for (rows[1] = rows[0] + 1; rows[1] < n; ++rows[1])
+                for (rows[2] = rows[1] + 1; rows[2] < n; ++rows[2])
+                    consider();
+    if (vertices.size() < static_cast<std::size_t>(d + 1))
+        return {};
+    return geometry::ConvexPolytope(A, b, vertices);
 }
 
 geometry::TriangleMesh polytopeMesh(const geometry::ConvexPolytope &part)
@@ -220,7 +306,7 @@ geometry::TriangleMesh polytopeMesh(const geometry::ConvexPolytope &part)
     return m;
 }
 
-void writeMeshes(const std::vector<ExportMesh> &input, const std::string &path)
+std::vector<std::string> writeMeshes(const std::vector<ExportMesh> &input, const std::string &path)
 {
     const std::string format = exportFormat(path);
     std::vector<ExportMesh> meshes;
@@ -245,6 +331,8 @@ void writeMeshes(const std::vector<ExportMesh> &input, const std::string &path)
     scene->mNumMaterials = scene->mNumMeshes;
     scene->mMaterials = new aiMaterial *[meshes.size()];
     scene->mRootNode = new aiNode("gbt");
+    if (format == "gltf2" || format == "glb2") // glTF is Y up, W is Z up: (x, y, z) -> (x, z, -y)
+        scene->mRootNode->mTransformation = aiMatrix4x4(1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1);
     scene->mRootNode->mNumChildren = scene->mNumMeshes;
     scene->mRootNode->mChildren = new aiNode *[meshes.size()];
     for (unsigned i = 0; i < scene->mNumMeshes; ++i)
@@ -261,15 +349,24 @@ void writeMeshes(const std::vector<ExportMesh> &input, const std::string &path)
     Assimp::Exporter exporter;
     if (exporter.Export(scene.get(), format, path) != AI_SUCCESS)
         throw std::runtime_error("export: cannot write " + path + ": " + exporter.GetErrorString());
+    std::vector<std::string> files{path};
+    const char *side = format == "gltf2" ? ".bin" : format == "obj" ? ".mtl" : nullptr;
+    std::error_code ec;
+    if (side != nullptr && std::filesystem::exists(std::filesystem::path(path).replace_extension(side), ec))
+        files.push_back(std::filesystem::path(path).replace_extension(side).string());
+    return files;
 }
 
-void writeSceneExport(const Scene &scene, const planning::Plan *plan, const std::string &path,
-                      const ExportOptions &options)
+std::vector<std::string> writeSceneExport(const Scene &scene, const planning::Plan *plan, const std::string &path,
+                                          const ExportOptions &options)
 {
     if (!(options.sigmaScale > 0.0) || options.pathRadius < 0.0)
         throw std::invalid_argument("export: sigmaScale must be positive and pathRadius non-negative");
     const Eigen::Vector4d obstacle(0.84, 0.15, 0.16, 1.0), measurement(0.6, 0.6, 0.6, 0.3), goal(0.17, 0.63, 0.17, 0.6),
-        path3(0.12, 0.23, 0.55, 1.0), ellipsoid(1.0, 0.5, 0.05, 0.35);
+        path3(0.12, 0.23, 0.55, 1.0), ellipsoid(1.0, 0.5, 0.05, 0.35), start(0.45, 0.1, 0.6, 0.6);
+    const Eigen::VectorXd &lo = scene.workspaceLower, &hi = scene.workspaceUpper;
+    const unsigned d = scene.workspaceDim();
+    const double radius = options.pathRadius > 0.0 ? options.pathRadius : 0.002 * (hi - lo).norm();
     std::vector<ExportMesh> meshes;
     for (std::size_t k = 0; k < scene.obstacles.size(); ++k)
     {
@@ -278,47 +375,37 @@ void writeSceneExport(const Scene &scene, const planning::Plan *plan, const std:
         if (o.isMesh)
             meshes.push_back({name, geometry::loadMesh(o.meshFile, o.placement), obstacle});
         else
-            for (auto &m : regionMeshes(o.region, true, name, obstacle))
-                meshes.push_back(std::move(m));
+            meshes.push_back(regionMesh(o.region, true, lo, hi, name, obstacle));
     }
     for (std::size_t k = 0; k < scene.measurementRegions.size(); ++k)
-        for (auto &m : regionMeshes(scene.measurementRegions[k].region, false,
-                                    "measurement_region_" + std::to_string(k), measurement))
-            meshes.push_back(std::move(m));
-    for (auto &m : regionMeshes(scene.goal, false, "goal", goal))
-        meshes.push_back(std::move(m));
+        meshes.push_back(regionMesh(scene.measurementRegions[k].region, false, lo, hi,
+                                    "measurement_region_" + std::to_string(k), measurement));
+    meshes.push_back(regionMesh(scene.goal, false, lo, hi, "goal", goal));
+    if (scene.startMean.size() >= d && scene.startCovariance.rows() >= d)
+        meshes.push_back({"start",
+                          ellipsoidMesh(scene.startMean.head(d), scene.startCovariance.topLeftCorner(d, d),
+                                        options.sigmaScale, 1e-3 * radius),
+                          start});
 
     if (plan != nullptr && !plan->states.empty())
     {
-        const unsigned d = scene.workspaceDim();
-        const double radius = options.pathRadius > 0.0 ? options.pathRadius
-                                                       : 0.002 * (scene.workspaceUpper - scene.workspaceLower).norm();
         std::vector<Eigen::Vector3d> points;
         for (const auto &s : plan->states)
             points.push_back(lift(s.mean.head(d)));
         meshes.push_back({"path", tube(points, radius), path3});
 
-        const TriangleMesh sphere = unitSphere();
         const std::size_t T = plan->states.size();
         const std::size_t count = std::min<std::size_t>(options.ellipsoids, T);
         for (std::size_t e = 0; e < count; ++e)
         {
             const std::size_t k = count == 1 ? 0 : e * (T - 1) / (count - 1);
             const planning::PlanState &s = plan->states[k];
-            const Eigen::MatrixXd P = (s.sigma + s.lambda).topLeftCorner(d, d);
-            Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (P + P.transpose()));
-            Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-            A.topLeftCorner(d, d) =
-                options.sigmaScale * eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
-            if (d == 2)
-                A(2, 2) = 1e-3 * radius; // a flat disc in a 2D scene
-            ExportMesh m{"ellipsoid_step_" + std::to_string(s.step), sphere, ellipsoid};
-            const Eigen::Vector3d mu = lift(s.mean.head(d));
-            for (auto &v : m.mesh.vertices)
-                v = mu + A * v;
-            meshes.push_back(std::move(m));
+            meshes.push_back({"ellipsoid_step_" + std::to_string(s.step),
+                              ellipsoidMesh(s.mean.head(d), (s.sigma + s.lambda).topLeftCorner(d, d),
+                                            options.sigmaScale, 1e-3 * radius),
+                              ellipsoid});
         }
     }
-    writeMeshes(meshes, path);
+    return writeMeshes(meshes, path);
 }
 } // namespace gbt::io

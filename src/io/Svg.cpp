@@ -301,7 +301,10 @@ std::string title(const Scene &scene, const planning::Plan *plan)
     {
         return name + "  |  p_safe " + value(scene.pSafe);
     }
-    const std::string status = plan->exact ? "exact" : plan->solved ? "approximate" : "not solved";
+    // "solved" as everywhere in gbt: an exact, verified solution (docs/plan-format.md).
+    const std::string status = plan->exact    ? "solved"
+                               : plan->solved ? "not solved (approximate path only)"
+                                              : "not solved (no path)";
     const std::string cost = std::isfinite(plan->cost) ? value(plan->cost) : "none";
     return name + "  |  " + (plan->planner.empty() ? std::string("planner ?") : plan->planner) + "  |  cost " + cost +
            "  |  p_safe " + value(plan->pSafe) + "  |  " + status;

@@ -36,7 +36,7 @@ fs::path writeStudy(const fs::path &dir, const std::string &extra = "")
     out << "name: tiny\ntime: 30\nruns: 2\nfirst_seed: 5\nmax_iterations: 8000\ncost_times: [0.25]\n"
         << "scenes:\n  - {file: " << GBT_SOURCE_DIR << "/examples/scenes/env1_open.yaml, group: 2D system}\n"
         << "configs:\n  - {label: \"B-SST (W2, 0.2 p_bias)\", planner: sst, metric: wasserstein, p_bias: 0.2}\n"
-        << "  - {label: B-RRT (l2), planner: rrt, metric: euclidean}\n"
+        << "  - {label: B-RRT (l2), planner: rrt, metric: euclidean, params: {goal_bias: 0.25}}\n"
         << extra;
     return file;
 }
@@ -124,8 +124,15 @@ long leadingCount(const std::string &line, const std::string &tail)
 
 /// Checks an OMPL 1.5 benchmark log by the rules of ompl::tools::Benchmark::saveResultsToStream
 /// (as ompl_benchmark_statistics.py reads it) and returns runs per planner name.
-std::map<std::string, std::size_t> checkOmplLog(const fs::path &file, std::size_t expectedRuns)
+/// \a common (if not null) gets each planner's common properties, \a header the experiment
+/// properties and the "Starting at" value (key "Starting at").
+std::map<std::string, std::size_t> checkOmplLog(const fs::path &file, std::size_t expectedRuns,
+                                                std::map<std::string, std::map<std::string, std::string>> *common =
+                                                    nullptr,
+                                                std::map<std::string, std::string> *header = nullptr)
 {
+    std::map<std::string, std::map<std::string, std::string>> commonSeen;
+    std::map<std::string, std::string> headerSeen;
     const auto ls = lines(file);
     std::size_t i = 0;
     auto next = [&]() -> std::string
@@ -133,14 +140,20 @@ std::map<std::string, std::size_t> checkOmplLog(const fs::path &file, std::size_
         EXPECT_LT(i, ls.size()) << "log ends early";
         return i < ls.size() ? ls[i++] : std::string();
     };
-    EXPECT_EQ(next().rfind("OMPL version ", 0), 0u);
+    EXPECT_EQ(next().rfind("gbt version ", 0), 0u); // the library is gbt (the script reads its name here)
     const std::string exp = next();
     EXPECT_EQ(exp.rfind("Experiment ", 0), 0u);
     EXPECT_EQ(split(exp, " ").size(), 2u) << "experiment name must be one word";
     for (long k = leadingCount(next(), " experiment properties"); k > 0; --k)
-        EXPECT_NE(next().find('='), std::string::npos);
+    {
+        const auto kv = split(next(), " = ");
+        EXPECT_EQ(kv.size(), 2u) << ls[i - 1];
+        EXPECT_EQ(split(kv[0], " ").size(), 2u) << "name TYPE: " << ls[i - 1];
+        headerSeen[kv[0]] = kv.back();
+    }
     EXPECT_EQ(next().rfind("Running on ", 0), 0u);
-    EXPECT_EQ(next().rfind("Starting at ", 0), 0u);
+    EXPECT_EQ(ls[i].rfind("Starting at ", 0), 0u);
+    headerSeen["Starting at"] = next().substr(std::string("Starting at ").size());
     for (int block = 0; block < 2; ++block)
     {
         EXPECT_EQ(next(), "<<<|");
@@ -165,7 +178,11 @@ std::map<std::string, std::size_t> checkOmplLog(const fs::path &file, std::size_
         const std::string name = next();
         EXPECT_EQ(name.find(' '), std::string::npos) << "planner name '" << name << "'";
         for (long k = leadingCount(next(), " common properties"); k > 0; --k)
-            EXPECT_NE(next().find(" = "), std::string::npos);
+        {
+            const auto kv = split(next(), " = ");
+            EXPECT_EQ(kv.size(), 2u) << ls[i - 1];
+            commonSeen[name][kv[0]] = kv.back();
+        }
         const long props = leadingCount(next(), " properties for each run");
         const std::set<std::string> types{"BOOLEAN", "INTEGER", "REAL", "ENUM"};
         std::vector<std::string> names;
@@ -217,6 +234,10 @@ std::map<std::string, std::size_t> checkOmplLog(const fs::path &file, std::size_
         EXPECT_EQ(line, ".");
     }
     EXPECT_EQ(i, ls.size()) << "trailing lines in the log";
+    if (common != nullptr)
+        *common = commonSeen;
+    if (header != nullptr)
+        *header = headerSeen;
     return runsPerPlanner;
 }
 
@@ -292,11 +313,28 @@ TEST(BenchCommandTest, TwoRunStudyWritesCsvTableAndOmplLogThatParseBack)
             EXPECT_NE(table[row][5].find("—"), std::string::npos);
     }
 
-    // The OMPL log: structure, and both planners with both runs.
-    const auto runs = checkOmplLog(out / "env1_open.log", 2);
+    // The OMPL log: structure, and both planners with both runs; provenance, the earliest run's
+    // start, and each planner's ParamSet (B-RRT's goal_bias set by the study's params).
+    std::map<std::string, std::map<std::string, std::string>> common;
+    std::map<std::string, std::string> header;
+    const auto runs = checkOmplLog(out / "env1_open.log", 2, &common, &header);
     ASSERT_EQ(runs.size(), 2u);
     for (const auto &[name, n] : runs)
         EXPECT_EQ(n, 2u) << name;
+    std::string started = rows.front().at("started");
+    for (const Row &row : rows)
+    {
+        started = std::min(started, row.at("started"));
+        EXPECT_EQ(row.at("scene_hash"), header["scene_hash STRING"]);
+        EXPECT_EQ(row.at("state_layout"), "x y");
+        EXPECT_EQ(row.at("git_revision"), header["git_revision STRING"]);
+    }
+    EXPECT_EQ(header["Starting at"], started);
+    EXPECT_EQ(header["scene_hash STRING"].rfind("fnv1a64:", 0), 0u);
+    EXPECT_EQ(header["ompl_version STRING"], "1.5.2");
+    EXPECT_EQ(common["belief_B-RRT_l2"]["goal_bias"], "0.25");
+    EXPECT_EQ(common["belief_B-RRT_l2"]["planner"], "rrt");
+    EXPECT_EQ(common["belief_B-RRT_l2"].count("propagation_step_size"), 1u); // the space information's
     EXPECT_TRUE(fs::exists(out / "cost_env1_open.svg"));
     EXPECT_TRUE(fs::exists(out / "study.yaml"));
 }
@@ -337,6 +375,8 @@ TEST(BenchCommandTest, BadStudyExitsWithTwoNamingTheKey)
         {"  - {planner: sst, p_bias: 1.5}\n", "configs[2].p_bias"},
         {"  - {planner: sst, metric: manhattan}\n", "configs[2].metric"},
         {"  - {planner: sst, colour: red}\n", "configs[2].colour"},
+        {"  - {planner: rrt, params: {no_such_param: 1}}\n", "configs[2].params: planner"},
+        {"  - {planner: rrt, params: [goal_bias]}\n", "configs[2].params"},
     };
     for (const auto &[extra, key] : cases)
     {

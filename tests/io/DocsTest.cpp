@@ -226,7 +226,14 @@ gbt::planning::Plan fullPlan()
 
 Json planJson(const gbt::planning::Plan &plan)
 {
-    return Json::parse(gbt::io::planToJson(plan));
+    gbt::io::Provenance p;
+    p.gbtVersion = "0.1.0";
+    p.gitRevision = "unknown";
+    p.scenePath = "/docs/scene.yaml";
+    p.sceneHash = gbt::io::contentHash("docs");
+    p.dt = 0.1;
+    p.stateLayout = {"x", "y"};
+    return Json::parse(gbt::io::planToJson(plan, &p));
 }
 } // namespace
 
@@ -279,9 +286,11 @@ TEST(DocsTest, SchemaAndPlanFormatDescribeEveryWrittenKey)
     const Json schema = Json::parse(readText(sourceDir() / "docs" / "plan.schema.json"));
     const std::string doc = readText(sourceDir() / "docs" / "plan-format.md");
     const Json written = planJson(fullPlan());
-    std::set<std::string> top, state, control;
+    std::set<std::string> top, state, control, provenance;
     for (const auto &item : written.items())
         top.insert(item.key());
+    for (const auto &item : written["provenance"].items())
+        provenance.insert(item.key());
     for (const auto &item : written["states"][0].items())
         state.insert(item.key());
     for (const auto &item : written["controls"][0].items())
@@ -297,13 +306,15 @@ TEST(DocsTest, SchemaAndPlanFormatDescribeEveryWrittenKey)
     EXPECT_EQ(keysOf(schema["properties"]), top);
     EXPECT_EQ(keysOf(schema["$defs"]["state"]["properties"]), state);
     EXPECT_EQ(keysOf(schema["$defs"]["control"]["properties"]), control);
+    EXPECT_EQ(keysOf(schema["properties"]["provenance"]["properties"]), provenance);
+    EXPECT_EQ(schema["properties"]["provenance"]["required"].get<std::set<std::string>>(), provenance);
     // Every key the writer emits is written, so every one is required.
     EXPECT_EQ(schema["required"].get<std::set<std::string>>(), top);
     EXPECT_EQ(schema["$defs"]["state"]["required"].get<std::set<std::string>>(), state);
 
-    for (const auto *keys : {&top, &state, &control})
+    for (const auto *keys : {&top, &state, &control, &provenance})
         EXPECT_EQ(undocumented(*keys, doc), std::vector<std::string>{}) << "not described in docs/plan-format.md";
-    EXPECT_EQ(written["format_version"], 1);
+    EXPECT_EQ(written["format_version"], 2);
 }
 
 TEST(DocsTest, SchemaCheckFindsViolations)
@@ -334,7 +345,7 @@ TEST(DocsTest, SchemaCheckFindsViolations)
     bad["cost_history"][0] = {1.0};
     EXPECT_EQ(check.errors(bad).size(), 1u);
     bad = doc;
-    bad["format_version"] = 2;
+    bad["format_version"] = 3;
     EXPECT_EQ(check.errors(bad).size(), 1u);
 }
 
@@ -358,10 +369,13 @@ TEST(DocsTest, WrittenPlansMatchTheSchema)
 
 TEST(DocsTest, PlanWithoutFormatVersionIsRead)
 {
+    // A plan without format_version is a version 1 plan: "exact", no "status".
     Json doc = planJson(fullPlan());
     doc.erase("format_version");
+    doc.erase("status");
+    doc["exact"] = doc["solved"];
     EXPECT_EQ(gbt::io::planFromJson(doc.dump()).scene, "docs");
-    doc["format_version"] = 2;
+    doc["format_version"] = 3;
     try
     {
         gbt::io::planFromJson(doc.dump());

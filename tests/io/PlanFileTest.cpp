@@ -160,12 +160,13 @@ TEST(PlanFile, KeysAndLayoutFollowTheDesign)
         keys.push_back(item.key());
     }
     const std::vector<std::string> expected{"format_version",
+                                            "provenance",
                                             "scene",
                                             "planner",
                                             "metric",
                                             "seed",
                                             "solved",
-                                            "exact",
+                                            "status",
                                             "p_safe",
                                             "checker",
                                             "time_to_first_solution",
@@ -196,6 +197,59 @@ TEST(PlanFile, KeysAndLayoutFollowTheDesign)
     // Pretty-printed, but numeric lists stay on one line.
     EXPECT_NE(json.find("\n  \"scene\": "), std::string::npos);
     EXPECT_NE(json.find("\"sigma\": [["), std::string::npos);
+}
+
+TEST(PlanFile, SolvedMeansAnExactSolutionAndVersionOneStillReads)
+{
+    // An approximate path is not solved (format 2); a version 1 file's "solved" meant "a path".
+    const Plan approximate = makePlan(); // solved (a path), not exact
+    auto doc = nlohmann::json::parse(gbt::io::planToJson(approximate));
+    EXPECT_EQ(doc["format_version"], 2);
+    EXPECT_EQ(doc["solved"], false);
+    EXPECT_EQ(doc["status"], "approximate");
+    EXPECT_EQ(doc.count("exact"), 0u);
+    const Plan back = gbt::io::planFromJson(doc.dump());
+    EXPECT_TRUE(back.solved);
+    EXPECT_FALSE(back.exact);
+
+    doc["solved"] = true; // contradicts "approximate"
+    EXPECT_NE(parseError(doc.dump()).find("'solved'"), std::string::npos) << parseError(doc.dump());
+
+    auto v1 = nlohmann::json::parse(gbt::io::planToJson(approximate));
+    v1["format_version"] = 1;
+    v1.erase("status");
+    v1.erase("provenance");
+    v1["solved"] = true;
+    v1["exact"] = false;
+    const Plan old = gbt::io::planFromJson(v1.dump());
+    EXPECT_TRUE(old.solved);
+    EXPECT_FALSE(old.exact);
+}
+
+TEST(PlanFile, ProvenanceRoundTrips)
+{
+    gbt::io::Provenance p;
+    p.gbtVersion = "0.1.0";
+    p.gitRevision = "abc123-dirty";
+    p.scenePath = "/scenes/a.yaml";
+    p.sceneHash = gbt::io::contentHash("scene text");
+    p.dt = 0.1;
+    p.stateLayout = {"x", "y", "vx", "vy"};
+    gbt::io::Provenance back;
+    gbt::io::planFromJson(gbt::io::planToJson(makePlan(), &p), &back);
+    EXPECT_EQ(back.gbtVersion, p.gbtVersion);
+    EXPECT_EQ(back.gitRevision, p.gitRevision);
+    EXPECT_EQ(back.scenePath, p.scenePath);
+    EXPECT_EQ(back.sceneHash, p.sceneHash);
+    EXPECT_EQ(back.dt, p.dt);
+    EXPECT_EQ(back.stateLayout, p.stateLayout);
+    // Without one: "provenance": null, read back as empty.
+    EXPECT_TRUE(nlohmann::json::parse(gbt::io::planToJson(makePlan()))["provenance"].is_null());
+    gbt::io::planFromJson(gbt::io::planToJson(makePlan()), &back);
+    EXPECT_TRUE(back.sceneHash.empty());
+    // FNV-1a 64: the published test vectors ("" and "a").
+    EXPECT_EQ(gbt::io::contentHash(""), "fnv1a64:cbf29ce484222325");
+    EXPECT_EQ(gbt::io::contentHash("a"), "fnv1a64:af63dc4c8601ec8c");
 }
 
 TEST(PlanFile, NegativeTimeToFirstSolutionIsNull)

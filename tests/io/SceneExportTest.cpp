@@ -7,8 +7,10 @@
 #include <assimp/Importer.hpp>
 #include <assimp/scene.h>
 #include <filesystem>
+#include <fstream>
 #include <gtest/gtest.h>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <ompl/util/Console.h>
 
 namespace gbt::io
@@ -73,12 +75,12 @@ TEST(SceneExportTest, GltfHoldsOneNamedNodePerItemWithBounds)
         Assimp::Importer importer;
         const aiScene *s = importer.ReadFile(out.string(), 0);
         ASSERT_NE(s, nullptr) << ext << ": " << importer.GetErrorString();
-        // One obstacle, one measurement region, the goal, the path and 5 ellipsoids.
-        EXPECT_EQ(s->mNumMeshes, 9u) << ext;
-        EXPECT_GE(s->mNumMaterials, 9u) << ext;
+        // One obstacle, one measurement region, the goal, the start, the path and 5 ellipsoids.
+        EXPECT_EQ(s->mNumMeshes, 10u) << ext;
+        EXPECT_GE(s->mNumMaterials, 10u) << ext;
         std::map<std::string, std::pair<aiVector3D, aiVector3D>> nodes;
         collect(s, s->mRootNode, nodes);
-        ASSERT_EQ(nodes.size(), 9u) << ext;
+        ASSERT_EQ(nodes.size(), 10u) << ext;
         for (const std::string name : {"obstacle_0", "measurement_region_0", "goal", "path", "ellipsoid_step_0",
                                        "ellipsoid_step_1", "ellipsoid_step_4"})
             ASSERT_EQ(nodes.count(name), 1u) << ext << " " << name;
@@ -101,6 +103,62 @@ TEST(SceneExportTest, GltfHoldsOneNamedNodePerItemWithBounds)
         EXPECT_LT(nodes["path"].first.y, 5.0);
         EXPECT_GT(nodes["path"].second.y, 5.0);
     }
+}
+
+TEST(SceneExportTest, GltfHasOpacityOnceYUpRootClippedRegionsStartAndNamesSideFiles)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    const Scene scene = loadScene(std::string(GBT_SOURCE_DIR) + "/examples/scenes/uav3d_forest.yaml");
+    const fs::path out = tempFile("viewer.gltf");
+    const std::vector<std::string> files = writeSceneExport(scene, nullptr, out.string());
+    EXPECT_EQ(files, (std::vector<std::string>{out.string(), fs::path(out).replace_extension(".bin").string()}));
+
+    std::ifstream in(out);
+    const auto gltf = nlohmann::json::parse(in);
+    // The measurement region's colour has alpha 0.3: written once, not 0.3 * 0.3.
+    bool found = false;
+    for (const auto &m : gltf.at("materials"))
+        if (m.value("name", "") == "measurement_region_0")
+        {
+            found = true;
+            EXPECT_NEAR(m.at("pbrMetallicRoughness").at("baseColorFactor")[3].get<double>(), 0.3, 1e-6);
+        }
+    EXPECT_TRUE(found);
+    // The root node turns W's z axis (up) into glTF's y axis (up): column 2 of the matrix.
+    found = false;
+    for (const auto &n : gltf.at("nodes"))
+        if (n.value("name", "") == "gbt")
+        {
+            found = true;
+            ASSERT_TRUE(n.contains("matrix")) << n.dump();
+            const auto &m = n["matrix"]; // column-major
+            EXPECT_NEAR(m[8].get<double>(), 0.0, 1e-9);
+            EXPECT_NEAR(m[9].get<double>(), 1.0, 1e-9);
+            EXPECT_NEAR(m[10].get<double>(), 0.0, 1e-9);
+        }
+    EXPECT_TRUE(found);
+
+    Assimp::Importer importer;
+    const aiScene *s = importer.ReadFile(out.string(), 0);
+    ASSERT_NE(s, nullptr) << importer.GetErrorString();
+    std::map<std::string, std::pair<aiVector3D, aiVector3D>> nodes;
+    collect(s, s->mRootNode, nodes);
+    // The measurement region reaches 1000 m beyond the workspace: exported clipped to it.
+    const auto &region = nodes["measurement_region_0"];
+    for (int i = 0; i < 3; ++i)
+    {
+        EXPECT_GE(region.first[i], scene.workspaceLower[i] - 1e-4) << i;
+        EXPECT_LE(region.second[i], scene.workspaceUpper[i] + 1e-4) << i;
+    }
+    EXPECT_NEAR(region.second[2], scene.workspaceUpper[2], 1e-4);
+    // The start: the 2-sigma ball of Sigma_0 = 0.25 I around (5, 5, 20).
+    ASSERT_EQ(nodes.count("start"), 1u);
+    EXPECT_NEAR(nodes["start"].first.x, 4.0, 1e-4);
+    EXPECT_NEAR(nodes["start"].second.z, 21.0, 1e-4);
+
+    const fs::path obj = tempFile("viewer.obj");
+    EXPECT_EQ(writeSceneExport(scene, nullptr, obj.string()),
+              (std::vector<std::string>{obj.string(), fs::path(obj).replace_extension(".mtl").string()}));
 }
 
 TEST(SceneExportTest, PlyMergesEverythingIntoOneMesh)

@@ -1,0 +1,205 @@
+// What the subcommands share: provenance, known names, validation, planner parameters.
+#include "CliSupport.h"
+
+#include "GbtBuildInfo.h"
+#include "gbt/planning/PlannerFactory.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <ompl/base/GenericParam.h>
+#include <ompl/base/SpaceInformation.h>
+#include <stdexcept>
+#include <system_error>
+#include <unistd.h>
+
+namespace gbt::cli
+{
+namespace fs = std::filesystem;
+
+std::string gbtVersion()
+{
+    return GBT_VERSION;
+}
+
+std::string gitRevision()
+{
+    return GBT_GIT_REVISION;
+}
+
+io::Provenance provenance(const io::Scene &scene)
+{
+    return io::sceneProvenance(scene, gbtVersion(), gitRevision());
+}
+
+const std::vector<std::string> &plannerNameList()
+{
+    return planning::plannerNames();
+}
+
+const std::vector<std::string> &metricNameList()
+{
+    static const std::vector<std::string> names{"wasserstein", "w2", "euclidean", "l2"};
+    return names;
+}
+
+const std::vector<std::string> &checkerNameList()
+{
+    static const std::vector<std::string> names{"sum_of_bounds", "blackmore", "ellipsoid", "monte_carlo"};
+    return names;
+}
+
+std::string joinNames(const std::vector<std::string> &names)
+{
+    std::string s;
+    for (const std::string &n : names)
+        s += (s.empty() ? "" : ", ") + n;
+    return s;
+}
+
+void requireKnown(const std::string &option, const std::string &kind, const std::string &value,
+                  const std::vector<std::string> &names)
+{
+    if (std::find(names.begin(), names.end(), value) == names.end())
+        throw std::invalid_argument(option + ": unknown " + kind + " '" + value + "' (known: " + joinNames(names) +
+                                    ")");
+}
+
+namespace
+{
+bool writableDir(const fs::path &dir)
+{
+    std::error_code ec;
+    return fs::is_directory(dir, ec) && access(dir.c_str(), W_OK | X_OK) == 0;
+}
+
+fs::path folderOf(const fs::path &path)
+{
+    const fs::path parent = fs::absolute(path).parent_path();
+    return parent.empty() ? fs::path(".") : parent;
+}
+} // namespace
+
+void requireWritable(const std::string &option, const std::string &path)
+{
+    std::error_code ec;
+    if (fs::is_directory(path, ec))
+        throw std::invalid_argument(option + ": '" + path + "' is a folder, not a file");
+    if (fs::exists(path, ec))
+    {
+        if (access(path.c_str(), W_OK) != 0)
+            throw std::invalid_argument(option + ": cannot write '" + path + "' (no write permission)");
+        return;
+    }
+    if (!writableDir(folderOf(path)))
+        throw std::invalid_argument(option + ": cannot write '" + path + "' (the folder " + folderOf(path).string() +
+                                    " does not exist or is not writable)");
+}
+
+void requireWritableDir(const std::string &option, const std::string &path)
+{
+    std::error_code ec;
+    fs::path p = fs::absolute(path);
+    if (fs::exists(p, ec) && !fs::is_directory(p, ec))
+        throw std::invalid_argument(option + ": '" + path + "' is a file, not a folder");
+    while (!fs::exists(p, ec) && p.has_parent_path() && p.parent_path() != p)
+        p = p.parent_path();
+    if (!writableDir(p))
+        throw std::invalid_argument(option + ": cannot create or write the folder '" + path + "' (" + p.string() +
+                                    " is not a writable folder)");
+}
+
+void checkPlanScene(const io::Provenance &plan, const std::string &planPath, const io::Scene &scene, bool force)
+{
+    const io::Provenance now = provenance(scene);
+    if (plan.sceneHash.empty())
+    {
+        std::cerr << "gbt: warning: " << planPath
+                  << " records no scene hash (written before plans had provenance); cannot check that it was "
+                     "planned on "
+                  << scene.sourcePath << '\n';
+        return;
+    }
+    if (plan.sceneHash == now.sceneHash)
+        return;
+    const std::string message = "the plan " + planPath + " was planned on " + plan.scenePath + " (scene hash " +
+                                plan.sceneHash + "), not on " + now.scenePath + " (scene hash " +
+                                (now.sceneHash.empty() ? std::string("none") : now.sceneHash) + ")";
+    if (!force)
+        throw std::invalid_argument(message + "; give the scene it was planned on, or --force to use it anyway");
+    std::cerr << "gbt: warning: " << message << " (--force: going on)\n";
+}
+
+std::vector<PlannerParam> parsePlannerParams(const std::vector<std::string> &items)
+{
+    std::vector<PlannerParam> out;
+    for (const std::string &item : items)
+    {
+        const auto eq = item.find('=');
+        if (eq == std::string::npos || eq == 0 || eq + 1 == item.size())
+            throw std::invalid_argument("--param: expected name=value, got '" + item + "'");
+        out.emplace_back(item.substr(0, eq), item.substr(eq + 1));
+    }
+    return out;
+}
+
+void applyPlannerParams(ompl::base::Planner &planner, const std::vector<PlannerParam> &params,
+                        const std::string &origin)
+{
+    ompl::base::ParamSet &set = planner.params();
+    for (const auto &[name, value] : params)
+    {
+        if (!set.hasParam(name))
+        {
+            std::vector<std::string> names;
+            set.getParamNames(names);
+            throw std::invalid_argument(origin + ": planner " + planner.getName() + " has no parameter '" + name +
+                                        "' (its parameters: " + (names.empty() ? "none" : joinNames(names)) + ")");
+        }
+        const std::string range = set[name].getRangeSuggestion();
+        const bool boolean = range == "0,1";
+        const bool boolValue = value == "0" || value == "1" || value == "true" || value == "false";
+        bool ok = !boolean || boolValue;
+        if (ok && !boolean)
+        {
+            // A number must be one (and finite): OMPL's lexical cast would take "nan" or "inf".
+            char *end = nullptr;
+            const double v = std::strtod(value.c_str(), &end);
+            const bool numeric = range.find(':') != std::string::npos;
+            if (numeric && (end == value.c_str() || *end != '\0' || !std::isfinite(v)))
+                ok = false;
+        }
+        const ompl::msg::LogLevel level = ompl::msg::getLogLevel();
+        ompl::msg::setLogLevel(ompl::msg::LOG_NONE); // the error below says it better than OMPL's warning
+        ok = ok && set.setParam(name, boolean ? (value == "true" || value == "1" ? "1" : "0") : value);
+        ompl::msg::setLogLevel(level);
+        if (!ok)
+            throw std::invalid_argument(origin + ": bad value '" + value + "' for parameter '" + name +
+                                        "' of planner " + planner.getName() +
+                                        (range.empty() ? std::string() : " (suggested range " + range + ")"));
+    }
+}
+
+std::vector<PlannerParam> plannerParams(const ompl::base::Planner &planner)
+{
+    std::map<std::string, std::string> all;
+    planner.params().getParams(all);
+    planner.getSpaceInformation()->params().getParams(all);
+    return {all.begin(), all.end()};
+}
+
+std::string seconds(double s)
+{
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.3f", s);
+    return buf;
+}
+
+std::string solvedText(bool exact, bool anyPath)
+{
+    return exact ? "solved" : anyPath ? "not solved (approximate path only)" : "not solved (no path)";
+}
+} // namespace gbt::cli

@@ -1,0 +1,66 @@
+/// \file CliSupport.h
+/// \brief What the subcommands share: the provenance of this build, the lists of known names,
+/// validation of option values before any work, planner parameters (--param) and time formatting.
+#pragma once
+
+#include "gbt/io/Provenance.h"
+#include "gbt/io/Scene.h"
+
+#include <ompl/base/Planner.h>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace gbt::cli
+{
+/// \brief gbt's version ("0.1.0").
+std::string gbtVersion();
+/// \brief The git revision this gbt was built from ("unknown" outside a git checkout).
+std::string gitRevision();
+/// \brief The provenance of a result of this gbt on \a scene (io::sceneProvenance()).
+io::Provenance provenance(const io::Scene &scene);
+
+/// \brief The planner names (planning::plannerNames()).
+const std::vector<std::string> &plannerNameList();
+/// \brief The metric names belief::makeMetric() accepts (aliases w2 and l2 included).
+const std::vector<std::string> &metricNameList();
+/// \brief The checker names of the scene key chance.checker.
+const std::vector<std::string> &checkerNameList();
+/// \brief "a, b, c".
+std::string joinNames(const std::vector<std::string> &names);
+
+/// \brief Throws std::invalid_argument "OPTION: unknown KIND 'v' (known: ...)" unless \a value is in \a names.
+void requireKnown(const std::string &option, const std::string &kind, const std::string &value,
+                  const std::vector<std::string> &names);
+/// \brief Throws std::invalid_argument naming \a option unless \a path can be written: an existing
+/// file that is writable, or a new file in an existing, writable folder. Nothing is created.
+void requireWritable(const std::string &option, const std::string &path);
+/// \brief Like requireWritable() for an output folder: an existing writable folder, or a new one
+/// whose nearest existing ancestor is a writable folder.
+void requireWritableDir(const std::string &option, const std::string &path);
+
+/// \brief Compares the scene hash a plan records with \a scene's file. If they differ (or the
+/// plan records none while the scene has one, or the other way round is not checked), throws
+/// std::invalid_argument naming both hashes and both paths, unless \a force, which prints a
+/// warning instead. A plan without provenance (written before it existed) gets a warning.
+void checkPlanScene(const io::Provenance &plan, const std::string &planPath, const io::Scene &scene, bool force);
+
+/// \brief A planner parameter: a name of the planner's OMPL ParamSet and its value.
+using PlannerParam = std::pair<std::string, std::string>;
+/// \brief Parses "name=value" items (--param). \throws std::invalid_argument naming the item.
+std::vector<PlannerParam> parsePlannerParams(const std::vector<std::string> &items);
+/// \brief Sets each parameter on \a planner through its ParamSet. \throws std::invalid_argument
+/// naming \a origin and the parameter for an unknown name (listing the planner's parameters) or a
+/// value the parameter does not take.
+void applyPlannerParams(ompl::base::Planner &planner, const std::vector<PlannerParam> &params,
+                        const std::string &origin);
+/// \brief The planner's parameters and those of its space information (as OMPL's Benchmark
+/// records them), by name.
+std::vector<PlannerParam> plannerParams(const ompl::base::Planner &planner);
+
+/// \brief Seconds at fixed precision ("%.3f"), as every time the CLI prints.
+std::string seconds(double s);
+/// \brief The one meaning of "solved" in gbt's output: an exact solution, verified, within the
+/// chance constraint; "solved", "not solved (approximate path only)" or "not solved (no path)".
+std::string solvedText(bool exact, bool anyPath);
+} // namespace gbt::cli

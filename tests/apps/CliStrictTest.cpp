@@ -1,0 +1,108 @@
+// The strict command line: option values and output paths are checked before any work (exit 2),
+// --param sets planner parameters, and a plan made on another scene file is refused.
+#include "support/Cli.h"
+#include "support/TempDir.h"
+
+#include <filesystem>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace
+{
+namespace fs = std::filesystem;
+using gbt::test::runCli;
+
+std::string scene(const std::string &name)
+{
+    return std::string(GBT_SOURCE_DIR) + "/examples/scenes/" + name + ".yaml";
+}
+
+fs::path tempDir()
+{
+    const fs::path dir = gbt::test::tempPath("gbt_cli_strict_test");
+    fs::create_directories(dir);
+    return dir;
+}
+} // namespace
+
+TEST(CliStrictTest, BadValuesAndUnwritableOutputsExitTwoBeforePlanning)
+{
+    const std::string plan = "plan " + scene("env3_block") + " --svg '' --out '' ";
+    const std::vector<std::pair<std::string, std::string>> cases{
+        {"--time 0", "--time"},
+        {"--time -3", "--time"},
+        {"--seed -1", "--seed"},
+        {"--seed 4294967296", "--seed"},
+        {"--sampling-bias 1.5", "--sampling-bias"},
+        {"--planner nope", "known: sst"},
+        {"--metric manhattan", "known: wasserstein"},
+        {"--checker nope", "known: sum_of_bounds"},
+        {"--param range", "name=value"},
+        {"--out /nonexistent-gbt-dir/p.json", "/nonexistent-gbt-dir"},
+        {"--export /nonexistent-gbt-dir/p.glb", "/nonexistent-gbt-dir"},
+    };
+    for (const auto &[args, expected] : cases)
+    {
+        const gbt::test::CliResult r = runCli(plan + args);
+        EXPECT_EQ(r.code, 2) << args << ": " << r.output;
+        EXPECT_NE(r.output.find(expected), std::string::npos) << args << ": " << r.output;
+        EXPECT_EQ(r.output.find("gbt: planning"), std::string::npos) << args << ": planned before the check";
+    }
+    const gbt::test::CliResult bench = runCli("bench " + std::string(GBT_SOURCE_DIR) +
+                                              "/examples/bench/quick.yaml --time -1 --out-dir " +
+                                              (tempDir() / "b").string());
+    EXPECT_EQ(bench.code, 2) << bench.output;
+    EXPECT_NE(bench.output.find("--time"), std::string::npos) << bench.output;
+}
+
+TEST(CliStrictTest, ParamSetsPlannerParametersAndRefusesUnknownNamesAndBadValues)
+{
+    const std::string plan = "plan " + scene("env3_block") + " -q --time 0.3 --svg '' --out '' ";
+    gbt::test::CliResult r = runCli(plan + "--param no_such_param=1");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("no_such_param"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("its parameters: "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("goal_bias"), std::string::npos) << r.output;
+    r = runCli(plan + "--param goal_bias=abc");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("bad value 'abc'"), std::string::npos) << r.output;
+    r = runCli(plan + "--planner rrt --param goal_bias=0.2 --param intermediate_states=1");
+    EXPECT_NE(r.code, 2) << r.output;
+}
+
+TEST(CliStrictTest, PlanOfAnotherSceneFileIsRefusedUnlessForced)
+{
+    const fs::path dir = tempDir();
+    const fs::path json = dir / "p.json", edited = dir / "edited.yaml";
+    ASSERT_EQ(runCli("plan " + scene("env3_block") + " --time 0.5 --seed 3 -q --svg '' --out " + json.string()).code,
+              0);
+    std::ifstream in(json);
+    const auto doc = nlohmann::json::parse(in);
+    const auto &p = doc.at("provenance");
+    EXPECT_EQ(p.at("scene_file"), fs::canonical(scene("env3_block")).string());
+    EXPECT_EQ(p.at("scene_hash").get<std::string>().rfind("fnv1a64:", 0), 0u);
+    EXPECT_EQ(p.at("state_layout"), (std::vector<std::string>{"x", "y"}));
+    EXPECT_GT(p.at("dt").get<double>(), 0.0);
+    EXPECT_FALSE(p.at("git_revision").get<std::string>().empty());
+
+    fs::copy_file(scene("env3_block"), edited, fs::copy_options::overwrite_existing);
+    std::ofstream(edited, std::ios::app) << "# edited\n";
+    const std::string hash = p.at("scene_hash");
+    for (const std::string command :
+         {"simulate " + edited.string() + " " + json.string() + " --rollouts 50",
+          "check " + edited.string() + " --plan " + json.string() + " --samples 1 --mc-samples 200"})
+    {
+        gbt::test::CliResult r = runCli(command);
+        EXPECT_EQ(r.code, 2) << command << ": " << r.output;
+        EXPECT_NE(r.output.find(hash), std::string::npos) << r.output;
+        EXPECT_NE(r.output.find(edited.string()), std::string::npos) << r.output;
+        EXPECT_NE(r.output.find(p.at("scene_file").get<std::string>()), std::string::npos) << r.output;
+        r = runCli(command + " --force");
+        EXPECT_NE(r.code, 2) << command << ": " << r.output;
+        EXPECT_NE(r.output.find("warning"), std::string::npos) << r.output;
+    }
+}
