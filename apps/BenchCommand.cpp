@@ -452,7 +452,8 @@ Command addBenchCommand(CLI::App &app)
                       "Output directory (runs.csv, table.md, <scene>.log, cost_<scene>.svg)");
     bench->add_option("--threads", args->threads, "Runs at a time (default: one per logical core)");
     bench->add_option("--shard", args->shard, "Run only shard i of N (i/N, 0-based: runs with index % N == i)");
-    args->runsOption = bench->add_option("--runs", args->runs, "Override the study's runs per scene and configuration (>= 1)");
+    args->runsOption =
+        bench->add_option("--runs", args->runs, "Override the study's runs per scene and configuration (>= 1)");
     args->timeOption = bench->add_option("--time", args->time, "Override the study's time limit per run (s, > 0)");
     bench->add_option("--merge", args->merge, "Merge these study output directories into --out-dir instead of running")
         ->expected(1, -1);

@@ -216,7 +216,8 @@ int runCheck(const CheckArgs &args)
             requireWritable(option, *path);
     const io::Scene scene = io::loadScene(args.scene);
     // The plan is read (and its scene checked) before the sampling and the Monte Carlo truth.
-    const std::vector<Belief> fromPlan = args.plan.empty() ? std::vector<Belief>{} : planBeliefs(scene, args.plan, args.force);
+    const std::vector<Belief> fromPlan =
+        args.plan.empty() ? std::vector<Belief>{} : planBeliefs(scene, args.plan, args.force);
     const double delta = 1.0 - scene.pSafe;
     const risk::ObstacleSetPtr obstacles = planning::sceneObstacles(scene);
 

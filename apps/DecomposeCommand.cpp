@@ -70,8 +70,8 @@ int runDecompose(const DecomposeArgs &args)
     std::vector<geometry::ConvexPolytope> parts;
     double computeSeconds = 0.0;
     std::cout << "mesh " << args.mesh << ": " << mesh.vertices.size() << " vertices, " << mesh.triangles.size()
-              << " triangles after repair (" << seconds(repairs.seconds) << " s, snapping tolerance " << repairs.tolerance
-              << " m, surface moved by at most " << repairs.maxDisplacement << " m";
+              << " triangles after repair (" << seconds(repairs.seconds) << " s, snapping tolerance "
+              << repairs.tolerance << " m, surface moved by at most " << repairs.maxDisplacement << " m";
     if (repairs.isolatedSlivers > 0)
         std::cout << ", " << repairs.isolatedSlivers << " collapsed triangles kept apart";
     std::cout << ")\n";

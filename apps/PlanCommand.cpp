@@ -10,8 +10,8 @@
 
 #include <cmath>
 #include <filesystem>
-#include <limits>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>

@@ -484,8 +484,8 @@ planning::Plan planFromJson(const std::string &json, Provenance *provenance)
                                   std::to_string(kFormatVersion) + ")");
     }
     if (provenance != nullptr)
-        *provenance = j.contains("provenance") && !j["provenance"].is_null() ? provenanceFromJson(j["provenance"])
-                                                                            : Provenance{};
+        *provenance =
+            j.contains("provenance") && !j["provenance"].is_null() ? provenanceFromJson(j["provenance"]) : Provenance{};
 
     planning::Plan plan;
     plan.scene = string(member(j, "", "scene"), "scene");

@@ -213,8 +213,8 @@ geometry::ConvexPolytope clipToBox(const geometry::ConvexPolytope &part, const E
         b[m + 2 * i + 1] = -lo[i];
     }
     // The vertices of {x : A x <= b}: every feasible intersection of d of its planes.
-    const double scale = std::max({1.0, part.upper().cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff(),
-                                   lo.cwiseAbs().maxCoeff()});
+    const double scale =
+        std::max({1.0, part.upper().cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff(), lo.cwiseAbs().maxCoeff()});
     const double tol = 1e-9 * scale;
     std::vector<Eigen::VectorXd> vertices;
     std::vector<Eigen::Index> rows(static_cast<std::size_t>(d));
@@ -331,7 +331,9 @@ std::vector<std::string> writeMeshes(const std::vector<ExportMesh> &input, const
     scene->mNumMaterials = scene->mNumMeshes;
     scene->mMaterials = new aiMaterial *[meshes.size()];
     scene->mRootNode = new aiNode("gbt");
-    if (format == "gltf2" || format == "glb2") // glTF is Y up, W is Z up: (x, y, z) -> (x, z, -y)
+    // glTF is Y up by definition and assimp's COLLADA files declare Y_UP; W is Z up: the root
+    // node turns (x, y, z) into (x, z, -y).
+    if (format == "gltf2" || format == "glb2" || format == "collada")
         scene->mRootNode->mTransformation = aiMatrix4x4(1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1);
     scene->mRootNode->mNumChildren = scene->mNumMeshes;
     scene->mRootNode->mChildren = new aiNode *[meshes.size()];

@@ -126,10 +126,10 @@ long leadingCount(const std::string &line, const std::string &tail)
 /// (as ompl_benchmark_statistics.py reads it) and returns runs per planner name.
 /// \a common (if not null) gets each planner's common properties, \a header the experiment
 /// properties and the "Starting at" value (key "Starting at").
-std::map<std::string, std::size_t> checkOmplLog(const fs::path &file, std::size_t expectedRuns,
-                                                std::map<std::string, std::map<std::string, std::string>> *common =
-                                                    nullptr,
-                                                std::map<std::string, std::string> *header = nullptr)
+std::map<std::string, std::size_t>
+checkOmplLog(const fs::path &file, std::size_t expectedRuns,
+             std::map<std::string, std::map<std::string, std::string>> *common = nullptr,
+             std::map<std::string, std::string> *header = nullptr)
 {
     std::map<std::string, std::map<std::string, std::string>> commonSeen;
     std::map<std::string, std::string> headerSeen;

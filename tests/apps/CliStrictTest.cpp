@@ -31,7 +31,7 @@ fs::path tempDir()
 
 TEST(CliStrictTest, BadValuesAndUnwritableOutputsExitTwoBeforePlanning)
 {
-    const std::string plan = "plan " + scene("env3_block") + " --svg '' --out '' ";
+    const std::string plan = "plan " + scene("env3_block") + " --svg '' ";
     const std::vector<std::pair<std::string, std::string>> cases{
         {"--time 0", "--time"},
         {"--time -3", "--time"},
@@ -47,14 +47,15 @@ TEST(CliStrictTest, BadValuesAndUnwritableOutputsExitTwoBeforePlanning)
     };
     for (const auto &[args, expected] : cases)
     {
-        const gbt::test::CliResult r = runCli(plan + args);
+        const bool out = args.rfind("--out", 0) == 0;
+        const gbt::test::CliResult r = runCli(plan + args + (out ? "" : " --out ''"));
         EXPECT_EQ(r.code, 2) << args << ": " << r.output;
         EXPECT_NE(r.output.find(expected), std::string::npos) << args << ": " << r.output;
         EXPECT_EQ(r.output.find("gbt: planning"), std::string::npos) << args << ": planned before the check";
     }
-    const gbt::test::CliResult bench = runCli("bench " + std::string(GBT_SOURCE_DIR) +
-                                              "/examples/bench/quick.yaml --time -1 --out-dir " +
-                                              (tempDir() / "b").string());
+    const gbt::test::CliResult bench =
+        runCli("bench " + std::string(GBT_SOURCE_DIR) + "/examples/bench/quick.yaml --time -1 --out-dir " +
+               (tempDir() / "b").string());
     EXPECT_EQ(bench.code, 2) << bench.output;
     EXPECT_NE(bench.output.find("--time"), std::string::npos) << bench.output;
 }

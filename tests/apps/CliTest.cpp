@@ -43,7 +43,7 @@ TEST(CliTest, PlansSceneAndWritesPlanAndPicture)
     std::ifstream in(json);
     const auto j = nlohmann::json::parse(in);
     EXPECT_TRUE(j.at("solved").get<bool>());
-    EXPECT_TRUE(j.at("exact").get<bool>());
+    EXPECT_EQ(j.at("status"), "exact");
     EXPECT_EQ(j.at("seed").get<int>(), 3);
     EXPECT_LE(j.at("max_collision_bound").get<double>(), 0.05);
     EXPECT_GT(j.at("states").size(), 1u);
@@ -92,7 +92,8 @@ TEST(CliTest, NoSolutionInTimeExitsThree)
     EXPECT_EQ(r.code, 3) << r.output;
     std::ifstream in(json);
     const auto j = nlohmann::json::parse(in);
-    EXPECT_FALSE(j.at("exact").get<bool>());
+    EXPECT_FALSE(j.at("solved").get<bool>());
+    EXPECT_NE(j.at("status"), "exact");
 }
 
 TEST(CliTest, BadOptionExitsTwo)

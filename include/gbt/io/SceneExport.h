@@ -45,7 +45,8 @@ std::string exportFormat(const std::string &path);
 /// \brief Writes named meshes, one node (with its own mesh and material) each, to \a path; the
 /// format follows the extension: .gltf, .glb, .obj, .dae, or .ply and .stl (single-mesh formats:
 /// every mesh is merged into one). Vertices stay in W (Z up); in glTF (.gltf, .glb, Y up by
-/// definition) the root node "gbt" rotates W into glTF's frame, (x, y, z) -> (x, z, -y). A colour's
+/// definition) and COLLADA (.dae, written as Y_UP) the root node "gbt" rotates W into the file's
+/// Y-up frame, (x, y, z) -> (x, z, -y). A colour's
 /// alpha becomes the material's opacity (and the colour itself is written opaque, since exporters
 /// multiply the two). Returns the files written: \a path first, then side files (.gltf: the
 /// buffer <stem>.bin, .obj: the materials <stem>.mtl). \throws std::runtime_error if the file
