@@ -182,7 +182,7 @@ Command addPlanCommand(CLI::App &app)
     plan->add_option("--param", args->params,
                      "Set a parameter of the planner's OMPL ParamSet, NAME=VALUE (repeatable; an unknown name "
                      "lists the planner's parameters)")
-        ->take_all();
+        ->allow_extra_args(false);
     plan->add_flag("-q,--quiet", args->quiet, "No progress lines");
 
     return {plan, [args] { return runPlan(*args); }};

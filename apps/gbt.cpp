@@ -65,6 +65,10 @@ int main(int argc, char **argv)
     {
         c.app->footer(kExitCodes);
         showDefaults(*c.app);
+        // CLI11 reads "-5" into an unsigned option as 2^64 - 5: refuse negative values instead.
+        for (CLI::Option *option : c.app->get_options())
+            if (option->get_type_name() == "UINT")
+                option->check(CLI::NonNegativeNumber);
     }
 
     try

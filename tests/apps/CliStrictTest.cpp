@@ -53,6 +53,11 @@ TEST(CliStrictTest, BadValuesAndUnwritableOutputsExitTwoBeforePlanning)
         EXPECT_NE(r.output.find(expected), std::string::npos) << args << ": " << r.output;
         EXPECT_EQ(r.output.find("gbt: planning"), std::string::npos) << args << ": planned before the check";
     }
+    // Unsigned options refuse negative values (CLI11 alone reads -5 as 2^64 - 5).
+    const gbt::test::CliResult simulate =
+        runCli("simulate " + scene("env3_block") + " /nonexistent-gbt-dir/p.json --rollouts -5");
+    EXPECT_EQ(simulate.code, 2) << simulate.output;
+    EXPECT_NE(simulate.output.find("--rollouts"), std::string::npos) << simulate.output;
     const gbt::test::CliResult bench =
         runCli("bench " + std::string(GBT_SOURCE_DIR) + "/examples/bench/quick.yaml --time -1 --out-dir " +
                (tempDir() / "b").string());
@@ -71,8 +76,11 @@ TEST(CliStrictTest, ParamSetsPlannerParametersAndRefusesUnknownNamesAndBadValues
     r = runCli(plan + "--param goal_bias=abc");
     EXPECT_EQ(r.code, 2) << r.output;
     EXPECT_NE(r.output.find("bad value 'abc'"), std::string::npos) << r.output;
-    r = runCli(plan + "--planner rrt --param goal_bias=0.2 --param intermediate_states=1");
+    // Repeatable, one value each: the scene after --param is still the scene.
+    r = runCli("plan --param goal_bias=0.2 --param intermediate_states=1 " + scene("env3_block") +
+               " -q --planner rrt --time 0.3 --svg '' --out ''");
     EXPECT_NE(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("'env3_block'"), std::string::npos) << r.output;
 }
 
 TEST(CliStrictTest, PlanOfAnotherSceneFileIsRefusedUnlessForced)
