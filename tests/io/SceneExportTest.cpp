@@ -130,11 +130,15 @@ TEST(SceneExportTest, GltfHasOpacityOnceYUpRootClippedRegionsStartAndNamesSideFi
         if (n.value("name", "") == "gbt")
         {
             found = true;
-            ASSERT_TRUE(n.contains("matrix")) << n.dump();
-            const auto &m = n["matrix"]; // column-major
-            EXPECT_NEAR(m[8].get<double>(), 0.0, 1e-9);
-            EXPECT_NEAR(m[9].get<double>(), 1.0, 1e-9);
-            EXPECT_NEAR(m[10].get<double>(), 0.0, 1e-9);
+            EXPECT_TRUE(n.contains("matrix")) << n.dump();
+            const auto m = n.value("matrix", nlohmann::json::array()); // column-major
+            EXPECT_EQ(m.size(), 16u);
+            if (m.size() == 16)
+            {
+                EXPECT_NEAR(m[8].get<double>(), 0.0, 1e-9);
+                EXPECT_NEAR(m[9].get<double>(), 1.0, 1e-9);
+                EXPECT_NEAR(m[10].get<double>(), 0.0, 1e-9);
+            }
         }
     EXPECT_TRUE(found);
 
