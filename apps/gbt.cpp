@@ -66,9 +66,13 @@ int main(int argc, char **argv)
         c.app->footer(kExitCodes);
         showDefaults(*c.app);
         // CLI11 reads "-5" into an unsigned option as 2^64 - 5: refuse negative values instead.
+        const CLI::Validator nonNegative(
+            [](std::string &value)
+            { return value.rfind('-', 0) == 0 ? "must not be negative (got " + value + ")" : ""; },
+            "", "");
         for (CLI::Option *option : c.app->get_options())
             if (option->get_type_name() == "UINT")
-                option->check(CLI::NonNegativeNumber);
+                option->check(nonNegative);
     }
 
     try

@@ -51,7 +51,7 @@ if(NOT (rc EQUAL 0 OR rc EQUAL 3) OR NOT err MATCHES "planning 'default'" OR NOT
   message(FATAL_ERROR "the installed gbt did not plan its default scene (${rc}):\n${out}\n${err}")
 endif()
 file(READ ${cli_dir}/plan.json plan_text)
-if(NOT plan_text MATCHES "\"format_version\": 1")
+if(NOT plan_text MATCHES "\"format_version\": 2")
   message(FATAL_ERROR "the installed gbt wrote a plan without format_version:\n${plan_text}")
 endif()
 
