@@ -39,10 +39,10 @@ void requireWritable(const std::string &option, const std::string &path);
 /// whose nearest existing ancestor is a writable folder.
 void requireWritableDir(const std::string &option, const std::string &path);
 
-/// \brief Compares the scene hash a plan records with \a scene's file. If they differ (or the
-/// plan records none while the scene has one, or the other way round is not checked), throws
-/// std::invalid_argument naming both hashes and both paths, unless \a force, which prints a
-/// warning instead. A plan without provenance (written before it existed) gets a warning.
+/// \brief Compares the scene hash a plan records with the hash of \a scene's file. If they differ,
+/// throws std::invalid_argument naming both hashes and both paths, unless \a force, which prints
+/// a warning instead. A plan that records no hash (written before plans had provenance, or by
+/// library code without one) gets a warning and passes.
 void checkPlanScene(const io::Provenance &plan, const std::string &planPath, const io::Scene &scene, bool force);
 
 /// \brief A planner parameter: a name of the planner's OMPL ParamSet and its value.
