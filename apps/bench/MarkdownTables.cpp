@@ -28,6 +28,19 @@ void writeTable(const std::string &path, const Study &study, const std::vector<R
       << (study.maxIterations ? ", at most " + std::to_string(study.maxIterations) + " iterations" : "")
       << ". Solved: runs with a chance-constrained solution. Other entries: mean ± standard error of the mean "
          "over the solved runs; bold: within 10 % of the best (lowest) mean of the column.\n";
+    // Provenance (from the runs; every run of a scene records the same): gbt and the scene files.
+    std::string made;
+    for (const StudyScene &s : study.scenes)
+        for (const RunResult &r : results)
+            if (r.scene == s.name)
+            {
+                if (made.empty())
+                    o << "\ngbt " << r.provenance.gbtVersion << " (git " << r.provenance.gitRevision << ").";
+                made += (made.empty() ? " Scenes: " : "; ") + s.name + " `" + r.provenance.sceneHash + "` (dt " +
+                        formatNumber(r.provenance.dt, 6) + " s)";
+                break;
+            }
+    o << made << (made.empty() ? "" : ".\n");
     for (const std::string &g : groups(study))
     {
         std::vector<const StudyScene *> scenes;

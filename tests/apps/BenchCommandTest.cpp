@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
+#include <iterator>
 #include <map>
 #include <set>
 #include <sstream>
@@ -330,6 +331,9 @@ TEST(BenchCommandTest, TwoRunStudyWritesCsvTableAndOmplLogThatParseBack)
         EXPECT_EQ(row.at("git_revision"), header["git_revision STRING"]);
     }
     EXPECT_EQ(header["Starting at"], started);
+    std::ifstream tableFile(out / "table.md");
+    const std::string tableText((std::istreambuf_iterator<char>(tableFile)), std::istreambuf_iterator<char>());
+    EXPECT_NE(tableText.find("env1_open `" + header["scene_hash STRING"] + "`"), std::string::npos) << tableText;
     EXPECT_EQ(header["scene_hash STRING"].rfind("fnv1a64:", 0), 0u);
     EXPECT_EQ(header["ompl_version STRING"], "1.5.2");
     EXPECT_EQ(common["belief_B-RRT_l2"]["goal_bias"], "0.25");
