@@ -85,7 +85,7 @@ std::vector<std::string> writeOmplLogs(const std::string &dir, const Study &stud
         o << "gbt version " << (origin.gbtVersion.empty() ? "unknown" : origin.gbtVersion) << '\n';
         o << "Experiment " << sanitise(study.name + "_" + s.name) << '\n';
         const std::vector<std::pair<std::string, std::string>> experiment{
-            {"dt REAL", formatNumber(origin.dt, 17)},
+            {"dt REAL", formatNumber(origin.dt)},
             {"git_revision STRING", origin.gitRevision},
             {"ompl_version STRING", std::to_string(OMPL_MAJOR_VERSION) + "." + std::to_string(OMPL_MINOR_VERSION) +
                                         "." + std::to_string(OMPL_PATCH_VERSION)},

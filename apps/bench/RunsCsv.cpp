@@ -103,7 +103,7 @@ std::string csvRow(const Study &study, const RunResult &r)
         layout += (layout.empty() ? "" : " ") + name;
     for (const auto &[name, value] : r.plannerParams)
         params += (params.empty() ? "" : "|") + name + "=" + value;
-    o << ',' << r.started << ',' << csvField(p.scenePath) << ',' << p.sceneHash << ',' << formatNumber(p.dt, 17) << ','
+    o << ',' << r.started << ',' << csvField(p.scenePath) << ',' << p.sceneHash << ',' << formatNumber(p.dt) << ','
       << layout << ',' << csvField(p.gbtVersion) << ',' << csvField(p.gitRevision) << ',' << csvField(params);
     return o.str();
 }
