@@ -5,6 +5,7 @@
 #include "gbt/io/Scene.h"
 #include "gbt/io/SceneExport.h"
 #include "gbt/io/Svg.h"
+#include "gbt/io/Trajectory.h"
 #include "gbt/planning/BeliefProblem.h"
 
 #include <filesystem>
@@ -52,6 +53,8 @@ struct PlanArgs
     std::string out{"plan.json"};
     std::string svg{"plan.svg"};
     std::string exportPath;
+    std::string trajectory;
+    std::string frameId{"map"};
     std::string planner, metric;
     double time{-1.0};
     long long seed{-1};
@@ -79,6 +82,8 @@ int runPlan(const PlanArgs &args)
 
     if (!args.exportPath.empty())
         gbt::io::exportFormat(args.exportPath); // a bad extension is an error before planning
+    if (!args.trajectory.empty())
+        gbt::io::requireTrajectoryPath(args.trajectory);
 
     gbt::planning::BeliefProblem problem(scene);
     std::cerr << "gbt: planning '" << scene.name << "' with " << scene.planner.name << " ("
@@ -103,6 +108,15 @@ int runPlan(const PlanArgs &args)
         }
         else
             std::cerr << "gbt: no SVG for a 3D scene\n";
+    }
+    if (!args.trajectory.empty())
+    {
+        gbt::io::TrajectoryOptions trajectory;
+        trajectory.dt = scene.system.dt;
+        trajectory.workspaceDim = scene.workspaceDim();
+        trajectory.frameId = args.frameId;
+        gbt::io::writeTrajectory(plan, trajectory, args.trajectory);
+        std::cerr << "gbt: wrote the trajectory to " << args.trajectory << '\n';
     }
     if (!args.exportPath.empty())
     {
@@ -129,6 +143,10 @@ Command addPlanCommand(CLI::App &app)
     plan->add_option("--svg", args->svg, "Picture to write (SVG, 2D scenes); empty to skip");
     plan->add_option("--export", args->exportPath,
                      "Export scene and plan for a 3D viewer (.gltf, .glb, .ply, .obj, .dae; 2D at z = 0)");
+    plan->add_option("--trajectory", args->trajectory,
+                     "Trajectory for robot stacks (.csv, or .yaml/.yml shaped like nav_msgs/Path; "
+                     "docs/trajectory-format.md)");
+    plan->add_option("--frame-id", args->frameId, "header.frame_id of the YAML trajectory");
     plan->add_option("--planner", args->planner, "Planner: sst, rrt, est, kpiece1, pdst, ompl_sst, rrbt");
     plan->add_option("--metric", args->metric, "Metric: wasserstein or euclidean");
     plan->add_option("--time", args->time, "Planning time in seconds");

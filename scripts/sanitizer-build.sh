@@ -1,7 +1,8 @@
 # Sourced by scripts/sanitize.sh and scripts/fuzz.sh: configures and builds gbt with clang-14,
 # AddressSanitizer and UndefinedBehaviorSanitizer (Debug, -O1, every finding fatal) and libFuzzer
 # coverage instrumentation, in one build directory that both scripts share, so that CI compiles
-# the instrumented library once. Usage: gbt_sanitizer_build <target>...
+# the instrumented library once (the Python module is off: an instrumented extension would need
+# the sanitizer runtime preloaded into the interpreter). Usage: gbt_sanitizer_build <target>...
 gbt_sanitizer_dir="${GBT_SANITIZER_BUILD_DIR:-build-asan}"
 
 gbt_sanitizer_build()
@@ -11,7 +12,7 @@ gbt_sanitizer_build()
         -DCMAKE_CXX_COMPILER=clang++-14 \
         -DCMAKE_CXX_FLAGS_DEBUG="$flags -fsanitize=fuzzer-no-link" \
         -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
-        -DGBT_BUILD_TESTS=ON -DGBT_BUILD_FUZZERS=ON -DGBT_BUILD_BENCHMARKS=OFF -DGBT_BUILD_EXAMPLES=OFF >/dev/null
+        -DGBT_BUILD_TESTS=ON -DGBT_BUILD_FUZZERS=ON -DGBT_BUILD_BENCHMARKS=OFF -DGBT_BUILD_EXAMPLES=OFF -DGBT_BUILD_PYTHON=OFF >/dev/null
     cmake --build "$gbt_sanitizer_dir" -j"${GBT_JOBS:-2}" --target "$@"
 }
 

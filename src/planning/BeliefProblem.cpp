@@ -319,9 +319,9 @@ void BeliefProblem::setPlanner(const std::string &name)
 }
 
 Plan BeliefProblem::solve(double seconds, const std::function<void(const std::string &)> &progress,
-                          unsigned long long maxIterations)
+                          unsigned long long maxIterations, const std::function<bool()> &stop)
 {
-    return run(seconds, progress, maxIterations, true);
+    return run(seconds, progress, maxIterations, true, stop);
 }
 
 Plan BeliefProblem::resume(double seconds, const std::function<void(const std::string &)> &progress,
@@ -331,7 +331,7 @@ Plan BeliefProblem::resume(double seconds, const std::function<void(const std::s
 }
 
 Plan BeliefProblem::run(double seconds, const std::function<void(const std::string &)> &progress,
-                        unsigned long long maxIterations, bool clearFirst)
+                        unsigned long long maxIterations, bool clearFirst, const std::function<bool()> &stop)
 {
     pdef_->clearSolutionPaths();
     // OMPL's PDST crashes in clear() before setup(): clear only a planner that has run.
@@ -349,7 +349,7 @@ Plan BeliefProblem::run(double seconds, const std::function<void(const std::stri
     ompl::base::PlannerTerminationCondition ptc(
         [&]()
         {
-            if (maxIterations > 0 && calls >= maxIterations)
+            if ((maxIterations > 0 && calls >= maxIterations) || (stop && stop()))
                 return true;
             ++calls;
             const auto now = Clock::now();

@@ -67,9 +67,11 @@ public:
     /// \brief Plans for up to \a seconds and, if \a maxIterations > 0, at most that many planner
     /// iterations (repeatable runs: with a seed set by ompl::RNG::setSeed() before the problem is
     /// built, an iteration-limited run gives the same plan every time). Progress lines go to
-    /// \a progress once a second if set.
+    /// \a progress once a second if set. \a stop (if set) is asked once per planner iteration and
+    /// ends planning when it returns true (e.g. Ctrl-C in the Python module); the plan then holds
+    /// the best path found so far.
     Plan solve(double seconds, const std::function<void(const std::string &)> &progress = {},
-               unsigned long long maxIterations = 0);
+               unsigned long long maxIterations = 0, const std::function<bool()> &stop = {});
     /// \brief Like solve(), but continues from the planner's current tree instead of clearing it
     /// (after BeliefSST::reuseTree(), for online re-planning; other planners keep their own state).
     Plan resume(double seconds, const std::function<void(const std::string &)> &progress = {},
@@ -113,7 +115,7 @@ public:
 private:
     risk::ChanceCheckerPtr makeChanceChecker() const;
     Plan run(double seconds, const std::function<void(const std::string &)> &progress, unsigned long long maxIterations,
-             bool clearFirst);
+             bool clearFirst, const std::function<bool()> &stop = {});
 
     io::Scene scene_;
     std::shared_ptr<belief::BeliefStateSpace> space_;

@@ -1,0 +1,64 @@
+"""The Python module plans exactly what the C++ library plans through the CLI's steps, and the CLI's
+--trajectory file is the module's to_trajectory() text.
+
+`gbt plan` has no iteration limit (a time limit gives machine-dependent plans), so the C++ side is
+gbt_python_reference (tests/python/reference_plan.cpp): the planning steps of `gbt plan` (load,
+seed OMPL with the scene's seed, build the problem, solve) with an iteration limit.
+"""
+
+import json
+
+import numpy as np
+
+import gbt
+from conftest import SCENES, run, tool
+
+# Keys of the plan file that measure the run's time, not its result.
+TIMING_KEYS = ("planning_time", "time_to_first_solution", "cost_history")
+# env2_narrow_passage after 2000 iterations: approximate plans of about 200 steps (0.2 s each).
+ITERATIONS = 2000
+
+
+def without_timing(text):
+    plan = json.loads(text)
+    for key in TIMING_KEYS:
+        plan.pop(key)
+    return plan
+
+
+def test_same_plan_as_the_cli_steps(tmp_path):
+    scene_path = SCENES / "env2_narrow_passage.yaml"
+    for seed in (1, 2):
+        out = tmp_path / f"reference{seed}.json"
+        ref = run([tool("GBT_PYTHON_REFERENCE"), scene_path, ITERATIONS, out, seed])
+        assert ref.returncode == 0, ref.stderr
+        scene = gbt.load_scene(str(scene_path))
+        plan = gbt.Problem(scene, seed=seed).solve(600.0, max_iterations=ITERATIONS)
+        assert plan.iterations == ITERATIONS
+        assert without_timing(plan.to_json()) == without_timing(out.read_text())
+        reference = gbt.load_plan(str(out), scene)
+        np.testing.assert_array_equal(plan.means, reference.means)
+        np.testing.assert_array_equal(plan.collision_bounds, reference.collision_bounds)
+
+
+def test_cli_trajectory_is_the_modules(tmp_path):
+    scene_path = SCENES / "env1_open.yaml"
+    scene = gbt.load_scene(str(scene_path))
+    plan_file, csv, yaml_file = tmp_path / "p.json", tmp_path / "t.csv", tmp_path / "t.yaml"
+    for trajectory, extra in ((csv, []), (yaml_file, ["--frame-id", "odom"])):
+        cli = run([tool("GBT_CLI"), "plan", scene_path, "--time", "0.3", "-q", "--svg", "", "--out", plan_file,
+                   "--trajectory", trajectory] + extra)
+        assert cli.returncode in (0, 3), cli.stderr
+        assert f"wrote the trajectory to {trajectory}" in cli.stderr
+        plan = gbt.load_plan(str(plan_file), scene)
+        fmt = "csv" if trajectory.suffix == ".csv" else "yaml"
+        frame = "odom" if extra else "map"
+        assert trajectory.read_text() == plan.to_trajectory(fmt, frame_id=frame)
+
+
+def test_cli_refuses_a_bad_trajectory_name_before_planning(tmp_path):
+    cli = run([tool("GBT_CLI"), "plan", SCENES / "env1_open.yaml", "--out", "", "--svg", "",
+               "--trajectory", tmp_path / "t.txt"])
+    assert cli.returncode == 2
+    assert "unknown extension '.txt' (use .csv, .yaml or .yml)" in cli.stderr
+    assert "planning" not in cli.stderr

@@ -1,0 +1,99 @@
+"""gbt.Scene: loading, editing in code, errors with the CLI's message and key."""
+
+import numpy as np
+import pytest
+
+import gbt
+from conftest import SCENES, run, tool
+
+
+def test_load_scene_fields(env1):
+    assert env1.name == "env1_open"
+    assert env1.workspace_dim == 2
+    np.testing.assert_array_equal(env1.workspace_lower, [0, 0])
+    np.testing.assert_array_equal(env1.workspace_upper, [100, 100])
+    np.testing.assert_array_equal(env1.start_mean, [10, 10])
+    np.testing.assert_array_equal(env1.start_covariance, 5 * np.eye(2))
+    assert env1.system.model == "single_integrator"
+    assert env1.system.dt == pytest.approx(0.1)
+    assert env1.system.state_dim == 2 and env1.system.control_dim == 2
+    assert env1.goal.kind == gbt.Region.Kind.BALL
+    assert env1.p_safe == pytest.approx(0.95)
+    assert env1.checker == "sum_of_bounds"
+    assert env1.risk == "per_step"
+    assert env1.planner.name == "sst" and env1.planner.seed == 1
+    np.testing.assert_array_equal(env1.planner.lambda_max, [20, 20])
+    assert len(env1.obstacles) == 0
+
+
+def test_edit_in_code(env1):
+    scene = env1.copy()
+    scene.obstacles.append(gbt.Obstacle.box([40, 40], [60, 60]))
+    scene.obstacles.append(gbt.Obstacle.polygon([[20, 70], [30, 70], [25, 80]]))
+    scene.measurement_regions.append(gbt.MeasurementRegion(gbt.Region.box([0, 0], [30, 30]), 0.1 * np.eye(2)))
+    scene.planner.seed = 7
+    scene.planner.name = "rrt"
+    scene.start_mean = [12.0, 11.0]
+    scene.risk = "path"
+    assert len(scene.obstacles) == 2 and len(env1.obstacles) == 0  # copy() is deep
+    assert scene.obstacles[0].region.contains([50, 50])
+    assert not scene.obstacles[0].region.contains([30, 50])
+    assert scene.measurement_regions[0].region.describe().startswith("box")
+    assert scene.planner.seed == 7 and scene.planner.name == "rrt"
+    np.testing.assert_array_equal(scene.start_mean, [12, 11])
+    assert scene.risk == "path"
+    with pytest.raises(ValueError, match="unknown risk allocation 'x'"):
+        scene.risk = "x"
+
+
+def test_scene_built_in_code_plans(env1):
+    """A scene edited in code (an obstacle on the straight line) plans around the obstacle."""
+    scene = env1.copy()
+    scene.obstacles.append(gbt.Obstacle.box([45, 45], [55, 55]))
+    plan = gbt.Problem(scene).solve(60.0, max_iterations=3000)
+    assert plan.solved
+    inside = np.all((plan.means >= 45) & (plan.means <= 55), axis=1)
+    assert not inside.any()
+
+
+BAD = """
+name: bad
+workspace: {bounds: [[0, 10], [0, 10]]}
+system: {model: single_integrator, dt: 0.1, process_noise: 0.01, feedback_gain: 5, control_bounds: [-1, 1]}
+start: {mean: [1, 1], covariance: 0.1}
+goal: {box: {min: [8, 8], max: [9, 9]}}
+planner: {nme: sst}
+"""
+
+
+def test_bad_key_raises_scene_error_like_the_cli(tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text(BAD)
+    with pytest.raises(gbt.SceneError) as error:
+        gbt.load_scene(str(path))
+    assert isinstance(error.value, ValueError)
+    assert error.value.key == "planner.nme"
+    assert error.value.reason == "unknown key"
+    assert str(error.value) == f"{path}: planner.nme: unknown key"
+    cli = run([tool("GBT_CLI"), "plan", path, "--out", "", "--svg", ""])
+    assert cli.returncode == 2
+    assert cli.stderr.strip() == f"gbt: error: {error.value}"
+
+
+def test_parse_scene_names_origin():
+    with pytest.raises(gbt.SceneError) as error:
+        gbt.parse_scene(BAD, "inline.yaml")
+    assert str(error.value).startswith("inline.yaml: planner.nme")
+
+
+def test_missing_file():
+    with pytest.raises(gbt.SceneError, match="no_such.yaml"):
+        gbt.load_scene(str(SCENES / "no_such.yaml"))
+
+
+def test_start_violating_the_constraint_names_start(env1):
+    scene = env1.copy()
+    scene.obstacles.append(gbt.Obstacle.box([5, 5], [15, 15]))  # the start mean is inside
+    with pytest.raises(gbt.SceneError) as error:
+        gbt.Problem(scene)
+    assert error.value.key == "start"
