@@ -41,7 +41,8 @@ def test_csv(env1_plan):
 
 
 def test_yaml_is_a_nav_msgs_path(env1_plan):
-    doc = yaml.safe_load(env1_plan.to_trajectory("yaml", frame_id="odom"))
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's parser when there is one
+    doc = yaml.load(env1_plan.to_trajectory("yaml", frame_id="odom"), Loader=loader)
     assert doc["header"]["frame_id"] == "odom"
     assert doc["dt"] == pytest.approx(0.1)
     poses = doc["poses"]
