@@ -62,3 +62,19 @@ def test_cli_refuses_a_bad_trajectory_name_before_planning(tmp_path):
     assert cli.returncode == 2
     assert "unknown extension '.txt' (use .csv, .yaml or .yml)" in cli.stderr
     assert "planning" not in cli.stderr
+
+
+def test_check_table_is_the_clis(tmp_path):
+    """gbt.check and `gbt check --csv` compute the same table (sim::compareCheckers and the CLI's
+    own copy of that algorithm); only the time per check differs."""
+    scene_path = SCENES / "env3_block.yaml"
+    csv = tmp_path / "check.csv"
+    cli = run([tool("GBT_CLI"), "check", scene_path, "--samples", 8, "--mc-samples", 2000, "--seed", 2, "--csv", csv])
+    assert cli.returncode == 0, cli.stderr
+    expected = np.genfromtxt(csv, delimiter=",", names=True, dtype=None, encoding="utf-8")
+    table = gbt.check(gbt.load_scene(str(scene_path)), samples=8, mc_samples=2000, seed=2)
+    assert list(table["checker"]) == list(expected["checker"])
+    for column in ("beliefs", "ratio_beliefs", "unsound"):
+        np.testing.assert_array_equal(table[column], expected[column], err_msg=column)
+    for column in ("mean_bound", "mean_mc", "mean_ratio", "median_ratio"):  # the CSV has 10 digits
+        np.testing.assert_allclose(table[column], expected[column], rtol=1e-9, err_msg=column)
