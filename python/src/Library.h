@@ -21,6 +21,7 @@ class Planning
 public:
     /// \brief Builds the problem of \a scene; seeds OMPL with scene.planner.seed first if it is
     /// positive (as `gbt plan` does), so that an iteration-limited run repeats the CLI's.
+    /// \throws io::SceneError naming the key if a size of the scene (edited in code) is wrong.
     explicit Planning(const io::Scene &scene);
     ~Planning();
     /// \brief Plans (see planning::BeliefProblem::solve()).

@@ -97,3 +97,22 @@ def test_start_violating_the_constraint_names_start(env1):
     with pytest.raises(gbt.SceneError) as error:
         gbt.Problem(scene)
     assert error.value.key == "start"
+
+
+@pytest.mark.parametrize("edit, key", [
+    (lambda s: setattr(s, "start_mean", [10.0, 10.0, 1.0]), "start.mean"),
+    (lambda s: setattr(s, "start_covariance", np.eye(3)), "start.covariance"),
+    (lambda s: setattr(s.system, "A", np.eye(3)), "system"),
+    (lambda s: setattr(s, "control_upper", [1.0]), "system.control_bounds"),
+    (lambda s: setattr(s, "goal", gbt.Region.ball([90, 90, 0], 10)), "goal"),
+    (lambda s: s.obstacles.append(gbt.Obstacle.box([1, 2, 3], [4, 5, 6])), "obstacles[0]"),
+    (lambda s: s.measurement_regions.append(gbt.MeasurementRegion(gbt.Region.box([0, 0], [5, 5]), np.eye(3))),
+     "measurement_regions[0].noise"),
+])
+def test_wrong_sizes_in_code_name_the_key(env1, edit, key):
+    """A scene edited in code with a wrong size is refused with the key, never planned."""
+    scene = env1.copy()
+    edit(scene)
+    with pytest.raises(gbt.SceneError) as error:
+        gbt.Problem(scene)
+    assert error.value.key == key
