@@ -1,8 +1,8 @@
 /// \file Module.h
 /// \brief The Python module gbt._gbt (docs/python.md): what its binding files share.
 ///
-/// Every call into the planning library goes through the functions of Library.h, so that a change
-/// of the library's API touches that file only.
+/// Planning, simulation and checker comparison go through Library.h (one file to adapt when the
+/// planning API changes); the scene, plan-file and trajectory I/O of io/ are bound directly.
 #pragma once
 
 #include "gbt/io/Scene.h"
