@@ -6,6 +6,7 @@
 #include "gbt/io/Scene.h"
 #include "gbt/io/SceneExport.h"
 #include "gbt/io/Svg.h"
+#include "gbt/io/Trajectory.h"
 #include "gbt/planning/BeliefProblem.h"
 
 #include <cmath>
@@ -55,6 +56,8 @@ struct PlanArgs
     std::string out{"plan.json"};
     std::string svg{"plan.svg"};
     std::string exportPath;
+    std::string trajectory;
+    std::string frameId{"map"};
     std::string planner, metric, checker;
     double time{-1.0};
     long long seed{-1};
@@ -93,6 +96,11 @@ void validate(const PlanArgs &args)
     {
         gbt::io::exportFormat(args.exportPath); // a bad extension is an error before planning
         requireWritable("--export", args.exportPath);
+    }
+    if (!args.trajectory.empty())
+    {
+        gbt::io::requireTrajectoryPath(args.trajectory);
+        requireWritable("--trajectory", args.trajectory);
     }
 }
 
@@ -143,6 +151,15 @@ int runPlan(const PlanArgs &args)
         else
             std::cerr << "gbt: no SVG for a 3D scene\n";
     }
+    if (!args.trajectory.empty())
+    {
+        gbt::io::TrajectoryOptions trajectory;
+        trajectory.dt = scene.system.dt;
+        trajectory.workspaceDim = scene.workspaceDim();
+        trajectory.frameId = args.frameId;
+        gbt::io::writeTrajectory(plan, trajectory, args.trajectory);
+        std::cerr << "gbt: wrote the trajectory to " << args.trajectory << '\n';
+    }
     if (!args.exportPath.empty())
     {
         const std::vector<std::string> files = gbt::io::writeSceneExport(scene, &plan, args.exportPath);
@@ -168,6 +185,10 @@ Command addPlanCommand(CLI::App &app)
     plan->add_option("--svg", args->svg, "Picture to write (SVG, 2D scenes); empty to skip");
     plan->add_option("--export", args->exportPath,
                      "Export scene and plan for a 3D viewer (.gltf, .glb, .ply, .obj, .dae; 2D at z = 0)");
+    plan->add_option("--trajectory", args->trajectory,
+                     "Trajectory for robot stacks (.csv, or .yaml/.yml shaped like nav_msgs/Path; "
+                     "docs/trajectory-format.md)");
+    plan->add_option("--frame-id", args->frameId, "header.frame_id of the YAML trajectory");
     plan->add_option("--planner", args->planner,
                      "Override the scene's planner (planner.name): " + joinNames(plannerNameList()));
     plan->add_option("--metric", args->metric,
