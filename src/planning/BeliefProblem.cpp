@@ -107,10 +107,10 @@ std::vector<geometry::ConvexPolytope> inflatedObstacleParts(const io::Scene &sce
     return parts;
 }
 
-risk::ObstacleSetPtr sceneObstacles(const io::Scene &scene)
+geometry::ObstacleSetPtr sceneObstacles(const io::Scene &scene)
 {
     std::vector<geometry::ConvexPolytope> parts;
-    std::vector<risk::ClosedMesh> closed;
+    std::vector<geometry::ClosedMesh> closed;
     for (std::size_t k = 0; k < scene.obstacles.size(); ++k)
     {
         const io::ObstacleSpec &obstacle = scene.obstacles[k];
@@ -158,7 +158,7 @@ risk::ObstacleSetPtr sceneObstacles(const io::Scene &scene)
             throw io::SceneError(scene.sourcePath, "obstacles[" + std::to_string(k) + "]", e.what());
         }
     }
-    return std::make_shared<risk::ObstacleSet>(std::move(parts), scene.workspaceDim(), std::move(closed));
+    return std::make_shared<geometry::ObstacleSet>(std::move(parts), scene.workspaceDim(), std::move(closed));
 }
 
 BeliefProblem::BeliefProblem(const io::Scene &scene) : scene_(scene)
@@ -319,8 +319,11 @@ void BeliefProblem::setPlanner(const std::string &name)
     }
     if (scene_.pathRisk)
     {
+        const auto &registry = plannerRegistry();
+        const bool tracks = std::any_of(registry.begin(), registry.end(),
+                                        [&](const PlannerInfo &p) { return p.name == name && p.tracksPathRisk; });
         auto *sst = dynamic_cast<BeliefSST *>(planner_.get());
-        if (sst == nullptr)
+        if (!tracks || sst == nullptr)
             throw io::SceneError(scene_.sourcePath, "chance.risk",
                                  "path-wise risk needs a planner that tracks the risk along a branch (sst), not '" +
                                      name + "'");
@@ -331,9 +334,9 @@ void BeliefProblem::setPlanner(const std::string &name)
 }
 
 Plan BeliefProblem::solve(double seconds, const std::function<void(const std::string &)> &progress,
-                          unsigned long long maxIterations)
+                          unsigned long long maxIterations, const std::function<bool()> &stop)
 {
-    return run(seconds, progress, maxIterations, true);
+    return run(seconds, progress, maxIterations, true, stop);
 }
 
 Plan BeliefProblem::resume(double seconds, const std::function<void(const std::string &)> &progress,
@@ -343,7 +346,7 @@ Plan BeliefProblem::resume(double seconds, const std::function<void(const std::s
 }
 
 Plan BeliefProblem::run(double seconds, const std::function<void(const std::string &)> &progress,
-                        unsigned long long maxIterations, bool clearFirst)
+                        unsigned long long maxIterations, bool clearFirst, const std::function<bool()> &stop)
 {
     pdef_->clearSolutionPaths();
     // OMPL's PDST crashes in clear() before setup(): clear only a planner that has run.
@@ -361,7 +364,7 @@ Plan BeliefProblem::run(double seconds, const std::function<void(const std::stri
     ompl::base::PlannerTerminationCondition ptc(
         [&]()
         {
-            if (maxIterations > 0 && calls >= maxIterations)
+            if ((maxIterations > 0 && calls >= maxIterations) || (stop && stop()))
                 return true;
             ++calls;
             const auto now = Clock::now();
