@@ -41,10 +41,10 @@ double boxDistance(const geometry::ConvexPolytope &p, const risk::WorkspaceVecto
     return std::sqrt(s);
 }
 
-std::vector<CheckedBelief> sampleBeliefs(const io::Scene &scene, const risk::ObstacleSetPtr &obstaclesPtr,
+std::vector<CheckedBelief> sampleBeliefs(const io::Scene &scene, const geometry::ObstacleSetPtr &obstaclesPtr,
                                          const CheckerComparisonOptions &options)
 {
-    const risk::ObstacleSet &obstacles = *obstaclesPtr;
+    const geometry::ObstacleSet &obstacles = *obstaclesPtr;
     const unsigned d = scene.workspaceDim();
     belief::CovarianceSamplingOptions cov;
     Eigen::VectorXd lambdaMax = scene.planner.lambdaMax;
@@ -136,7 +136,7 @@ CheckerComparison compareCheckers(const io::Scene &scene, const planning::Plan *
     if (options.mcSamples == 0)
         throw std::invalid_argument("mc_samples must be positive");
     const double delta = 1.0 - scene.pSafe;
-    const risk::ObstacleSetPtr obstacles = planning::sceneObstacles(scene);
+    const geometry::ObstacleSetPtr obstacles = planning::sceneObstacles(scene);
 
     CheckerComparison result;
     result.beliefs = sampleBeliefs(scene, obstacles, options);
