@@ -23,8 +23,12 @@ namespace
 {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
+using gbt::belief::canonicalMetricName;
 using gbt::belief::EuclideanMetric;
 using gbt::belief::makeMetric;
+using gbt::belief::MetricInfo;
+using gbt::belief::metricNamesAndAliases;
+using gbt::belief::metricRegistry;
 using gbt::belief::WassersteinMetric;
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();

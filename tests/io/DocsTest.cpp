@@ -255,7 +255,7 @@ TEST(DocsTest, EveryModelHasAnExampleScene)
     std::set<std::string> models;
     for (const fs::path &file : yamlFiles(sourceDir() / "examples" / "scenes"))
         models.insert(YAML::LoadFile(file.string())["system"]["model"].Scalar());
-    const std::vector<std::string> registered = io::modelNames();
+    const std::vector<std::string> registered = gbt::io::modelNames();
     EXPECT_EQ(models, std::set<std::string>(registered.begin(), registered.end()));
 }
 

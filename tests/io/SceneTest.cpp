@@ -287,12 +287,12 @@ TEST(SceneTest, EveryModelDeclaresItsStateLayout)
         if (s.system.model == "double_integrator" || s.system.model == "linearized_unicycle")
             EXPECT_EQ(s.stateLayout[s.workspaceDim()], "vx");
     }
-    for (const ModelInfo &info : modelRegistry())
+    for (const gbt::io::ModelInfo &info : gbt::io::modelRegistry())
     {
         EXPECT_FALSE(info.description.empty()) << info.name;
         EXPECT_TRUE(seen.count(info.name)) << info.name << " has no example scene";
     }
-    EXPECT_EQ(modelNames(),
+    EXPECT_EQ(gbt::io::modelNames(),
               (std::vector<std::string>{"single_integrator", "double_integrator", "linearized_unicycle", "linear"}));
 }
 

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 #include <ompl/control/spaces/RealVectorControlSpace.h>
+#include <string>
 
 namespace gbt::planning
 {
@@ -38,7 +39,9 @@ TEST(PlannerFactory, EveryRegisteredNameBuildsAPlanner)
         EXPECT_FALSE(info.description.empty());
         const ompl::base::PlannerPtr p = makePlanner(info.name, si, config);
         ASSERT_TRUE(p);
-        EXPECT_EQ(p->params().getParamValue("goal_bias").substr(0, 3), "0.2");
+        std::string goalBias;
+        ASSERT_TRUE(p->params().getParam("goal_bias", goalBias));
+        EXPECT_DOUBLE_EQ(std::stod(goalBias), 0.2);
     }
 }
 
