@@ -7,7 +7,7 @@ namespace gbt::fuzz
 std::string checkPlan(const std::uint8_t *data, std::size_t size)
 {
     const std::string text(reinterpret_cast<const char *>(data), size);
-    planning::Plan plan;
+    problem::Plan plan;
     try
     {
         plan = io::planFromJson(text);

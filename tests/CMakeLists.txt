@@ -33,3 +33,10 @@ add_test(NAME InstalledPackageConsumer
     -DITERATIONS=5000
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/ConsumerTest.cmake)
 set_tests_properties(InstalledPackageConsumer PROPERTIES TIMEOUT 300)
+
+# The module dependency graph (include/gbt/<module>, src/<module>): no cycle, and io and planning
+# independent of each other in both directions except planning's scene entry point
+# (planning/BeliefProblem.h still takes an io::Scene).
+add_test(NAME ModuleGraph
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} "-DFORBIDDEN=io>planning"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/modules/ModuleGraph.cmake)

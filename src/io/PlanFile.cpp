@@ -297,10 +297,10 @@ std::string shape(const Eigen::MatrixXd &m)
     return std::to_string(m.rows()) + "x" + std::to_string(m.cols());
 }
 
-planning::PlanState stateFromJson(const Json &j, const std::string &key)
+problem::PlanState stateFromJson(const Json &j, const std::string &key)
 {
     object(j, key);
-    planning::PlanState s;
+    problem::PlanState s;
     s.step = unsignedInt(member(j, key, "step"), join(key, "step"));
     s.mean = vector(member(j, key, "mean"), join(key, "mean"));
     s.sigma = matrix(member(j, key, "sigma"), join(key, "sigma"));
@@ -334,10 +334,10 @@ planning::PlanState stateFromJson(const Json &j, const std::string &key)
     return s;
 }
 
-planning::PlanControl controlFromJson(const Json &j, const std::string &key)
+problem::PlanControl controlFromJson(const Json &j, const std::string &key)
 {
     object(j, key);
-    planning::PlanControl c;
+    problem::PlanControl c;
     c.u = vector(member(j, key, "u"), join(key, "u"));
     c.steps = unsignedInt(member(j, key, "steps"), join(key, "steps"));
     return c;
@@ -349,7 +349,7 @@ std::string fileError(const std::string &what, const std::string &path)
 }
 } // namespace
 
-std::string planToJson(const planning::Plan &plan)
+std::string planToJson(const problem::Plan &plan)
 {
     Json j;
     j["format_version"] = kFormatVersion;
@@ -371,7 +371,7 @@ std::string planToJson(const planning::Plan &plan)
     Json states = Json::array();
     for (std::size_t i = 0; i < plan.states.size(); ++i)
     {
-        const planning::PlanState &s = plan.states[i];
+        const problem::PlanState &s = plan.states[i];
         const std::string key = indexed("states", i);
         Json js;
         js["step"] = s.step;
@@ -397,7 +397,7 @@ std::string planToJson(const planning::Plan &plan)
     Json controls = Json::array();
     for (std::size_t i = 0; i < plan.controls.size(); ++i)
     {
-        const planning::PlanControl &c = plan.controls[i];
+        const problem::PlanControl &c = plan.controls[i];
         Json jc;
         jc["u"] = vectorToJson(c.u, indexed("controls", i) + ".u");
         jc["steps"] = c.steps;
@@ -424,7 +424,7 @@ std::string planToJson(const planning::Plan &plan)
     return out.str();
 }
 
-planning::Plan planFromJson(const std::string &json)
+problem::Plan planFromJson(const std::string &json)
 {
     Json j;
     try
@@ -447,7 +447,7 @@ planning::Plan planFromJson(const std::string &json)
                                   " is newer than this gbt reads (" + std::to_string(kFormatVersion) + ")");
     }
 
-    planning::Plan plan;
+    problem::Plan plan;
     plan.scene = string(member(j, "", "scene"), "scene");
     plan.planner = string(member(j, "", "planner"), "planner");
     plan.metric = string(member(j, "", "metric"), "metric");
@@ -536,7 +536,7 @@ planning::Plan planFromJson(const std::string &json)
     return plan;
 }
 
-void writePlan(const planning::Plan &plan, const std::string &path)
+void writePlan(const problem::Plan &plan, const std::string &path)
 {
     const std::string text = planToJson(plan);
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
@@ -552,7 +552,7 @@ void writePlan(const planning::Plan &plan, const std::string &path)
     }
 }
 
-planning::Plan readPlan(const std::string &path)
+problem::Plan readPlan(const std::string &path)
 {
     std::ifstream in(path, std::ios::binary);
     if (!in)

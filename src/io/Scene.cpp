@@ -1,10 +1,9 @@
 /// \file Scene.cpp
 /// \brief The scene file parser (format: docs/scene-format.md): yaml-cpp in, a validated Scene out.
 #include "gbt/io/Scene.h"
-#include "gbt/planning/PlannerFactory.h"
-
 #include "gbt/belief/BeliefMetric.h"
 #include "gbt/model/LinearizedUnicycle.h"
+#include "gbt/problem/PlannerSettings.h"
 #include "gbt/risk/ChanceChecker.h"
 #include "gbt/util/Names.h"
 
@@ -975,7 +974,7 @@ private:
         if (node["name"].IsDefined())
         {
             const std::string name = string(node["name"], "planner.name");
-            const auto &planners = planning::plannerNames();
+            const auto &planners = problem::plannerNames();
             if (std::find(planners.begin(), planners.end(), name) == planners.end())
                 fail("planner.name", "unknown planner '" + name + "' (expected " + listOf(planners) + ")");
             ps.name = name;

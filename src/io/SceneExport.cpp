@@ -263,7 +263,7 @@ void writeMeshes(const std::vector<ExportMesh> &input, const std::string &path)
         throw std::runtime_error("export: cannot write " + path + ": " + exporter.GetErrorString());
 }
 
-void writeSceneExport(const Scene &scene, const planning::Plan *plan, const std::string &path,
+void writeSceneExport(const Scene &scene, const problem::Plan *plan, const std::string &path,
                       const ExportOptions &options)
 {
     if (!(options.sigmaScale > 0.0) || options.pathRadius < 0.0)
@@ -304,7 +304,7 @@ void writeSceneExport(const Scene &scene, const planning::Plan *plan, const std:
         for (std::size_t e = 0; e < count; ++e)
         {
             const std::size_t k = count == 1 ? 0 : e * (T - 1) / (count - 1);
-            const planning::PlanState &s = plan->states[k];
+            const problem::PlanState &s = plan->states[k];
             const Eigen::MatrixXd P = (s.sigma + s.lambda).topLeftCorner(d, d);
             Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (P + P.transpose()));
             Eigen::Matrix3d A = Eigen::Matrix3d::Zero();

@@ -225,7 +225,7 @@ struct LegendItem
     std::string label;
 };
 
-std::vector<LegendItem> legendItems(const planning::Plan *plan, const SvgOptions &options)
+std::vector<LegendItem> legendItems(const problem::Plan *plan, const SvgOptions &options)
 {
     const std::string box = "<rect class=\"legend\" x=\"0\" y=\"0\" width=\"18\" height=\"12\" ";
     std::vector<LegendItem> items{
@@ -290,7 +290,7 @@ int layoutLegend(const std::vector<LegendItem> &items, double width, double top,
     return items.empty() ? 0 : row + 1;
 }
 
-std::string title(const Scene &scene, const planning::Plan *plan)
+std::string title(const Scene &scene, const problem::Plan *plan)
 {
     std::string name = scene.name.empty() && plan != nullptr ? plan->scene : scene.name;
     if (name.empty())
@@ -307,11 +307,11 @@ std::string title(const Scene &scene, const planning::Plan *plan)
            "  |  p_safe " + value(plan->pSafe) + "  |  " + status;
 }
 
-void checkPlan(const planning::Plan &plan)
+void checkPlan(const problem::Plan &plan)
 {
     for (std::size_t i = 0; i < plan.states.size(); ++i)
     {
-        const planning::PlanState &s = plan.states[i];
+        const problem::PlanState &s = plan.states[i];
         if (s.mean.size() < 2 || s.sigma.rows() < 2 || s.sigma.cols() < 2 || s.lambda.rows() != s.sigma.rows() ||
             s.lambda.cols() != s.sigma.cols())
         {
@@ -323,7 +323,7 @@ void checkPlan(const planning::Plan &plan)
 }
 } // namespace
 
-std::string sceneToSvg(const Scene &scene, const planning::Plan *plan, const SvgOptions &options)
+std::string sceneToSvg(const Scene &scene, const problem::Plan *plan, const SvgOptions &options)
 {
     if (scene.workspaceDim() != 2 || scene.workspaceUpper.size() != 2)
     {
@@ -455,7 +455,7 @@ std::string sceneToSvg(const Scene &scene, const planning::Plan *plan, const Svg
             {
                 if (i % options.ellipseEvery == 0 || i + 1 == n)
                 {
-                    const planning::PlanState &s = plan->states[i];
+                    const problem::PlanState &s = plan->states[i];
                     drawEllipse(out, f, s.mean.head<2>(), positionBlock(s.sigma + s.lambda), "belief", style);
                 }
             }
@@ -512,7 +512,7 @@ std::string sceneToSvg(const Scene &scene, const planning::Plan *plan, const Svg
     return out.str();
 }
 
-void writeSvg(const Scene &scene, const planning::Plan *plan, const std::string &path, const SvgOptions &options)
+void writeSvg(const Scene &scene, const problem::Plan *plan, const std::string &path, const SvgOptions &options)
 {
     const std::string svg = sceneToSvg(scene, plan, options);
     std::ofstream out(path, std::ios::binary | std::ios::trunc);

@@ -293,13 +293,9 @@ void BeliefProblem::setStartBelief(const ompl::base::State *belief)
 
 void BeliefProblem::setPlanner(const std::string &name)
 {
-    PlannerConfig config;
-    config.goalBias = scene_.planner.goalBias;
-    config.selectionRadius = scene_.planner.selectionRadius;
-    config.pruningRadius = scene_.planner.pruningRadius;
     try
     {
-        planner_ = makePlanner(name, si_, config);
+        planner_ = makePlanner(name, si_, scene_.planner);
     }
     catch (const std::invalid_argument &e)
     {

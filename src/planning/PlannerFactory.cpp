@@ -4,6 +4,7 @@
 #include "gbt/planning/RRBT.h"
 #include "gbt/util/Names.h"
 
+#include <map>
 #include <ompl/control/planners/est/EST.h>
 #include <ompl/control/planners/kpiece/KPIECE1.h>
 #include <ompl/control/planners/pdst/PDST.h>
@@ -38,28 +39,32 @@ template <typename P> ompl::base::PlannerPtr sst(const SiPtr &si, const PlannerC
 
 const std::vector<PlannerInfo> &plannerRegistry()
 {
-    static const std::vector<PlannerInfo> registry{
-        {"sst", "gbt's belief-SST (belief-A, Ho, Sunberg and Lahijanian 2022)", true, sst<BeliefSST>},
-        {"rrt", "OMPL's control RRT", false, withGoalBias<ompl::control::RRT>},
-        {"est", "OMPL's control EST", false, withGoalBias<ompl::control::EST>},
-        {"kpiece1", "OMPL's control KPIECE1", false, withGoalBias<ompl::control::KPIECE1>},
-        {"pdst", "OMPL's control PDST", false, withGoalBias<ompl::control::PDST>},
-        {"ompl_sst", "OMPL 1.5.2's control SST (its pruning never removes a node; for comparison)", false,
-         sst<ompl::control::SST>},
-        {"rrbt", "the Rapidly-exploring Random Belief Tree baseline (Bry and Roy 2011)", false, withGoalBias<RRBT>}};
+    using Factory = ompl::base::PlannerPtr (*)(const SiPtr &, const PlannerConfig &);
+    static const std::map<std::string, Factory> factories{{"sst", sst<BeliefSST>},
+                                                          {"rrt", withGoalBias<ompl::control::RRT>},
+                                                          {"est", withGoalBias<ompl::control::EST>},
+                                                          {"kpiece1", withGoalBias<ompl::control::KPIECE1>},
+                                                          {"pdst", withGoalBias<ompl::control::PDST>},
+                                                          {"ompl_sst", sst<ompl::control::SST>},
+                                                          {"rrbt", withGoalBias<RRBT>}};
+    static const std::vector<PlannerInfo> registry = []
+    {
+        std::vector<PlannerInfo> out;
+        for (const problem::PlannerName &p : problem::plannerCatalog())
+        {
+            const auto f = factories.find(p.name);
+            if (f == factories.end())
+                throw std::logic_error("planner '" + p.name + "' of the catalogue has no factory");
+            out.push_back({p.name, p.description, p.tracksPathRisk, f->second});
+        }
+        return out;
+    }();
     return registry;
 }
 
 const std::vector<std::string> &plannerNames()
 {
-    static const std::vector<std::string> names = []
-    {
-        std::vector<std::string> out;
-        for (const PlannerInfo &p : plannerRegistry())
-            out.push_back(p.name);
-        return out;
-    }();
-    return names;
+    return problem::plannerNames();
 }
 
 ompl::base::PlannerPtr makePlanner(const std::string &name, const ompl::control::SpaceInformationPtr &si,

@@ -13,9 +13,9 @@
 
 namespace
 {
-using gbt::planning::Plan;
-using gbt::planning::PlanControl;
-using gbt::planning::PlanState;
+using gbt::problem::Plan;
+using gbt::problem::PlanControl;
+using gbt::problem::PlanState;
 
 /// A plan with 3 states (n = 2), two controls (1 + 1 steps) and numbers that do not print
 /// exactly in a short decimal form.

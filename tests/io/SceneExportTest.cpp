@@ -43,12 +43,12 @@ void collect(const aiScene *s, const aiNode *n, std::map<std::string, std::pair<
         collect(s, n->mChildren[c], out);
 }
 
-planning::Plan straightPlan(unsigned states)
+problem::Plan straightPlan(unsigned states)
 {
-    planning::Plan plan;
+    problem::Plan plan;
     for (unsigned k = 0; k < states; ++k)
     {
-        planning::PlanState s;
+        problem::PlanState s;
         s.step = k;
         s.mean = Eigen::VectorXd::Zero(6);
         s.mean.head(3) = Eigen::Vector3d(5.0 + 10.0 * k, 5.0, 20.0);
@@ -64,7 +64,7 @@ TEST(SceneExportTest, GltfHoldsOneNamedNodePerItemWithBounds)
 {
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
     const Scene scene = loadScene(std::string(GBT_SOURCE_DIR) + "/examples/scenes/uav3d_forest.yaml");
-    const planning::Plan plan = straightPlan(5);
+    const problem::Plan plan = straightPlan(5);
     for (const std::string ext : {".gltf", ".glb", ".dae"})
     {
         const fs::path out = tempFile("forest" + ext);

@@ -39,9 +39,9 @@ gbt::io::Scene makeScene()
 }
 
 /// A straight plan of \a n states from the start, with a rotated covariance at the last state.
-gbt::planning::Plan makePlan(unsigned n)
+gbt::problem::Plan makePlan(unsigned n)
 {
-    gbt::planning::Plan plan;
+    gbt::problem::Plan plan;
     plan.scene = "svg";
     plan.planner = "sst";
     plan.cost = 113.137;
@@ -49,7 +49,7 @@ gbt::planning::Plan makePlan(unsigned n)
     plan.solved = plan.exact = true;
     for (unsigned k = 0; k < n; ++k)
     {
-        gbt::planning::PlanState s;
+        gbt::problem::PlanState s;
         s.step = k;
         const double t = n > 1 ? static_cast<double>(k) / (n - 1) : 0.0;
         s.mean = Eigen::Vector2d(10.0 + 80.0 * t, 10.0 + 80.0 * t);
@@ -208,7 +208,7 @@ TEST(Svg, ObstacleRectsAreFlippedAndScaled)
 TEST(Svg, PlanPathTreeAndEllipses)
 {
     const gbt::io::Scene scene = makeScene();
-    const gbt::planning::Plan plan = makePlan(12);
+    const gbt::problem::Plan plan = makePlan(12);
     gbt::io::SvgOptions options;
     options.ellipseEvery = 5;
     const std::string svg = gbt::io::sceneToSvg(scene, &plan, options);
@@ -233,7 +233,7 @@ TEST(Svg, PlanPathTreeAndEllipses)
     EXPECT_EQ(count(gbt::io::sceneToSvg(scene, &plan, options), "<ellipse class=\"belief\""), 12u);
     options.ellipseEvery = 11;
     EXPECT_EQ(count(gbt::io::sceneToSvg(scene, &plan, options), "<ellipse class=\"belief\""), 2u);
-    const gbt::planning::Plan plan11 = makePlan(11);
+    const gbt::problem::Plan plan11 = makePlan(11);
     options.ellipseEvery = 5;
     EXPECT_EQ(count(gbt::io::sceneToSvg(scene, &plan11, options), "<ellipse class=\"belief\""), 3u);
 
@@ -244,7 +244,7 @@ TEST(Svg, PlanPathTreeAndEllipses)
 TEST(Svg, EllipseIsTwoSigmaOfThePositionCovariance)
 {
     gbt::io::Scene scene = makeScene();
-    gbt::planning::Plan plan = makePlan(3);
+    gbt::problem::Plan plan = makePlan(3);
     // A 4D state (position, velocity): only the top-left block counts.
     for (auto &s : plan.states)
     {
@@ -290,7 +290,7 @@ TEST(Svg, ThreeDimensionalSceneThrows)
 TEST(Svg, WriteSvgWritesTheFile)
 {
     const auto path = std::filesystem::temp_directory_path() / ("gbt-svg-" + std::to_string(::getpid()) + ".svg");
-    const gbt::planning::Plan plan = makePlan(4);
+    const gbt::problem::Plan plan = makePlan(4);
     gbt::io::writeSvg(makeScene(), &plan, path.string());
     std::ifstream in(path);
     std::stringstream text;

@@ -7,6 +7,7 @@
 #include "gbt/geometry/Region.h"
 #include "gbt/model/LinearSystem.h"
 #include "gbt/model/MeasurementModel.h"
+#include "gbt/problem/PlannerSettings.h"
 #include "gbt/risk/ChanceChecker.h"
 
 #include <Eigen/Core>
@@ -36,30 +37,8 @@ private:
     std::string reason_;
 };
 
-/// \brief Planner settings of a scene (all overridable on the command line).
-struct PlannerSettings
-{
-    /// \brief Planner name: "sst" (gbt's belief-SST), "rrt", "est", "kpiece1", "pdst".
-    std::string name{"sst"};
-    /// \brief Belief metric: "wasserstein" or "euclidean".
-    std::string metric{"wasserstein"};
-    /// \brief Planning time limit in seconds.
-    double time{10.0};
-    /// \brief Random seed.
-    std::uint32_t seed{1};
-    /// \brief Probability of sampling inside the goal.
-    double goalBias{0.05};
-    /// \brief Probability p_bias of sampling the low-uncertainty covariance.
-    double samplingBias{0.0};
-    /// \brief lambda_low: the eigenvalue sampled with probability p_bias.
-    double lambdaLow{0.5};
-    /// \brief lambda_max per state dimension; empty means "auto" (derived from the scene).
-    Eigen::VectorXd lambdaMax;
-    /// \brief SST selection radius (belief metric units).
-    double selectionRadius{5.0};
-    /// \brief SST pruning radius (belief metric units).
-    double pruningRadius{1.0};
-};
+/// \brief Planner settings of a scene (problem::PlannerSettings, where the defaults live).
+using PlannerSettings = problem::PlannerSettings;
 
 /// \brief An obstacle of the scene file: a box or polygon region, or a mesh file (3D scenes: its convex
 /// decomposition; 2D scenes: the convex partition of its footprint on the plane).

@@ -6,7 +6,7 @@
 #include "gbt/geometry/ConvexPolytope.h"
 #include "gbt/geometry/TriangleMesh.h"
 #include "gbt/io/Scene.h"
-#include "gbt/planning/Plan.h"
+#include "gbt/problem/Plan.h"
 
 #include <Eigen/Core>
 #include <string>
@@ -56,6 +56,6 @@ geometry::TriangleMesh polytopeMesh(const geometry::ConvexPolytope &part);
 /// obstacle (meshes as loaded, regions as their convex parts), per measurement region, the goal,
 /// the path of means as a tube and 2-sigma ellipsoids of P = Sigma + Lambda at a subset of steps
 /// (see ExportOptions). Format by extension as in writeMeshes().
-void writeSceneExport(const Scene &scene, const planning::Plan *plan, const std::string &path,
+void writeSceneExport(const Scene &scene, const problem::Plan *plan, const std::string &path,
                       const ExportOptions &options = {});
 } // namespace gbt::io

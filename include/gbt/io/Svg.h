@@ -3,7 +3,7 @@
 #pragma once
 
 #include "gbt/io/Scene.h"
-#include "gbt/planning/Plan.h"
+#include "gbt/problem/Plan.h"
 
 #include <string>
 #include <vector>
@@ -26,7 +26,7 @@ struct SvgOptions
 /// \brief SVG of a 2D scene: workspace bounds, measurement regions, obstacles (raw and inflated
 /// parts), goal, start, tree, path and 2-sigma ellipses of the position covariance along it.
 /// \throws std::invalid_argument for a 3D scene.
-std::string sceneToSvg(const Scene &scene, const planning::Plan *plan, const SvgOptions &options = {});
+std::string sceneToSvg(const Scene &scene, const problem::Plan *plan, const SvgOptions &options = {});
 /// \brief Writes sceneToSvg() to \a path. \throws std::runtime_error if it cannot be written.
-void writeSvg(const Scene &scene, const planning::Plan *plan, const std::string &path, const SvgOptions &options = {});
+void writeSvg(const Scene &scene, const problem::Plan *plan, const std::string &path, const SvgOptions &options = {});
 } // namespace gbt::io

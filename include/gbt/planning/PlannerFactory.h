@@ -2,6 +2,8 @@
 /// \brief Belief planners by name: gbt's belief-SST and OMPL's own control planners.
 #pragma once
 
+#include "gbt/problem/PlannerSettings.h"
+
 #include <functional>
 #include <ompl/base/Planner.h>
 #include <ompl/control/SpaceInformation.h>
@@ -10,19 +12,13 @@
 
 namespace gbt::planning
 {
-/// \brief Settings passed to the planner (each planner uses the ones it has).
-struct PlannerConfig
-{
-    /// \brief Probability of sampling the goal (all planners that support a goal bias).
-    double goalBias{0.05};
-    /// \brief SST selection radius (metric units).
-    double selectionRadius{5.0};
-    /// \brief SST pruning radius (metric units).
-    double pruningRadius{1.0};
-};
+/// \brief Settings passed to the planner (each planner uses the ones it has): the problem's
+/// planner settings, with their defaults.
+using PlannerConfig = problem::PlannerSettings;
 
-/// \brief A planner of the registry (plannerRegistry()): the single list that the scene parser
-/// (planner.name), the CLI help, the studies and the planner tests use.
+/// \brief A planner of the registry (plannerRegistry()): the catalogue entry (problem::plannerCatalog(),
+/// the single list that the scene parser, the CLI help, the studies and the planner tests use) with
+/// its factory.
 struct PlannerInfo
 {
     /// \brief Name used in scene files (planner.name) and on the command line.

@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-namespace gbt::planning
+namespace gbt::problem
 {
 /// \brief One propagation step of the plan.
 struct PlanState
@@ -109,4 +109,4 @@ struct Plan
     /// \brief The tree's edges (for pictures; not written to the plan file).
     std::vector<TreeEdge> tree;
 };
-} // namespace gbt::planning
+} // namespace gbt::problem

@@ -1,0 +1,55 @@
+/// \file PlannerSettings.h
+/// \brief The planner settings of a problem with their defaults (the one place they are defined),
+/// and the catalogue of planner names that the scene parser, the CLI and the planner factory share.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace gbt::problem
+{
+/// \brief Planner settings (scene section planner; all overridable on the command line). Each
+/// planner uses the ones it has.
+struct PlannerSettings
+{
+    /// \brief Planner name (plannerNames()); default "sst", gbt's belief-SST.
+    std::string name{"sst"};
+    /// \brief Belief metric (belief::metricNames()): "wasserstein" or "euclidean".
+    std::string metric{"wasserstein"};
+    /// \brief Planning time limit in seconds.
+    double time{10.0};
+    /// \brief Random seed.
+    std::uint32_t seed{1};
+    /// \brief Probability of sampling inside the goal.
+    double goalBias{0.05};
+    /// \brief Probability p_bias of sampling the low-uncertainty covariance.
+    double samplingBias{0.0};
+    /// \brief lambda_low: the eigenvalue sampled with probability p_bias.
+    double lambdaLow{0.5};
+    /// \brief lambda_max per state dimension; empty means "auto" (derived from the problem).
+    Eigen::VectorXd lambdaMax;
+    /// \brief SST selection radius (belief metric units).
+    double selectionRadius{5.0};
+    /// \brief SST pruning radius (belief metric units).
+    double pruningRadius{1.0};
+};
+
+/// \brief A planner of the catalogue: what the scene parser and the help texts know of it (its
+/// factory is planning::plannerRegistry(), keyed by these names).
+struct PlannerName
+{
+    /// \brief Name used in scene files (planner.name) and on the command line.
+    std::string name;
+    /// \brief One line for help texts.
+    std::string description;
+    /// \brief True if it tracks the risk spent along a branch, as path-wise risk (chance.risk: path) needs.
+    bool tracksPathRisk{false};
+};
+
+/// \brief Every planner; the first one is the default of planner.name (PlannerSettings::name).
+const std::vector<PlannerName> &plannerCatalog();
+/// \brief The names of plannerCatalog(), in its order.
+const std::vector<std::string> &plannerNames();
+} // namespace gbt::problem
