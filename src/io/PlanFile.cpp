@@ -298,10 +298,10 @@ std::string shape(const Eigen::MatrixXd &m)
     return std::to_string(m.rows()) + "x" + std::to_string(m.cols());
 }
 
-planning::PlanState stateFromJson(const Json &j, const std::string &key)
+problem::PlanState stateFromJson(const Json &j, const std::string &key)
 {
     object(j, key);
-    planning::PlanState s;
+    problem::PlanState s;
     s.step = unsignedInt(member(j, key, "step"), join(key, "step"));
     s.mean = vector(member(j, key, "mean"), join(key, "mean"));
     s.sigma = matrix(member(j, key, "sigma"), join(key, "sigma"));
@@ -335,17 +335,17 @@ planning::PlanState stateFromJson(const Json &j, const std::string &key)
     return s;
 }
 
-planning::PlanControl controlFromJson(const Json &j, const std::string &key)
+problem::PlanControl controlFromJson(const Json &j, const std::string &key)
 {
     object(j, key);
-    planning::PlanControl c;
+    problem::PlanControl c;
     c.u = vector(member(j, key, "u"), join(key, "u"));
     c.steps = unsignedInt(member(j, key, "steps"), join(key, "steps"));
     return c;
 }
 
 /// \brief "exact" (a solution), "approximate" (a path that is not one) or "none" (no path).
-std::string planStatus(const planning::Plan &plan)
+std::string planStatus(const problem::Plan &plan)
 {
     return plan.exact ? "exact" : plan.solved ? "approximate" : "none";
 }
@@ -373,7 +373,7 @@ std::string fileError(const std::string &what, const std::string &path)
 }
 } // namespace
 
-std::string planToJson(const planning::Plan &plan, const Provenance *provenance)
+std::string planToJson(const problem::Plan &plan, const Provenance *provenance)
 {
     Json j;
     j["format_version"] = kFormatVersion;
@@ -407,7 +407,7 @@ std::string planToJson(const planning::Plan &plan, const Provenance *provenance)
     Json states = Json::array();
     for (std::size_t i = 0; i < plan.states.size(); ++i)
     {
-        const planning::PlanState &s = plan.states[i];
+        const problem::PlanState &s = plan.states[i];
         const std::string key = indexed("states", i);
         Json js;
         js["step"] = s.step;
@@ -433,7 +433,7 @@ std::string planToJson(const planning::Plan &plan, const Provenance *provenance)
     Json controls = Json::array();
     for (std::size_t i = 0; i < plan.controls.size(); ++i)
     {
-        const planning::PlanControl &c = plan.controls[i];
+        const problem::PlanControl &c = plan.controls[i];
         Json jc;
         jc["u"] = vectorToJson(c.u, indexed("controls", i) + ".u");
         jc["steps"] = c.steps;
@@ -460,7 +460,7 @@ std::string planToJson(const planning::Plan &plan, const Provenance *provenance)
     return out.str();
 }
 
-planning::Plan planFromJson(const std::string &json, Provenance *provenance)
+problem::Plan planFromJson(const std::string &json, Provenance *provenance)
 {
     Json j;
     try
@@ -487,7 +487,7 @@ planning::Plan planFromJson(const std::string &json, Provenance *provenance)
         *provenance =
             j.contains("provenance") && !j["provenance"].is_null() ? provenanceFromJson(j["provenance"]) : Provenance{};
 
-    planning::Plan plan;
+    problem::Plan plan;
     plan.scene = string(member(j, "", "scene"), "scene");
     plan.planner = string(member(j, "", "planner"), "planner");
     plan.metric = string(member(j, "", "metric"), "metric");
@@ -589,7 +589,7 @@ planning::Plan planFromJson(const std::string &json, Provenance *provenance)
     return plan;
 }
 
-void writePlan(const planning::Plan &plan, const std::string &path, const Provenance *provenance)
+void writePlan(const problem::Plan &plan, const std::string &path, const Provenance *provenance)
 {
     const std::string text = planToJson(plan, provenance);
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
@@ -605,7 +605,7 @@ void writePlan(const planning::Plan &plan, const std::string &path, const Proven
     }
 }
 
-planning::Plan readPlan(const std::string &path, Provenance *provenance)
+problem::Plan readPlan(const std::string &path, Provenance *provenance)
 {
     std::ifstream in(path, std::ios::binary);
     if (!in)

@@ -94,7 +94,7 @@ void writeStamp(std::ostream &out, double t, const std::string &indent)
 }
 } // namespace
 
-std::vector<TrajectoryPoint> planTrajectory(const planning::Plan &plan, const TrajectoryOptions &options)
+std::vector<TrajectoryPoint> planTrajectory(const problem::Plan &plan, const TrajectoryOptions &options)
 {
     if (!(options.dt > 0.0) || !std::isfinite(options.dt))
         throw std::invalid_argument("trajectory: dt must be positive (got " + std::to_string(options.dt) + ")");
@@ -138,7 +138,7 @@ std::vector<TrajectoryPoint> planTrajectory(const planning::Plan &plan, const Tr
     return out;
 }
 
-std::string trajectoryCsv(const planning::Plan &plan, const TrajectoryOptions &options)
+std::string trajectoryCsv(const problem::Plan &plan, const TrajectoryOptions &options)
 {
     const std::vector<TrajectoryPoint> points = planTrajectory(plan, options);
     const Eigen::Index n = points.empty() ? 0 : points.front().state.size();
@@ -173,7 +173,7 @@ std::string trajectoryCsv(const planning::Plan &plan, const TrajectoryOptions &o
     return out.str();
 }
 
-std::string trajectoryYaml(const planning::Plan &plan, const TrajectoryOptions &options)
+std::string trajectoryYaml(const problem::Plan &plan, const TrajectoryOptions &options)
 {
     const std::vector<TrajectoryPoint> points = planTrajectory(plan, options);
     const std::string frame = quoted(options.frameId);
@@ -210,7 +210,7 @@ void requireTrajectoryPath(const std::string &path)
                                     "' (use .csv, .yaml or .yml)");
 }
 
-void writeTrajectory(const planning::Plan &plan, const TrajectoryOptions &options, const std::string &path)
+void writeTrajectory(const problem::Plan &plan, const TrajectoryOptions &options, const std::string &path)
 {
     requireTrajectoryPath(path);
     const std::string text =
