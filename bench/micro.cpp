@@ -614,3 +614,97 @@ void BM_NearestBelief_Grid(benchmark::State &state)
 }
 BENCHMARK(BM_NearestBelief_Grid)->ArgNames({"nodes", "within1"})->Args({10000, 0})->Args({100000, 0})->Args({10000, 1});
 } // namespace
+
+namespace
+{
+/// A belief space of dimension n over a [0,100]^2 x [0,30] workspace (n = 2: the first two axes;
+/// n = 6: position then velocity in [-5, 5]), W2, as the 2D, 3D and 6D planner scenes.
+std::shared_ptr<belief::BeliefStateSpace> sceneLikeSpace(unsigned n)
+{
+    const unsigned d = std::min(n, 3u);
+    auto space = std::make_shared<belief::BeliefStateSpace>(n, d, belief::makeMetric("wasserstein"));
+    ompl::base::RealVectorBounds b(n);
+    for (unsigned i = 0; i < n; ++i)
+    {
+        b.low[i] = i < d ? 0.0 : -5.0;
+        b.high[i] = i < d ? (i < 2 ? 100.0 : 30.0) : 5.0;
+    }
+    space->setBounds(b);
+    return space;
+}
+
+/// \a count beliefs of \a space: means uniform in the bounds, Sigma with eigenvalues in
+/// [sLo, sHi], Lambda in [0.001, lHi] (lHi = 0: Lambda = 0, as a sample).
+std::vector<ompl::base::State *> sceneLikeBeliefs(const belief::BeliefStateSpace &space, std::size_t count, double sLo,
+                                                  double sHi, double lHi, std::uint64_t seed)
+{
+    std::mt19937_64 rng(seed);
+    const unsigned n = space.stateDim();
+    const auto &b = space.getBounds();
+    const Eigen::VectorXd lo = Eigen::Map<const Eigen::VectorXd>(b.low.data(), n);
+    const Eigen::VectorXd hi = Eigen::Map<const Eigen::VectorXd>(b.high.data(), n);
+    std::vector<ompl::base::State *> states(count);
+    for (auto &s : states)
+    {
+        s = space.allocState();
+        auto *v = s->as<belief::BeliefStateSpace::StateType>();
+        Eigen::Map<Eigen::VectorXd>(v->mean(), n) = bench::randomInBox(rng, lo, hi);
+        Eigen::Map<Eigen::MatrixXd>(v->sigma(n), n, n) = bench::randomSpd(rng, n, sLo, sHi);
+        Eigen::Map<Eigen::MatrixXd>(v->lambda(n), n, n) =
+            lHi > 0.0 ? bench::randomSpd(rng, n, 0.001, lHi) : Eigen::MatrixXd::Zero(n, n);
+    }
+    return states;
+}
+
+/// belief::BeliefNeighbors queries as belief-SST makes them, per state dimension n = state.range(0)
+/// (2, 3, 6) over 20 000 tree-like beliefs (Sigma eigenvalues 0.01..1, Lambda 0.001..0.5) of
+/// sceneLikeSpace(n): query state.range(1) = 0: bestWithin(5) by cost (the selection) falling back
+/// to nearest() as the planner does, with sample-like queries (Sigma eigenvalues 0.1..5, Lambda 0);
+/// 1: nearestWithin(1) (the witness search, index with cells of 1) with tree-like queries.
+/// distances_per_query: exact metric evaluations per query.
+void BM_BeliefNeighbors(benchmark::State &state)
+{
+    const auto n = static_cast<unsigned>(state.range(0));
+    const bool witness = state.range(1) == 1;
+    auto space = sceneLikeSpace(n);
+    const auto nodes = sceneLikeBeliefs(*space, 20000, 0.01, 1.0, 0.5, 81);
+    std::vector<double> cost(nodes.size());
+    std::mt19937_64 rng(82);
+    for (auto &c : cost)
+        c = std::uniform_real_distribution<double>(0.0, 300.0)(rng);
+    belief::BeliefNeighbors<std::size_t> index(space.get(), witness ? 1.0 : 5.0);
+    for (std::size_t k = 0; k < nodes.size(); ++k)
+        index.add(k, nodes[k]);
+    const auto queries = witness ? sceneLikeBeliefs(*space, kInputs, 0.01, 1.0, 0.5, 83)
+                                 : sceneLikeBeliefs(*space, kInputs, 0.1, 5.0, 0.0, 83);
+    const auto evaluations0 = index.distanceEvaluations();
+    std::size_t i = 0;
+    for (auto _ : state)
+    {
+        std::size_t r = 0;
+        double d = 0.0;
+        const ompl::base::State *q = queries[i++ & kMask];
+        if (witness)
+            index.nearestWithin(q, 1.0, r, d);
+        else if (!index.bestWithin(
+                     q, 5.0, [&](std::size_t a, std::size_t b) { return cost[a] < cost[b]; }, r))
+            index.nearest(q, r);
+        benchmark::DoNotOptimize(r);
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+    state.counters["distances_per_query"] = static_cast<double>(index.distanceEvaluations() - evaluations0) /
+                                            static_cast<double>(std::max<std::int64_t>(1, state.iterations()));
+    for (auto *s : nodes)
+        space->freeState(s);
+    for (auto *s : queries)
+        space->freeState(s);
+}
+BENCHMARK(BM_BeliefNeighbors)
+    ->ArgNames({"n", "witness"})
+    ->Args({2, 0})
+    ->Args({3, 0})
+    ->Args({6, 0})
+    ->Args({2, 1})
+    ->Args({3, 1})
+    ->Args({6, 1});
+} // namespace

@@ -153,6 +153,8 @@ void BM_BeliefSST_Scene(benchmark::State &state)
         state.counters["iterations_per_cpu_s"] = iterations / cpu;
         state.counters["tree_size"] = static_cast<double>(plan.treeSize);
         state.counters["distances_per_iteration"] = static_cast<double>(sst->distanceEvaluations()) / iterations;
+        state.counters["active_nodes"] = static_cast<double>(sst->activeSize());
+        state.counters["witnesses"] = static_cast<double>(sst->witnessCount());
         state.counters["heap_bytes_per_node"] = (static_cast<double>(heap1) - static_cast<double>(heap0)) /
                                                 static_cast<double>(std::max<std::size_t>(1, plan.treeSize));
         state.counters["exact"] = plan.exact ? 1.0 : 0.0;

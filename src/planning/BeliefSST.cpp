@@ -148,6 +148,11 @@ std::size_t BeliefSST::activeSize() const
     return activeCount_;
 }
 
+std::size_t BeliefSST::witnessCount() const
+{
+    return witnesses_ ? witnesses_->size() : 0;
+}
+
 unsigned long long BeliefSST::distanceEvaluations() const
 {
     return (nn_ ? nn_->distanceEvaluations() : 0) + (witnesses_ ? witnesses_->distanceEvaluations() : 0);

@@ -128,6 +128,8 @@ public:
     std::size_t treeSize() const override { return treeSize_; }
     /// \brief Number of active nodes.
     std::size_t activeSize() const;
+    /// \brief Number of witnesses (pruning representatives' regions).
+    std::size_t witnessCount() const;
     /// \brief Exact metric evaluations by the node and witness searches since setup() (diagnostics).
     unsigned long long distanceEvaluations() const;
 
