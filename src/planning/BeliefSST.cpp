@@ -27,13 +27,24 @@ struct BeliefSST::Motion
     double sigmaTrace{0.0}; // tr Sigma of the state (estimation error; witness dominance only)
     double totalTrace{0.0}; // tr (Sigma + Lambda) of the state (certain selection only)
     bool inactive{false};
-    std::size_t index{0};    // position in allMotions_
-    std::uint32_t handle{0}; // in nn_ while active
+    std::size_t index{0};         // position in allMotions_
+    std::uint32_t handle{0};      // in nn_ while active
+    Witness *sharedWith{nullptr}; // the witness whose position is this node's state (see Witness)
+};
+
+struct BeliefSST::ActiveRef
+{
+    Motion *motion{nullptr};
+    double cost{0.0};
+    double totalTrace{0.0};
 };
 
 struct BeliefSST::Witness
 {
+    // The witness's position: the state of the node that created it, shared while that node lives
+    // (stateOwner; nodes' states never change while witnesses exist), owned by the witness after.
     ompl::base::State *state{nullptr};
+    Motion *stateOwner{nullptr};
     // The representatives: one node (the cheapest) under cost-only pruning; under Sigma dominance
     // the nodes no other representative dominates in (cost, tr Sigma).
     std::vector<Motion *> reps;
@@ -111,8 +122,8 @@ void BeliefSST::setup()
     if (space == nullptr)
         throw ompl::Exception(getName(), "needs a BeliefStateSpace");
     if (!nn_ || nn_->size() == 0)
-        nn_ =
-            std::make_unique<belief::BeliefNeighbors<Motion *>>(space, selectionRadius_ > 0.0 ? selectionRadius_ : 1.0);
+        nn_ = std::make_unique<belief::BeliefNeighbors<ActiveRef>>(space,
+                                                                   selectionRadius_ > 0.0 ? selectionRadius_ : 1.0);
     if (!witnesses_ || witnesses_->size() == 0)
         witnesses_ =
             std::make_unique<belief::BeliefNeighbors<Witness *>>(space, pruningRadius_ > 0.0 ? pruningRadius_ : 1.0);
@@ -162,18 +173,19 @@ BeliefSST::Motion *BeliefSST::selectNode(const ompl::base::State *sample)
 {
     // Best-near selection: the cheapest active node within delta_BN, else the nearest one. nn_
     // holds the active nodes only.
-    Motion *best = nullptr;
+    ActiveRef best;
     if (certainSelection_ > 0.0 && rng_.uniform01() < certainSelection_)
     {
         if (nn_->bestWithin(
                 sample, selectionRadius_,
-                [](const Motion *a, const Motion *b) { return a->totalTrace < b->totalTrace; }, best))
-            return best;
+                [](const ActiveRef &a, const ActiveRef &b) { return a.totalTrace < b.totalTrace; }, best))
+            return best.motion;
     }
     else if (nn_->bestWithin(
-                 sample, selectionRadius_, [](const Motion *a, const Motion *b) { return a->cost < b->cost; }, best))
-        return best;
-    return nn_->nearest(sample, best) ? best : nullptr;
+                 sample, selectionRadius_, [](const ActiveRef &a, const ActiveRef &b) { return a.cost < b.cost; },
+                 best))
+        return best.motion;
+    return nn_->nearest(sample, best) ? best.motion : nullptr;
 }
 
 double BeliefSST::sigmaTrace(const ompl::base::State *state) const
@@ -200,7 +212,7 @@ void BeliefSST::addActive(Motion *m)
     for (unsigned i = 0; i < n; ++i)
         m->totalTrace += L[i * (n + 1)];
     m->inactive = false;
-    m->handle = nn_->add(m, m->state);
+    m->handle = nn_->add(ActiveRef{m, m->cost, m->totalTrace}, m->state);
     ++activeCount_;
 }
 
@@ -219,7 +231,10 @@ void BeliefSST::freeWitnesses()
     witnesses_->list(ws);
     for (Witness *w : ws)
     {
-        si_->freeState(w->state);
+        if (w->stateOwner != nullptr)
+            w->stateOwner->sharedWith = nullptr;
+        else
+            si_->freeState(w->state);
         delete w;
     }
     witnesses_->clear();
@@ -227,7 +242,10 @@ void BeliefSST::freeWitnesses()
 
 void BeliefSST::freeMotion(Motion *m)
 {
-    si_->freeState(m->state);
+    if (m->sharedWith != nullptr)
+        m->sharedWith->stateOwner = nullptr; // the witness keeps the state
+    else
+        si_->freeState(m->state);
     if (m->control != nullptr)
         siC_->freeControl(m->control);
     delete m;
@@ -241,7 +259,9 @@ BeliefSST::Witness *BeliefSST::findWitness(Motion *node)
     if (witnesses_->nearestWithin(node->state, pruningRadius_, closest, dist))
         return closest;
     auto *w = new Witness();
-    w->state = si_->cloneState(node->state);
+    w->state = node->state;
+    w->stateOwner = node;
+    node->sharedWith = w;
     witnesses_->add(w, w->state);
     return w;
 }
@@ -533,6 +553,9 @@ BeliefSST::TreeReuseReport BeliefSST::reuseTree(const ompl::base::State *current
     else if (anchor != nullptr)
         rootChildren = children[anchor->index];
 
+    // The witnesses go first: they share the states that the re-propagation below rewrites.
+    freeWitnesses();
+
     // Re-propagate breadth-first from the new root; a child that fails is dropped with its subtree.
     const double stepSize = siC_->getPropagationStepSize();
     const unsigned d = si_->getStateSpace()->as<belief::BeliefStateSpace>()->workspaceDim();
@@ -582,7 +605,6 @@ BeliefSST::TreeReuseReport BeliefSST::reuseTree(const ompl::base::State *current
     for (Motion *m : allMotions_)
         if (keep[m->index] == 0)
             freeMotion(m);
-    freeWitnesses();
     nn_->clear();
 
     // The kept nodes in cost order: the cheapest in each witness region is its representative.

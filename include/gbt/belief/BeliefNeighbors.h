@@ -7,7 +7,9 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 namespace gbt::belief
@@ -38,6 +40,15 @@ public:
     void range(const double *k, double r, unsigned *lo, unsigned *hi) const;
     /// \brief Cell index of the coordinates c (gridDim() values).
     std::size_t index(const unsigned *c) const;
+    /// \brief Squared distance from x to cell \a c's extent along gridded \a axis (0 inside; the
+    /// border cells extend to infinity outwards).
+    double gapSquared(unsigned axis, unsigned c, double x) const
+    {
+        const double a = low_[axis] + h_ * c, b = a + h_;
+        const double below = c > 0 ? a - x : 0.0, above = c + 1 < count_[axis] ? x - b : 0.0;
+        const double gap = below > 0.0 ? below : (above > 0.0 ? above : 0.0);
+        return gap * gap;
+    }
 
 private:
     unsigned coordinate(unsigned axis, double x) const;
@@ -50,12 +61,18 @@ private:
 };
 
 /// \brief Items of type T (pointers in practice) at beliefs of a BeliefStateSpace, with exact
-/// queries under the space's distance(): a query enumerates the cells within its radius, skips an
-/// item whose key is farther than the radius (or than the best distance so far), and evaluates
-/// distance() only for the rest, so the results equal those of a linear scan. Insertion and removal
-/// are O(1). Not thread-safe for writes; queries only count distance evaluations (diagnostics).
+/// queries under the space's distance(): a query enumerates the cells whose box lies within its
+/// radius of the query's key, skips an item whose key is farther than the radius (or than the best
+/// distance so far), and evaluates distance() only for the rest, so the results equal those of a
+/// linear scan. Each cell stores its items' values and keys contiguously, so a query reads one
+/// block of memory per cell: a T that carries what the queries' orders compare (a node pointer
+/// with its cost, say) needs no pointer chasing. T must be trivially copyable. Insertion and
+/// removal are O(1). Not thread-safe for writes; queries only count distance evaluations
+/// (diagnostics).
 template <typename T> class BeliefNeighbors
 {
+    static_assert(std::is_trivially_copyable_v<T>, "BeliefNeighbors stores its values by bytes");
+
 public:
     /// \brief Handle of an item, valid until remove() or clear().
     using Handle = std::uint32_t;
@@ -63,7 +80,7 @@ public:
     /// \brief An empty index for beliefs of \a space with cells of side at least \a cellSize: the
     /// radius the queries mostly use is a good choice.
     BeliefNeighbors(const BeliefStateSpace *space, double cellSize)
-      : space_(space), layout_(space, cellSize), kd_(space->keyDim()), cells_(layout_.cells())
+      : space_(space), layout_(space, cellSize), kd_(space->keyDim()), stride_(kKeyAt + kd_), cells_(layout_.cells())
     {
     }
 
@@ -75,7 +92,6 @@ public:
         {
             h = static_cast<Handle>(items_.size());
             items_.emplace_back();
-            keys_.resize(keys_.size() + kd_);
         }
         else
         {
@@ -85,13 +101,17 @@ public:
         Item &it = items_[h];
         it.value = value;
         it.state = state;
-        double *k = keys_.data() + std::size_t(h) * kd_;
+        double k[kMaxStateDim + 1];
         if (kd_ > 0)
             space_->key(state, k);
         it.cell = static_cast<std::uint32_t>(layout_.cellOf(k));
         auto &cell = cells_[it.cell];
-        it.slot = static_cast<std::uint32_t>(cell.size());
-        cell.push_back(h);
+        it.slot = static_cast<std::uint32_t>(cell.size() / stride_);
+        cell.resize(cell.size() + stride_);
+        double *e = cell.data() + cell.size() - stride_;
+        e[0] = static_cast<double>(h); // exact: handles are below 2^32
+        std::memcpy(e + 1, &value, sizeof(T));
+        std::copy(k, k + kd_, e + kKeyAt);
         it.used = true;
         ++size_;
         return h;
@@ -102,10 +122,13 @@ public:
     {
         Item &it = items_[h];
         auto &cell = cells_[it.cell];
-        const Handle last = cell.back();
-        cell[it.slot] = last;
-        items_[last].slot = it.slot;
-        cell.pop_back();
+        const std::size_t lastSlot = cell.size() / stride_ - 1;
+        if (it.slot != lastSlot)
+        {
+            std::copy(cell.begin() + lastSlot * stride_, cell.end(), cell.begin() + std::size_t(it.slot) * stride_);
+            items_[static_cast<Handle>(cell[std::size_t(it.slot) * stride_])].slot = it.slot;
+        }
+        cell.resize(lastSlot * stride_);
         it.used = false;
         free_.push_back(h);
         --size_;
@@ -117,7 +140,6 @@ public:
         for (auto &c : cells_)
             c.clear();
         items_.clear();
-        keys_.clear();
         free_.clear();
         size_ = 0;
     }
@@ -141,34 +163,33 @@ public:
         if (kd_ > 0)
             space_->key(query, q);
         double best = r;
-        bool found = false;
-        forCells(q, r,
-                 [&](Handle h)
-                 {
-                     if (keyDistanceSquared(q, h) > best * best)
-                         return;
-                     const double d = exact(query, h);
-                     if (d <= best)
-                     {
-                         best = d;
-                         out = items_[h].value;
-                         found = true;
-                     }
-                 });
+        const bool found = scanNearest(query, q, r, best, out);
         dist = best;
         return found;
     }
 
-    /// \brief The item nearest to \a query (searches with a doubling radius); false if empty.
+    /// \brief The item nearest to \a query (searches with a doubling radius, and once some item's
+    /// distance D is known, within D); false if empty.
     bool nearest(const ompl::base::State *query, T &out) const
     {
         if (size_ == 0)
             return false;
-        double dist = 0.0;
+        double q[kMaxStateDim + 1];
+        if (kd_ > 0)
+            space_->key(query, q);
+        double best = std::numeric_limits<double>::infinity();
         for (double r = layout_.cellSize(); r < kWholeGrid * layout_.cellSize(); r *= 2.0)
-            if (nearestWithin(query, r, out, dist))
+        {
+            // Every item within r has been seen: the best so far is the nearest if within r;
+            // otherwise the nearest is within the best distance so far, one last scan.
+            scanNearest(query, q, r, best, out);
+            if (best <= r)
                 return true;
-        return nearestWithin(query, std::numeric_limits<double>::infinity(), out, dist);
+            if (best < std::numeric_limits<double>::infinity())
+                break;
+        }
+        scanNearest(query, q, best, best, out);
+        return true;
     }
 
     /// \brief Among the items within distance \a r of \a query (inclusive), the first one in the
@@ -180,15 +201,17 @@ public:
         if (kd_ > 0)
             space_->key(query, q);
         bool found = false;
+        const double r2 = r * r;
         forCells(q, r,
-                 [&](Handle h)
+                 [&](const double *e)
                  {
-                     const T &v = items_[h].value;
+                     T v;
+                     std::memcpy(static_cast<void *>(&v), e + 1, sizeof(T));
                      if (found && !better(v, out))
                          return;
-                     if (keyDistanceSquared(q, h) > r * r)
+                     if (keyDistanceSquared(q, e + kKeyAt) > r2)
                          return;
-                     if (exact(query, h) <= r)
+                     if (exact(query, static_cast<Handle>(e[0])) <= r)
                      {
                          out = v;
                          found = true;
@@ -203,6 +226,8 @@ public:
 private:
     /// Radii beyond this many cell sides cover any grid of at most kMaxCells cells.
     static constexpr double kWholeGrid = 2.0 * static_cast<double>(BeliefGridLayout::kMaxCells);
+    /// A cell entry: the handle (as a double), the value's bytes, then the key.
+    static constexpr std::size_t kKeyAt = 1 + (sizeof(T) + sizeof(double) - 1) / sizeof(double);
 
     struct Item
     {
@@ -213,9 +238,30 @@ private:
         bool used{false};
     };
 
-    double keyDistanceSquared(const double *q, Handle h) const
+    /// Scans the cells within \a r of key \a q for an item nearer than \a best (in/out, which
+    /// also bounds the search); true if one was found (into \a out).
+    bool scanNearest(const ompl::base::State *query, const double *q, double r, double &best, T &out) const
     {
-        const double *k = keys_.data() + std::size_t(h) * kd_;
+        bool found = false;
+        forCells(q, r,
+                 [&](const double *e)
+                 {
+                     if (keyDistanceSquared(q, e + kKeyAt) > best * best)
+                         return;
+                     const Handle h = static_cast<Handle>(e[0]);
+                     const double d = exact(query, h);
+                     if (d <= best)
+                     {
+                         best = d;
+                         out = items_[h].value;
+                         found = true;
+                     }
+                 });
+        return found;
+    }
+
+    double keyDistanceSquared(const double *q, const double *k) const
+    {
         double s = 0.0;
         for (unsigned i = 0; i < kd_; ++i)
             s += (q[i] - k[i]) * (q[i] - k[i]);
@@ -228,24 +274,43 @@ private:
         return space_->distance(query, items_[h].state);
     }
 
+    /// Calls f(entry) for the items of every cell that lies within \a r of key \a q in the
+    /// gridded axes (border cells extend to infinity outwards).
     template <class F> void forCells(const double *q, double r, F &&f) const
     {
         unsigned lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
         layout_.range(q, r, lo, hi);
+        const unsigned g = layout_.gridDim();
+        const double r2 = r * r;
         unsigned c[3];
         for (c[2] = lo[2]; c[2] <= hi[2]; ++c[2])
+        {
+            const double d2 = g > 2 ? layout_.gapSquared(2, c[2], q[2]) : 0.0;
+            if (d2 > r2)
+                continue;
             for (c[1] = lo[1]; c[1] <= hi[1]; ++c[1])
+            {
+                const double d1 = d2 + (g > 1 ? layout_.gapSquared(1, c[1], q[1]) : 0.0);
+                if (d1 > r2)
+                    continue;
                 for (c[0] = lo[0]; c[0] <= hi[0]; ++c[0])
-                    for (Handle h : cells_[layout_.index(c)])
-                        f(h);
+                {
+                    if (d1 + (g > 0 ? layout_.gapSquared(0, c[0], q[0]) : 0.0) > r2)
+                        continue;
+                    const auto &cell = cells_[layout_.index(c)];
+                    for (std::size_t e = 0; e < cell.size(); e += stride_)
+                        f(cell.data() + e);
+                }
+            }
+        }
     }
 
     const BeliefStateSpace *space_;
     BeliefGridLayout layout_;
     unsigned kd_;
-    std::vector<std::vector<Handle>> cells_;
+    std::size_t stride_; // doubles per cell entry
+    std::vector<std::vector<double>> cells_;
     std::vector<Item> items_;
-    std::vector<double> keys_; // kd_ values per handle
     std::vector<Handle> free_;
     std::size_t size_{0};
     mutable unsigned long long evaluations_{0};

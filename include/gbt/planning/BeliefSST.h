@@ -136,6 +136,7 @@ public:
 private:
     struct Motion;
     struct Witness;
+    struct ActiveRef; // an active node in nn_, with what the selection compares (no pointer chasing)
 
     Motion *selectNode(const ompl::base::State *sample);
     Witness *findWitness(Motion *node);
@@ -149,7 +150,7 @@ private:
     ompl::control::PathControl *pathTo(const Motion *node) const;
 
     const ompl::control::SpaceInformation *siC_;
-    std::unique_ptr<belief::BeliefNeighbors<Motion *>> nn_;         // the active nodes
+    std::unique_ptr<belief::BeliefNeighbors<ActiveRef>> nn_;        // the active nodes
     std::unique_ptr<belief::BeliefNeighbors<Witness *>> witnesses_; // owned witnesses
     std::vector<Motion *> allMotions_;                              // owned: the tree's nodes, active and inactive
     std::size_t activeCount_{0};                                    // active nodes
