@@ -5,11 +5,13 @@
 
 #include "gbt/belief/BeliefStateSpace.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace gbt::belief
@@ -194,30 +196,42 @@ public:
 
     /// \brief Among the items within distance \a r of \a query (inclusive), the first one in the
     /// strict order \a better (better(a, b): a is preferred to b), into \a out; false if there is
-    /// none. distance() is evaluated only for items preferred to the best one found so far.
+    /// none. distance() is evaluated only for the answer and the items preferred to it whose key
+    /// is within \a r.
     template <class Better> bool bestWithin(const ompl::base::State *query, double r, Better better, T &out) const
     {
         double q[kMaxStateDim + 1];
         if (kd_ > 0)
             space_->key(query, q);
-        bool found = false;
+        // The candidates (key within r), then the preferred one repeatedly until one is within r:
+        // distance() only for the answer and the candidates preferred to it.
+        thread_local std::vector<std::pair<T, Handle>> candidates;
+        candidates.clear();
         const double r2 = r * r;
         forCells(q, r,
                  [&](const double *e)
                  {
-                     T v;
-                     std::memcpy(static_cast<void *>(&v), e + 1, sizeof(T));
-                     if (found && !better(v, out))
-                         return;
                      if (keyDistanceSquared(q, e + kKeyAt) > r2)
                          return;
-                     if (exact(query, static_cast<Handle>(e[0])) <= r)
-                     {
-                         out = v;
-                         found = true;
-                     }
+                     T v;
+                     std::memcpy(static_cast<void *>(&v), e + 1, sizeof(T));
+                     candidates.emplace_back(v, static_cast<Handle>(e[0]));
                  });
-        return found;
+        while (!candidates.empty())
+        {
+            std::size_t first = 0;
+            for (std::size_t c = 1; c < candidates.size(); ++c)
+                if (better(candidates[c].first, candidates[first].first))
+                    first = c;
+            if (exact(query, candidates[first].second) <= r)
+            {
+                out = candidates[first].first;
+                return true;
+            }
+            candidates[first] = candidates.back();
+            candidates.pop_back();
+        }
+        return false;
     }
 
     /// \brief Number of distance() evaluations by the queries so far (diagnostics).
@@ -239,24 +253,35 @@ private:
     };
 
     /// Scans the cells within \a r of key \a q for an item nearer than \a best (in/out, which
-    /// also bounds the search); true if one was found (into \a out).
+    /// also bounds the search); true if one was found (into \a out). The candidates (key distance
+    /// within best) are evaluated in increasing key distance, up to the first whose key distance
+    /// exceeds the best distance found: few exact distances even where keys bound loosely.
     bool scanNearest(const ompl::base::State *query, const double *q, double r, double &best, T &out) const
     {
-        bool found = false;
+        thread_local std::vector<std::pair<double, Handle>> candidates;
+        candidates.clear();
+        const double bound2 = best * best;
         forCells(q, r,
                  [&](const double *e)
                  {
-                     if (keyDistanceSquared(q, e + kKeyAt) > best * best)
-                         return;
-                     const Handle h = static_cast<Handle>(e[0]);
-                     const double d = exact(query, h);
-                     if (d <= best)
-                     {
-                         best = d;
-                         out = items_[h].value;
-                         found = true;
-                     }
+                     const double k2 = keyDistanceSquared(q, e + kKeyAt);
+                     if (k2 <= bound2)
+                         candidates.emplace_back(k2, static_cast<Handle>(e[0]));
                  });
+        std::sort(candidates.begin(), candidates.end());
+        bool found = false;
+        for (const auto &[k2, h] : candidates)
+        {
+            if (k2 > best * best)
+                break;
+            const double d = exact(query, h);
+            if (d <= best)
+            {
+                best = d;
+                out = items_[h].value;
+                found = true;
+            }
+        }
         return found;
     }
 
