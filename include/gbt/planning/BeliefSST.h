@@ -31,7 +31,9 @@ namespace gbt::planning
 /// is marked inactive, leaves the nearest-neighbour structure, and inactive leaves are deleted up
 /// the tree. Nodes and witnesses are indexed by belief::BeliefNeighbors (a grid over the means
 /// with the metric's lower-bound key), whose queries are exact; the best-near selection evaluates
-/// the metric only for nodes cheaper than the best one found so far. The motion cost is the
+/// the metric only for the selected node and the cheaper candidates (key within the radius) that
+/// turn out to be farther. A witness shares the state of the node that created it (no copy) and
+/// keeps it once that node is freed. The motion cost is the
 /// workspace mean path length summed over every propagation step, and the chance constraint is
 /// checked after every step. Progress properties: "best cost", "time to first solution",
 /// "iterations", "tree size".
