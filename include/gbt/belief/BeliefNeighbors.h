@@ -164,14 +164,14 @@ public:
         double q[kMaxStateDim + 1];
         if (kd_ > 0)
             space_->key(query, q);
-        double best = r;
-        const bool found = scanNearest(query, q, r, best, out);
+        double best = r, seen = r;
+        const bool found = scanNearest(query, q, r, best, out, seen);
         dist = best;
         return found;
     }
 
-    /// \brief The item nearest to \a query (searches with a doubling radius, and once some item's
-    /// distance D is known, within D); false if empty.
+    /// \brief The item nearest to \a query (searches with a doubling radius, carrying the least
+    /// distance evaluated as a bound); false if empty.
     bool nearest(const ompl::base::State *query, T &out) const
     {
         if (size_ == 0)
@@ -179,18 +179,17 @@ public:
         double q[kMaxStateDim + 1];
         if (kd_ > 0)
             space_->key(query, q);
+        // best: the least distance evaluated so far, an upper bound on the nearest one's. An item
+        // found within min(best, r) is the nearest: every item within r had its key within r.
         double best = std::numeric_limits<double>::infinity();
         for (double r = layout_.cellSize(); r < kWholeGrid * layout_.cellSize(); r *= 2.0)
         {
-            // Every item within r has been seen: the best so far is the nearest if within r;
-            // otherwise the nearest is within the best distance so far, one last scan.
-            scanNearest(query, q, r, best, out);
-            if (best <= r)
+            double bound = std::min(best, r);
+            if (scanNearest(query, q, r, bound, out, best))
                 return true;
-            if (best < std::numeric_limits<double>::infinity())
-                break;
         }
-        scanNearest(query, q, best, best, out);
+        double bound = best;
+        scanNearest(query, q, best, bound, out, best);
         return true;
     }
 
@@ -203,19 +202,45 @@ public:
         double q[kMaxStateDim + 1];
         if (kd_ > 0)
             space_->key(query, q);
-        // The candidates (key within r), then the preferred one repeatedly until one is within r:
-        // distance() only for the answer and the candidates preferred to it.
-        thread_local std::vector<std::pair<T, Handle>> candidates;
-        candidates.clear();
+        // First the preferred item whose key is within r, in one pass; it is the answer if its
+        // distance is within r.
         const double r2 = r * r;
+        bool have = false;
+        T first{};
+        Handle firstHandle = 0;
         forCells(q, r,
                  [&](const double *e)
                  {
+                     T v;
+                     std::memcpy(static_cast<void *>(&v), e + 1, sizeof(T));
+                     if (have && !better(v, first))
+                         return;
                      if (keyDistanceSquared(q, e + kKeyAt) > r2)
+                         return;
+                     first = v;
+                     firstHandle = static_cast<Handle>(e[0]);
+                     have = true;
+                 });
+        if (!have)
+            return false;
+        if (exact(query, firstHandle) <= r)
+        {
+            out = first;
+            return true;
+        }
+        // Otherwise the other candidates (key within r), the preferred one repeatedly until one is
+        // within r: distance() only for the answer and the candidates preferred to it.
+        thread_local std::vector<std::pair<T, Handle>> candidates;
+        candidates.clear();
+        forCells(q, r,
+                 [&](const double *e)
+                 {
+                     const auto h = static_cast<Handle>(e[0]);
+                     if (h == firstHandle || keyDistanceSquared(q, e + kKeyAt) > r2)
                          return;
                      T v;
                      std::memcpy(static_cast<void *>(&v), e + 1, sizeof(T));
-                     candidates.emplace_back(v, static_cast<Handle>(e[0]));
+                     candidates.emplace_back(v, h);
                  });
         while (!candidates.empty())
         {
@@ -252,11 +277,13 @@ private:
         bool used{false};
     };
 
-    /// Scans the cells within \a r of key \a q for an item nearer than \a best (in/out, which
-    /// also bounds the search); true if one was found (into \a out). The candidates (key distance
-    /// within best) are evaluated in increasing key distance, up to the first whose key distance
-    /// exceeds the best distance found: few exact distances even where keys bound loosely.
-    bool scanNearest(const ompl::base::State *query, const double *q, double r, double &best, T &out) const
+    /// Scans the cells within \a r of key \a q for an item within distance \a best (in/out, which
+    /// also bounds the search); true if one was found (the nearest, into \a out). The candidates
+    /// (key distance within best) are evaluated in increasing key distance, up to the first whose
+    /// key distance exceeds the best distance found: few exact distances even where keys bound
+    /// loosely. \a seen becomes the least distance evaluated if that is smaller.
+    bool scanNearest(const ompl::base::State *query, const double *q, double r, double &best, T &out,
+                     double &seen) const
     {
         thread_local std::vector<std::pair<double, Handle>> candidates;
         candidates.clear();
@@ -275,6 +302,7 @@ private:
             if (k2 > best * best)
                 break;
             const double d = exact(query, h);
+            seen = std::min(seen, d);
             if (d <= best)
             {
                 best = d;
