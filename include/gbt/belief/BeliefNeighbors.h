@@ -281,10 +281,30 @@ private:
     /// also bounds the search); true if one was found (the nearest, into \a out). The candidates
     /// (key distance within best) are evaluated in increasing key distance, up to the first whose
     /// key distance exceeds the best distance found: few exact distances even where keys bound
-    /// loosely. \a seen becomes the least distance evaluated if that is smaller.
+    /// loosely (for n > 2; for n = 2, in cell order). \a seen becomes the least distance evaluated if that is smaller.
     bool scanNearest(const ompl::base::State *query, const double *q, double r, double &best, T &out,
                      double &seen) const
     {
+        bool found = false;
+        if (!sortCandidates_)
+        {
+            forCells(q, r,
+                     [&](const double *e)
+                     {
+                         if (keyDistanceSquared(q, e + kKeyAt) > best * best)
+                             return;
+                         const auto h = static_cast<Handle>(e[0]);
+                         const double d = exact(query, h);
+                         seen = std::min(seen, d);
+                         if (d <= best)
+                         {
+                             best = d;
+                             out = items_[h].value;
+                             found = true;
+                         }
+                     });
+            return found;
+        }
         thread_local std::vector<std::pair<double, Handle>> candidates;
         candidates.clear();
         const double bound2 = best * best;
@@ -296,7 +316,6 @@ private:
                          candidates.emplace_back(k2, static_cast<Handle>(e[0]));
                  });
         std::sort(candidates.begin(), candidates.end());
-        bool found = false;
         for (const auto &[k2, h] : candidates)
         {
             if (k2 > best * best)
@@ -362,6 +381,9 @@ private:
     BeliefGridLayout layout_;
     unsigned kd_;
     std::size_t stride_; // doubles per cell entry
+    // Nearest searches sort their candidates by key distance first, where distance() costs more
+    // than the sort: not for n = 2 (W2 in closed form, measured in BM_BeliefSST_Scene).
+    bool sortCandidates_{space_->stateDim() > 2};
     std::vector<std::vector<double>> cells_;
     std::vector<Item> items_;
     std::vector<Handle> free_;
