@@ -359,7 +359,7 @@ std::vector<std::string> writeMeshes(const std::vector<ExportMesh> &input, const
     return files;
 }
 
-std::vector<std::string> writeSceneExport(const Scene &scene, const planning::Plan *plan, const std::string &path,
+std::vector<std::string> writeSceneExport(const Scene &scene, const problem::Plan *plan, const std::string &path,
                                           const ExportOptions &options)
 {
     if (!(options.sigmaScale > 0.0) || options.pathRadius < 0.0)
@@ -401,7 +401,7 @@ std::vector<std::string> writeSceneExport(const Scene &scene, const planning::Pl
         for (std::size_t e = 0; e < count; ++e)
         {
             const std::size_t k = count == 1 ? 0 : e * (T - 1) / (count - 1);
-            const planning::PlanState &s = plan->states[k];
+            const problem::PlanState &s = plan->states[k];
             meshes.push_back({"ellipsoid_step_" + std::to_string(s.step),
                               ellipsoidMesh(s.mean.head(d), (s.sigma + s.lambda).topLeftCorner(d, d),
                                             options.sigmaScale, 1e-3 * radius),

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "gbt/io/Provenance.h"
-#include "gbt/planning/Plan.h"
+#include "gbt/problem/Plan.h"
 
 #include <string>
 
@@ -14,14 +14,14 @@ constexpr unsigned kPlanFormatVersion = 2;
 
 /// \brief The plan as JSON text (every propagation step, controls, summary) with its
 /// \a provenance ("provenance": null if \a provenance is null).
-std::string planToJson(const planning::Plan &plan, const Provenance *provenance = nullptr);
+std::string planToJson(const problem::Plan &plan, const Provenance *provenance = nullptr);
 /// \brief Parses a plan from JSON text; fills \a provenance (if not null) from the plan's
 /// "provenance" (left empty if the plan has none or null). \throws std::runtime_error naming the
 /// missing/bad key.
-planning::Plan planFromJson(const std::string &json, Provenance *provenance = nullptr);
+problem::Plan planFromJson(const std::string &json, Provenance *provenance = nullptr);
 /// \brief Writes the plan file. \throws std::runtime_error if the file cannot be written.
-void writePlan(const planning::Plan &plan, const std::string &path, const Provenance *provenance = nullptr);
+void writePlan(const problem::Plan &plan, const std::string &path, const Provenance *provenance = nullptr);
 /// \brief Reads a plan file (and its provenance, see planFromJson()). \throws std::runtime_error
 /// naming the file and the problem.
-planning::Plan readPlan(const std::string &path, Provenance *provenance = nullptr);
+problem::Plan readPlan(const std::string &path, Provenance *provenance = nullptr);
 } // namespace gbt::io

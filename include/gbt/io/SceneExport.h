@@ -6,7 +6,7 @@
 #include "gbt/geometry/ConvexPolytope.h"
 #include "gbt/geometry/TriangleMesh.h"
 #include "gbt/io/Scene.h"
-#include "gbt/planning/Plan.h"
+#include "gbt/problem/Plan.h"
 
 #include <Eigen/Core>
 #include <string>
@@ -68,6 +68,6 @@ geometry::ConvexPolytope clipToBox(const geometry::ConvexPolytope &part, const E
 /// measurement region "everywhere", stays in view), the start (its sigmaScale ellipsoid of
 /// Sigma_0), the path of means as a tube and 2-sigma ellipsoids of P = Sigma + Lambda at a subset
 /// of steps (see ExportOptions). Format by extension as in writeMeshes(); returns the files written.
-std::vector<std::string> writeSceneExport(const Scene &scene, const planning::Plan *plan, const std::string &path,
+std::vector<std::string> writeSceneExport(const Scene &scene, const problem::Plan *plan, const std::string &path,
                                           const ExportOptions &options = {});
 } // namespace gbt::io

@@ -3,7 +3,7 @@
 /// CSV, or YAML shaped like nav_msgs/Path with PoseWithCovarianceStamped-style entries.
 #pragma once
 
-#include "gbt/planning/Plan.h"
+#include "gbt/problem/Plan.h"
 
 #include <Eigen/Core>
 #include <string>
@@ -44,15 +44,15 @@ struct TrajectoryPoint
 /// \brief Every propagation step of \a plan, stamped and with its control.
 /// \throws std::invalid_argument if dt is not positive, d is not 2 or 3, a state is shorter than d
 /// or the controls' step counts do not add up to the states.
-std::vector<TrajectoryPoint> planTrajectory(const planning::Plan &plan, const TrajectoryOptions &options);
+std::vector<TrajectoryPoint> planTrajectory(const problem::Plan &plan, const TrajectoryOptions &options);
 /// \brief The trajectory as CSV text (header line, one row per step).
-std::string trajectoryCsv(const planning::Plan &plan, const TrajectoryOptions &options);
+std::string trajectoryCsv(const problem::Plan &plan, const TrajectoryOptions &options);
 /// \brief The trajectory as YAML text shaped like nav_msgs/Path.
-std::string trajectoryYaml(const planning::Plan &plan, const TrajectoryOptions &options);
+std::string trajectoryYaml(const problem::Plan &plan, const TrajectoryOptions &options);
 /// \brief Writes the trajectory to \a path: CSV for ".csv", YAML for ".yaml" or ".yml".
 /// \throws std::invalid_argument for another extension (before writing anything) and
 /// std::runtime_error if the file cannot be written.
-void writeTrajectory(const planning::Plan &plan, const TrajectoryOptions &options, const std::string &path);
+void writeTrajectory(const problem::Plan &plan, const TrajectoryOptions &options, const std::string &path);
 /// \brief Checks that \a path has a trajectory extension (.csv, .yaml, .yml), so that a caller can
 /// refuse a bad name before planning. \throws std::invalid_argument naming the path otherwise.
 void requireTrajectoryPath(const std::string &path);

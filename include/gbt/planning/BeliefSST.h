@@ -31,7 +31,9 @@ namespace gbt::planning
 /// is marked inactive, leaves the nearest-neighbour structure, and inactive leaves are deleted up
 /// the tree. Nodes and witnesses are indexed by belief::BeliefNeighbors (a grid over the means
 /// with the metric's lower-bound key), whose queries are exact; the best-near selection evaluates
-/// the metric only for nodes cheaper than the best one found so far. The motion cost is the
+/// the metric only for the selected node and the cheaper candidates (key within the radius) that
+/// turn out to be farther. A witness shares the state of the node that created it (no copy) and
+/// keeps it once that node is freed. The motion cost is the
 /// workspace mean path length summed over every propagation step, and the chance constraint is
 /// checked after every step. Progress properties: "best cost", "time to first solution",
 /// "iterations", "tree size".
@@ -128,12 +130,15 @@ public:
     std::size_t treeSize() const override { return treeSize_; }
     /// \brief Number of active nodes.
     std::size_t activeSize() const;
+    /// \brief Number of witnesses (pruning representatives' regions).
+    std::size_t witnessCount() const;
     /// \brief Exact metric evaluations by the node and witness searches since setup() (diagnostics).
     unsigned long long distanceEvaluations() const;
 
 private:
     struct Motion;
     struct Witness;
+    struct ActiveRef; // an active node in nn_, with what the selection compares (no pointer chasing)
 
     Motion *selectNode(const ompl::base::State *sample);
     Witness *findWitness(Motion *node);
@@ -147,7 +152,7 @@ private:
     ompl::control::PathControl *pathTo(const Motion *node) const;
 
     const ompl::control::SpaceInformation *siC_;
-    std::unique_ptr<belief::BeliefNeighbors<Motion *>> nn_;         // the active nodes
+    std::unique_ptr<belief::BeliefNeighbors<ActiveRef>> nn_;        // the active nodes
     std::unique_ptr<belief::BeliefNeighbors<Witness *>> witnesses_; // owned witnesses
     std::vector<Motion *> allMotions_;                              // owned: the tree's nodes, active and inactive
     std::size_t activeCount_{0};                                    // active nodes
