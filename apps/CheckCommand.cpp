@@ -3,39 +3,22 @@
 #include "CliSupport.h"
 #include "Commands.h"
 
-#include "gbt/belief/CovarianceSampler.h"
 #include "gbt/io/PlanFile.h"
 #include "gbt/io/Scene.h"
 #include "gbt/planning/BeliefProblem.h"
 #include "gbt/risk/Checkers.h"
+#include "gbt/sim/CheckerComparison.h"
+#include "gbt/util/Progress.h"
 
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <limits>
 #include <memory>
-#include <ompl/util/RandomNumbers.h>
-#include <time.h>
 
 namespace gbt::cli
 {
 namespace
 {
-/// Family-wise error of the Monte Carlo intervals: each belief's interval has two-sided
-/// confidence 1 - alpha / N (Bonferroni), so a sound checker is reported unsound on any of the N
-/// beliefs with probability at most alpha.
-constexpr double kFamilyAlpha = 1e-3;
-/// A sampled mean is kept if it lies outside every obstacle and within this many of the belief's
-/// largest standard deviations of some obstacle part's bounding box, so that the collision
-/// probabilities are informative.
-constexpr double kNearSigmas = 3.0;
-/// Passes over the beliefs per checker for the time per check.
-constexpr int kTimingPasses = 3;
-/// Draws per wanted belief before giving up on the "near obstacles" filter.
-constexpr int kMaxTriesPerBelief = 1000;
-
 struct CheckArgs
 {
     std::string scene;
@@ -47,13 +30,6 @@ struct CheckArgs
     std::uint32_t seed{1};
     bool control{false};
     bool force{false};
-};
-
-struct Belief
-{
-    risk::WorkspaceBelief b;
-    std::string source; // "random" or "plan:<step>"
-    risk::MonteCarloEstimate truth;
 };
 
 /// A deliberately unsound control (only with --control): the probability that the mean itself
@@ -69,66 +45,8 @@ public:
     }
 };
 
-double threadCpuSeconds()
-{
-    timespec t{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-double boxDistance(const geometry::ConvexPolytope &p, const risk::WorkspaceVector &x)
-{
-    double s = 0.0;
-    for (Eigen::Index i = 0; i < x.size(); ++i)
-    {
-        const double e = std::max({p.lower()[i] - x[i], 0.0, x[i] - p.upper()[i]});
-        s += e * e;
-    }
-    return std::sqrt(s);
-}
-
-std::vector<Belief> sampleBeliefs(const io::Scene &scene, const geometry::ObstacleSetPtr &obstaclesPtr,
-                                  const CheckArgs &args)
-{
-    const geometry::ObstacleSet &obstacles = *obstaclesPtr;
-    const unsigned d = scene.workspaceDim();
-    belief::CovarianceSamplingOptions cov;
-    Eigen::VectorXd lambdaMax = scene.planner.lambdaMax;
-    if (lambdaMax.size() == 0)
-        lambdaMax = planning::autoLambdaMax(scene, obstaclesPtr);
-    cov.lambdaMax = lambdaMax.head(d);
-    cov.lambdaLow = Eigen::VectorXd::Constant(d, scene.planner.lambdaLow);
-    cov.pBias = scene.planner.samplingBias;
-    const belief::CovarianceSampler sampler(cov);
-    ompl::RNG rng(args.seed);
-
-    std::vector<Belief> out;
-    const std::size_t maxTries = args.samples * kMaxTriesPerBelief;
-    for (std::size_t tries = 0; out.size() < args.samples && tries < maxTries; ++tries)
-    {
-        Belief k;
-        k.source = "random";
-        k.b.mean.resize(d);
-        for (unsigned i = 0; i < d; ++i)
-            k.b.mean[i] = rng.uniformReal(scene.workspaceLower[i], scene.workspaceUpper[i]);
-        k.b.P.resize(d, d);
-        sampler.sample(rng, k.b.P.data());
-        const double sigmaMax = std::sqrt(k.b.P.diagonal().maxCoeff() * d); // >= largest std. dev.
-        if (obstacles.insideObstacle(k.b.mean.data()))
-            continue; // a mean inside an obstacle is trivially unsafe for every checker
-        bool near = obstacles.size() == 0;
-        for (std::size_t j = 0; j < obstacles.size() && !near; ++j)
-            near = boxDistance(obstacles.parts()[j], k.b.mean) <= kNearSigmas * sigmaMax;
-        if (near)
-            out.push_back(std::move(k));
-    }
-    if (out.size() < args.samples)
-        std::cerr << "gbt: only " << out.size() << " of " << args.samples
-                  << " sampled beliefs are near an obstacle after " << maxTries << " draws\n";
-    return out;
-}
-
-std::vector<Belief> planBeliefs(const io::Scene &scene, const std::string &path, bool force)
+/// Reads the plan of --plan and checks that it was made on the scene file given.
+planning::Plan readCheckedPlan(const io::Scene &scene, const std::string &path, bool force)
 {
     planning::Plan plan;
     io::Provenance origin;
@@ -141,59 +59,12 @@ std::vector<Belief> planBeliefs(const io::Scene &scene, const std::string &path,
         throw std::invalid_argument(e.what()); // a missing or broken plan file is bad input
     }
     checkPlanScene(origin, path, scene, force);
-    const unsigned d = scene.workspaceDim(), n = scene.system.stateDim();
-    std::vector<Belief> out;
+    const unsigned n = scene.system.stateDim();
     for (const auto &s : plan.states)
-    {
         if (s.mean.size() != n || s.sigma.rows() != n || s.lambda.rows() != n)
             throw std::invalid_argument(path + ": plan state " + std::to_string(s.step) +
                                         " does not match the scene's state dimension " + std::to_string(n));
-        Belief k;
-        k.source = "plan:" + std::to_string(s.step);
-        k.b.mean = s.mean.head(d);
-        k.b.P = (s.sigma + s.lambda).topLeftCorner(d, d);
-        out.push_back(std::move(k));
-    }
-    return out;
-}
-
-struct Row
-{
-    std::string checker;
-    std::vector<double> bounds;
-    double seconds{0.0};
-    double meanBound{0.0}, meanTruth{0.0}, meanRatio{0.0}, medianRatio{0.0};
-    std::size_t ratioCount{0}, unsound{0};
-};
-
-void summarise(Row &row, const std::vector<Belief> &beliefs)
-{
-    std::vector<double> ratios;
-    for (std::size_t i = 0; i < beliefs.size(); ++i)
-    {
-        row.meanBound += row.bounds[i];
-        row.meanTruth += beliefs[i].truth.estimate;
-        if (row.bounds[i] < beliefs[i].truth.lower)
-            ++row.unsound;
-        if (beliefs[i].truth.hits > 0) // the ratio is undefined where no sample collided
-            ratios.push_back(row.bounds[i] / beliefs[i].truth.estimate);
-    }
-    const auto n = static_cast<double>(beliefs.size());
-    row.meanBound /= n;
-    row.meanTruth /= n;
-    row.ratioCount = ratios.size();
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-    row.meanRatio = row.medianRatio = nan;
-    if (!ratios.empty())
-    {
-        double sum = 0.0;
-        for (double r : ratios)
-            sum += r;
-        row.meanRatio = sum / static_cast<double>(ratios.size());
-        std::sort(ratios.begin(), ratios.end());
-        const std::size_t m = ratios.size() / 2;
-        row.medianRatio = ratios.size() % 2 == 1 ? ratios[m] : 0.5 * (ratios[m - 1] + ratios[m]);
-    }
+    return plan;
 }
 
 std::ofstream openCsv(const std::string &path)
@@ -216,100 +87,61 @@ int runCheck(const CheckArgs &args)
             requireWritable(option, *path);
     const io::Scene scene = io::loadScene(args.scene);
     // The plan is read (and its scene checked) before the sampling and the Monte Carlo truth.
-    const std::vector<Belief> fromPlan =
-        args.plan.empty() ? std::vector<Belief>{} : planBeliefs(scene, args.plan, args.force);
-    const double delta = 1.0 - scene.pSafe;
-    const geometry::ObstacleSetPtr obstacles = planning::sceneObstacles(scene);
+    planning::Plan plan;
+    if (!args.plan.empty())
+        plan = readCheckedPlan(scene, args.plan, args.force);
 
-    std::vector<Belief> beliefs = sampleBeliefs(scene, obstacles, args);
-    beliefs.insert(beliefs.end(), fromPlan.begin(), fromPlan.end());
-    if (beliefs.empty())
-        throw std::invalid_argument("no beliefs to check");
-
-    const double confidence = 1.0 - kFamilyAlpha / static_cast<double>(beliefs.size());
-    const risk::MonteCarloChecker truth(obstacles, delta, args.mcSamples, confidence, args.seed);
-    std::cerr << "gbt: Monte Carlo truth for " << beliefs.size() << " beliefs (" << args.mcSamples
-              << " samples each)\n";
-    for (std::size_t i = 0; i < beliefs.size(); ++i)
-    {
-        beliefs[i].truth = truth.estimate(beliefs[i].b);
-        if ((i + 1) % 50 == 0)
-            std::cerr << "gbt: " << i + 1 << " / " << beliefs.size() << '\n';
-    }
-
-    std::vector<risk::ChanceCheckerPtr> checkers;
-    for (const std::string &name : risk::boundCheckerNames())
-    {
-        try
-        {
-            checkers.push_back(risk::makeChecker(name, obstacles, delta));
-        }
-        catch (const std::domain_error &e)
-        {
-            std::cerr << "gbt: skipping " << name << ": " << e.what() << '\n';
-        }
-    }
+    sim::CheckerComparisonOptions options;
+    options.samples = args.samples;
+    options.mcSamples = args.mcSamples;
+    options.seed = args.seed;
+    options.progress = util::omplProgressSink();
     if (args.control)
-        checkers.push_back(std::make_shared<MeanOnlyControl>(obstacles, delta));
-
-    std::vector<Row> rows;
-    for (const auto &c : checkers)
-    {
-        Row row;
-        row.checker = c->name();
-        row.bounds.resize(beliefs.size());
-        // Thread CPU time, the fastest of kTimingPasses passes: the machine may be shared, and
-        // neither waiting for a core nor the other passes' disturbances should count.
-        row.seconds = std::numeric_limits<double>::infinity();
-        for (int pass = 0; pass < kTimingPasses; ++pass)
-        {
-            const double t0 = threadCpuSeconds();
-            for (std::size_t i = 0; i < beliefs.size(); ++i)
-                row.bounds[i] = c->collisionBound(beliefs[i].b);
-            row.seconds = std::min(row.seconds, threadCpuSeconds() - t0);
-        }
-        summarise(row, beliefs);
-        rows.push_back(std::move(row));
-    }
+        options.extraCheckers.push_back([](const geometry::ObstacleSetPtr &obstacles, double delta)
+                                        { return std::make_shared<MeanOnlyControl>(obstacles, delta); });
+    const sim::CheckerComparison result = sim::compareCheckers(scene, args.plan.empty() ? nullptr : &plan, options);
+    const auto &beliefs = result.beliefs;
 
     std::size_t withHits = 0;
     for (const auto &b : beliefs)
         withHits += b.truth.hits > 0;
+    const geometry::ObstacleSetPtr &obstacles = result.obstacles;
     std::printf("scene                 %s (%uD, %zu convex parts, %zu closed meshes)\n", scene.name.c_str(),
                 scene.workspaceDim(), obstacles->size(), obstacles->closedMeshes().size());
-    std::printf("beliefs               %zu (%zu with Monte Carlo hits), Delta %.4g\n", beliefs.size(), withHits, delta);
+    std::printf("beliefs               %zu (%zu with Monte Carlo hits), Delta %.4g\n", beliefs.size(), withHits,
+                1.0 - scene.pSafe);
     std::printf("truth                 monte_carlo, %zu samples, Clopper-Pearson at %.6f per belief\n", args.mcSamples,
-                confidence);
+                result.confidence);
     std::printf("%-18s %12s %12s %12s %12s %8s %10s\n", "checker", "mean_bound", "mean_mc", "ratio_mean",
                 "ratio_median", "unsound", "cpu_us");
-    for (const auto &r : rows)
+    for (const auto &r : result.rows)
         std::printf("%-18s %12.4g %12.4g %12.4g %12.4g %8zu %10.3f\n", r.checker.c_str(), r.meanBound, r.meanTruth,
-                    r.meanRatio, r.medianRatio, r.unsound, 1e6 * r.seconds / static_cast<double>(beliefs.size()));
+                    r.meanRatio, r.medianRatio, r.unsound, 1e6 * r.secondsPerCheck);
     std::printf("ratio = bound / Monte Carlo estimate over the beliefs with hits; unsound = bound below the lower "
                 "confidence limit;\ncpu_us = thread CPU time per collisionBound call (fastest of %d passes)\n",
-                kTimingPasses);
+                options.timingPasses);
 
     if (!args.csv.empty())
     {
         std::ofstream out = openCsv(args.csv);
         out << "checker,beliefs,mean_bound,mean_mc,mean_ratio,median_ratio,ratio_beliefs,unsound,us_per_check\n";
-        for (const auto &r : rows)
+        for (const auto &r : result.rows)
             out << r.checker << ',' << beliefs.size() << ',' << r.meanBound << ',' << r.meanTruth << ',' << r.meanRatio
-                << ',' << r.medianRatio << ',' << r.ratioCount << ',' << r.unsound << ','
-                << 1e6 * r.seconds / static_cast<double>(beliefs.size()) << '\n';
+                << ',' << r.medianRatio << ',' << r.ratioCount << ',' << r.unsound << ',' << 1e6 * r.secondsPerCheck
+                << '\n';
         std::cerr << "gbt: wrote " << args.csv << '\n';
     }
     if (!args.csvAll.empty())
     {
         std::ofstream out = openCsv(args.csvAll);
         out << "belief,source,checker,mean,bound,mc_estimate,mc_lower,mc_upper,unsound\n";
-        for (const auto &r : rows)
+        for (const auto &r : result.rows)
             for (std::size_t i = 0; i < beliefs.size(); ++i)
             {
                 const auto &b = beliefs[i];
                 out << i << ',' << b.source << ',' << r.checker << ',';
-                for (Eigen::Index k = 0; k < b.b.mean.size(); ++k)
-                    out << (k > 0 ? ";" : "") << b.b.mean[k];
+                for (Eigen::Index k = 0; k < b.belief.mean.size(); ++k)
+                    out << (k > 0 ? ";" : "") << b.belief.mean[k];
                 out << ',' << r.bounds[i] << ',' << b.truth.estimate << ',' << b.truth.lower << ',' << b.truth.upper
                     << ',' << (r.bounds[i] < b.truth.lower ? 1 : 0) << '\n';
             }

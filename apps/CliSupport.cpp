@@ -2,7 +2,9 @@
 #include "CliSupport.h"
 
 #include "GbtBuildInfo.h"
+#include "gbt/belief/BeliefMetric.h"
 #include "gbt/planning/PlannerFactory.h"
+#include "gbt/risk/ChanceChecker.h"
 
 #include <algorithm>
 #include <cmath>
@@ -42,13 +44,13 @@ const std::vector<std::string> &plannerNameList()
 
 const std::vector<std::string> &metricNameList()
 {
-    static const std::vector<std::string> names{"wasserstein", "w2", "euclidean", "l2"};
+    static const std::vector<std::string> names = belief::metricNamesAndAliases();
     return names;
 }
 
 const std::vector<std::string> &checkerNameList()
 {
-    static const std::vector<std::string> names{"sum_of_bounds", "blackmore", "ellipsoid", "monte_carlo"};
+    static const std::vector<std::string> names = risk::checkerNames();
     return names;
 }
 

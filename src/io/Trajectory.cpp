@@ -113,7 +113,7 @@ std::vector<TrajectoryPoint> planTrajectory(const problem::Plan &plan, const Tra
     std::size_t control = 0, held = 0;
     for (std::size_t k = 0; k < plan.states.size(); ++k)
     {
-        const planning::PlanState &s = plan.states[k];
+        const problem::PlanState &s = plan.states[k];
         if (s.mean.size() < d || s.sigma.rows() < d || s.lambda.rows() < d)
             throw std::invalid_argument("trajectory: state " + std::to_string(k) +
                                         " is shorter than the workspace dimension " + std::to_string(d));

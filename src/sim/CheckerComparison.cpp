@@ -139,6 +139,7 @@ CheckerComparison compareCheckers(const io::Scene &scene, const planning::Plan *
     const geometry::ObstacleSetPtr obstacles = planning::sceneObstacles(scene);
 
     CheckerComparison result;
+    result.obstacles = obstacles;
     result.beliefs = sampleBeliefs(scene, obstacles, options);
     if (plan != nullptr)
         for (auto &b : planBeliefs(scene, *plan))
@@ -156,18 +157,22 @@ CheckerComparison compareCheckers(const io::Scene &scene, const planning::Plan *
     }
     progress.finish();
 
+    std::vector<risk::ChanceCheckerPtr> checkers;
     for (const std::string &name : options.checkers)
     {
-        risk::ChanceCheckerPtr checker;
         try
         {
-            checker = risk::makeChecker(name, obstacles, delta);
+            checkers.push_back(risk::makeChecker(name, obstacles, delta));
         }
         catch (const std::domain_error &e)
         {
             OMPL_WARN("gbt: skipping %s: %s", name.c_str(), e.what());
-            continue;
         }
+    }
+    for (const auto &make : options.extraCheckers)
+        checkers.push_back(make(obstacles, delta));
+    for (const risk::ChanceCheckerPtr &checker : checkers)
+    {
         CheckerRow row;
         row.checker = checker->name();
         row.bounds.resize(result.beliefs.size());

@@ -14,13 +14,13 @@ namespace
 using gbt::io::TrajectoryOptions;
 
 /// Three states of a 2D double integrator (n = 4), controls held 0, 1 and 1 steps.
-gbt::planning::Plan threeStepPlan()
+gbt::problem::Plan threeStepPlan()
 {
-    gbt::planning::Plan plan;
+    gbt::problem::Plan plan;
     plan.scene = "hand";
     for (unsigned k = 0; k < 3; ++k)
     {
-        gbt::planning::PlanState s;
+        gbt::problem::PlanState s;
         s.step = k;
         s.mean = Eigen::Vector4d(k, 2.0 * k, 1.0, 2.0);
         s.sigma = Eigen::Matrix4d::Identity() * (1.0 + k);
@@ -93,7 +93,7 @@ TEST(Trajectory, YamlIsANavMsgsPath)
     EXPECT_EQ(pose["control"].as<std::vector<double>>(), (std::vector<double>{3, 4}));
     EXPECT_EQ(doc["poses"][2]["control"].size(), 0u);
     // An exponent form keeps a '.', so YAML 1.1 readers see a float.
-    gbt::planning::Plan big = threeStepPlan();
+    gbt::problem::Plan big = threeStepPlan();
     big.states[2].mean[3] = 1e20;
     const std::string text = gbt::io::trajectoryYaml(big, options());
     EXPECT_NE(text.find("state: [2, 4, 1, 1.0e+20]"), std::string::npos) << text;
@@ -120,7 +120,7 @@ TEST(Trajectory, RefusesBadSettingsAndPlans)
     o = options();
     o.workspaceDim = 5;
     EXPECT_THROW(gbt::io::planTrajectory(threeStepPlan(), o), std::invalid_argument);
-    gbt::planning::Plan plan = threeStepPlan();
+    gbt::problem::Plan plan = threeStepPlan();
     plan.controls.pop_back(); // the steps no longer add up to the states
     EXPECT_THROW(gbt::io::planTrajectory(plan, options()), std::invalid_argument);
 }

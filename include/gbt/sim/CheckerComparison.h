@@ -10,6 +10,7 @@
 #include "gbt/util/Progress.h"
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -28,7 +29,10 @@ struct CheckerComparisonOptions
     std::uint32_t seed{1};
     /// \brief Checkers compared (a checker that cannot handle the scene, e.g. the ellipsoid
     /// checker on some worlds, is skipped with a warning).
-    std::vector<std::string> checkers{"sum_of_bounds", "blackmore", "ellipsoid"};
+    std::vector<std::string> checkers{risk::boundCheckerNames()};
+    /// \brief Further checkers, built for the scene's obstacle set and budget Delta and compared
+    /// after the named ones (e.g. the deliberately unsound control of `gbt check --control`).
+    std::vector<std::function<risk::ChanceCheckerPtr(const geometry::ObstacleSetPtr &, double)>> extraCheckers;
     /// \brief Family-wise error of the Monte Carlo intervals: each belief's interval has two-sided
     /// confidence 1 - alpha / N (Bonferroni).
     double familyAlpha{1e-3};
@@ -77,6 +81,8 @@ struct CheckerComparison
     std::vector<CheckerRow> rows;
     /// \brief Two-sided confidence of each belief's Monte Carlo interval.
     double confidence{0.0};
+    /// \brief The scene's obstacle set as checked (convex parts and closed meshes).
+    geometry::ObstacleSetPtr obstacles;
 };
 
 /// \brief Compares the checkers on random beliefs of \a scene plus, if \a plan is given, its states.
