@@ -33,6 +33,9 @@ set_target_properties(gbt PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 set(GBT_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/gbt)
 file(GLOB GBT_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# No link-time optimisation (pybind11 adds it unless CMAKE_INTERPROCEDURAL_OPTIMIZATION is defined):
+# the bindings only forward to the library, and an LTO link of them took one to two minutes.
+set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
 pybind11_add_module(gbt_python MODULE ${GBT_PYTHON_SOURCES})
 target_include_directories(gbt_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(gbt_python PRIVATE gbt)
