@@ -286,22 +286,25 @@ private:
                      double &seen) const
     {
         bool found = false;
+        // Evaluates one candidate exactly and keeps it if it is no farther than the best so far.
+        const auto consider = [&](Handle h)
+        {
+            const double d = exact(query, h);
+            seen = std::min(seen, d);
+            if (d <= best)
+            {
+                best = d;
+                out = items_[h].value;
+                found = true;
+            }
+        };
         if (!sortCandidates_)
         {
             forCells(q, r,
                      [&](const double *e)
                      {
-                         if (keyDistanceSquared(q, e + kKeyAt) > best * best)
-                             return;
-                         const auto h = static_cast<Handle>(e[0]);
-                         const double d = exact(query, h);
-                         seen = std::min(seen, d);
-                         if (d <= best)
-                         {
-                             best = d;
-                             out = items_[h].value;
-                             found = true;
-                         }
+                         if (keyDistanceSquared(q, e + kKeyAt) <= best * best)
+                             consider(static_cast<Handle>(e[0]));
                      });
             return found;
         }
@@ -320,14 +323,7 @@ private:
         {
             if (k2 > best * best)
                 break;
-            const double d = exact(query, h);
-            seen = std::min(seen, d);
-            if (d <= best)
-            {
-                best = d;
-                out = items_[h].value;
-                found = true;
-            }
+            consider(h);
         }
         return found;
     }
