@@ -1,6 +1,7 @@
 #include "gbt/planning/BeliefProblem.h"
 
 #include "gbt/planning/BeliefSST.h"
+#include "gbt/planning/EdgePropagator.h"
 #include "gbt/planning/PathLengthObjective.h"
 #include "gbt/planning/PlannerFactory.h"
 
@@ -435,65 +436,59 @@ Plan BeliefProblem::run(double seconds, const std::function<void(const std::stri
 Plan BeliefProblem::makePlan(const ompl::control::PathControl &path) const
 {
     Plan plan;
-    const unsigned n = space_->stateDim(), d = space_->workspaceDim(), m = si_->getControlSpace()->getDimension();
+    const unsigned n = space_->stateDim(), m = si_->getControlSpace()->getDimension();
     const double dt = scene_.system.dt;
-    std::vector<double> cur(belief::BeliefStateSpace::valueCount(n)), next(cur.size());
-    const double *s0 = path.getState(0)->as<belief::BeliefStateSpace::StateType>()->values;
-    std::copy(s0, s0 + cur.size(), cur.begin());
+    EdgePropagator edges(si_, pdef_->getOptimizationObjective(), scene_.pathRisk);
+    ompl::base::State *cur = si_->allocState();
+    si_->copyState(cur, path.getState(0));
 
-    ompl::base::State *tmp = si_->allocState();
-    bool measured = false; // the step being recorded counts on a measurement
-    auto record = [&](unsigned step)
+    auto record = [&](const ompl::base::State *state, unsigned step, bool measured, double collisionBound, bool valid)
     {
-        auto *ts = tmp->as<belief::BeliefStateSpace::StateType>();
-        std::copy(cur.begin(), cur.end(), ts->values);
+        const double *values = state->as<belief::BeliefStateSpace::StateType>()->values;
         PlanState ps;
         ps.step = step;
-        ps.mean = Eigen::Map<const Eigen::VectorXd>(cur.data(), n);
-        ps.sigma = Eigen::Map<const Eigen::MatrixXd>(cur.data() + n, n, n);
-        ps.lambda = Eigen::Map<const Eigen::MatrixXd>(cur.data() + n + n * n, n, n);
-        ps.collisionBound = checker_->collisionBound(tmp);
-        ps.missCharge = ts->missCharge(n);
-        ps.missBound = ts->missHere(n);
+        ps.mean = Eigen::Map<const Eigen::VectorXd>(values, n);
+        ps.sigma = Eigen::Map<const Eigen::MatrixXd>(values + n, n, n);
+        ps.lambda = Eigen::Map<const Eigen::MatrixXd>(values + n + n * n, n, n);
+        ps.collisionBound = collisionBound;
+        ps.missCharge = state->as<belief::BeliefStateSpace::StateType>()->missCharge(n);
+        ps.missBound = state->as<belief::BeliefStateSpace::StateType>()->missHere(n);
         ps.measured = measured;
-        if (!checker_->isValid(tmp))
+        if (!valid)
             plan.verified = false;
         plan.maxCollisionBound = std::max(plan.maxCollisionBound, ps.collisionBound);
         plan.pathCollisionBound += ps.collisionBound;
         plan.states.push_back(std::move(ps));
     };
     plan.verified = true;
-    record(0);
+    record(cur, 0, false, checker_->collisionBound(cur), checker_->isValid(cur));
     unsigned step = 0;
+    double risk = plan.pathCollisionBound;
     for (std::size_t k = 0; k < path.getControlCount(); ++k)
     {
-        const double *u = path.getControl(k)->as<ompl::control::RealVectorControlSpace::ControlType>()->values;
+        const ompl::control::Control *control = path.getControl(k);
+        const double *u = control->as<ompl::control::RealVectorControlSpace::ControlType>()->values;
         const auto steps = static_cast<unsigned>(std::max(1L, std::lround(path.getControlDuration(k) / dt)));
         plan.controls.push_back({Eigen::Map<const Eigen::VectorXd>(u, m), steps});
-        for (unsigned j = 0; j < steps; ++j)
-        {
-            model::StepReport report;
-            propagator_->advance(cur.data(), u, next.data(), &report);
-            measured = report.region >= 0;
-            if (propagator_->segmentBlocked(cur.data(), next.data()))
-                plan.verified = false;
-            double s2 = 0.0;
-            for (unsigned i = 0; i < d; ++i)
-                s2 += (next[i] - cur[i]) * (next[i] - cur[i]);
-            plan.cost += std::sqrt(s2);
-            cur.swap(next);
-            record(++step);
-        }
+        const EdgeResult edge =
+            edges.replay(cur, control, steps, risk, cur,
+                         [&](const EdgeStep &s)
+                         {
+                             // Summed step by step, the plan's cost is the same
+                             // number however its steps group into controls.
+                             plan.cost += s.cost;
+                             record(s.state, ++step, s.report.region >= 0, s.collisionBound, s.valid);
+                         });
+        risk = edge.risk;
         // The replayed end of this control must be the path's next state.
+        const double *reached = cur->as<belief::BeliefStateSpace::StateType>()->values;
         const double *expected = path.getState(k + 1)->as<belief::BeliefStateSpace::StateType>()->values;
-        for (std::size_t i = 0; i < cur.size(); ++i)
-            if (std::abs(cur[i] - expected[i]) > 1e-9 * (1.0 + std::abs(expected[i])))
+        for (std::size_t i = 0; i < belief::BeliefStateSpace::valueCount(n); ++i)
+            if (std::abs(reached[i] - expected[i]) > 1e-9 * (1.0 + std::abs(expected[i])))
                 plan.verified = false;
     }
-    auto *ts = tmp->as<belief::BeliefStateSpace::StateType>();
-    std::copy(cur.begin(), cur.end(), ts->values);
-    plan.goalMissBound = goal_->missBound(tmp);
-    si_->freeState(tmp);
+    plan.goalMissBound = goal_->missBound(cur);
+    si_->freeState(cur);
     plan.missBound = plan.states.back().missCharge;
     // The charges must add up: each step's charge is the previous charge plus its miss bound.
     for (std::size_t k = 1; k < plan.states.size(); ++k)

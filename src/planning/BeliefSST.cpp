@@ -2,6 +2,7 @@
 
 #include "gbt/belief/BeliefNeighbors.h"
 #include "gbt/belief/BeliefStateSpace.h"
+#include "gbt/planning/EdgePropagator.h"
 #include "gbt/planning/PathLengthObjective.h"
 #include "gbt/risk/BeliefValidityChecker.h"
 
@@ -57,17 +58,6 @@ using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t0)
 {
     return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-/// Workspace distance between the means (first d entries) of two belief states: one step's cost.
-double meanStepLength(const ompl::base::State *from, const ompl::base::State *to, unsigned d)
-{
-    const double *a = from->as<belief::BeliefStateSpace::StateType>()->mean();
-    const double *b = to->as<belief::BeliefStateSpace::StateType>()->mean();
-    double s2 = 0.0;
-    for (unsigned i = 0; i < d; ++i)
-        s2 += (a[i] - b[i]) * (a[i] - b[i]);
-    return std::sqrt(s2);
 }
 } // namespace
 
@@ -333,18 +323,14 @@ ompl::base::PlannerStatus BeliefSST::solve(const ompl::base::PlannerTerminationC
     auto csampler = siC_->allocControlSampler();
     OMPL_INFORM("%s: Starting planning with %u states already in datastructure", getName().c_str(), nn_->size());
 
-    const double stepSize = siC_->getPropagationStepSize();
     const unsigned minSteps = siC_->getMinControlDuration();
     const unsigned maxSteps = siC_->getMaxControlDuration();
-    const auto *space = si_->getStateSpace()->as<belief::BeliefStateSpace>();
-    const unsigned d = space->workspaceDim();
-    const auto propagator = siC_->getStatePropagator();
+    EdgePropagator edges(si_, opt_, pathRisk_);
 
     Motion sample;
     sample.state = si_->allocState();
     ompl::control::Control *control = siC_->allocControl();
     ompl::base::State *cur = si_->allocState();
-    ompl::base::State *next = si_->allocState();
     std::unique_ptr<ompl::control::PathControl> solution;
     if (bestGoal_ != nullptr)
     {
@@ -373,29 +359,13 @@ ompl::base::PlannerStatus BeliefSST::solve(const ompl::base::PlannerTerminationC
         // constraint checked after every step; the valid prefix is kept if long enough.
         csampler->sample(control);
         const unsigned steps = rng_.uniformInt(minSteps, maxSteps);
-        si_->copyState(cur, selected->state);
-        unsigned done = 0;
-        double length = 0.0;
-        double risk = selected->risk;
-        for (; done < steps; ++done)
-        {
-            propagator->propagate(cur, control, stepSize, next);
-            if (!si_->isValid(next))
-                break;
-            if (pathRisk_)
-            {
-                const double p = riskChecker->collisionBound(next);
-                if (risk + p + riskChecker->missCharge(next) > budget)
-                    break;
-                risk += p;
-            }
-            length += meanStepLength(cur, next, d);
-            std::swap(cur, next);
-        }
+        const EdgeResult edge = edges.propagate(selected->state, control, steps, selected->risk, cur);
+        const unsigned done = edge.steps;
+        const double risk = edge.risk;
         if (done < minSteps || done == 0)
             continue;
 
-        const double cost = selected->cost + length;
+        const double cost = selected->cost + edge.cost;
         auto *candidate = new Motion();
         candidate->state = si_->cloneState(cur);
         candidate->cost = cost;
@@ -446,7 +416,6 @@ ompl::base::PlannerStatus BeliefSST::solve(const ompl::base::PlannerTerminationC
 
     si_->freeState(sample.state);
     si_->freeState(cur);
-    si_->freeState(next);
     siC_->freeControl(control);
 
     if (solution)
@@ -499,7 +468,6 @@ BeliefSST::TreeReuseReport BeliefSST::reuseTree(const ompl::base::State *current
     if (!si_->satisfiesBounds(current) || !si_->isValid(current))
         throw ompl::Exception(getName(), "reuseTree: the current belief is outside the bounds or unsafe");
     const auto *riskChecker = dynamic_cast<const risk::BeliefValidityChecker *>(si_->getStateValidityChecker().get());
-    const double budget = riskChecker != nullptr ? riskChecker->checker()->delta() : 0.0;
     const std::size_t before = treeSize_;
 
     // Where the robot is on the best path: at node `anchor` (its children continue), or
@@ -557,11 +525,8 @@ BeliefSST::TreeReuseReport BeliefSST::reuseTree(const ompl::base::State *current
     freeWitnesses();
 
     // Re-propagate breadth-first from the new root; a child that fails is dropped with its subtree.
-    const double stepSize = siC_->getPropagationStepSize();
-    const unsigned d = si_->getStateSpace()->as<belief::BeliefStateSpace>()->workspaceDim();
-    const auto propagator = siC_->getStatePropagator();
+    EdgePropagator edges(si_, opt_, pathRisk_);
     ompl::base::State *cur = si_->allocState();
-    ompl::base::State *next = si_->allocState();
     std::vector<Motion *> kept{root};
     std::vector<char> keep(allMotions_.size(), 0);
     std::vector<std::pair<Motion *, Motion *>> queue; // (re-propagated parent, child)
@@ -570,29 +535,12 @@ BeliefSST::TreeReuseReport BeliefSST::reuseTree(const ompl::base::State *current
     for (std::size_t q = 0; q < queue.size(); ++q)
     {
         auto [parent, child] = queue[q];
-        si_->copyState(cur, parent->state);
-        double length = 0.0, risk = parent->risk;
-        bool valid = true;
-        for (unsigned j = 0; j < child->steps && valid; ++j)
-        {
-            propagator->propagate(cur, child->control, stepSize, next);
-            valid = si_->isValid(next);
-            if (valid && pathRisk_)
-            {
-                const double p = riskChecker->collisionBound(next);
-                valid = risk + p + riskChecker->missCharge(next) <= budget;
-                risk += p;
-            }
-            if (!valid)
-                break;
-            length += meanStepLength(cur, next, d);
-            std::swap(cur, next);
-        }
-        if (!valid)
+        const EdgeResult edge = edges.propagate(parent->state, child->control, child->steps, parent->risk, cur);
+        if (!edge.complete)
             continue;
         si_->copyState(child->state, cur);
-        child->cost = parent->cost + length;
-        child->risk = risk;
+        child->cost = parent->cost + edge.cost;
+        child->risk = edge.risk;
         keep[child->index] = 1;
         for (Motion *g : children[child->index])
             queue.emplace_back(child, g);
@@ -600,7 +548,6 @@ BeliefSST::TreeReuseReport BeliefSST::reuseTree(const ompl::base::State *current
         kept.push_back(child);
     }
     si_->freeState(cur);
-    si_->freeState(next);
 
     for (Motion *m : allMotions_)
         if (keep[m->index] == 0)

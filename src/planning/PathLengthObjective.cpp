@@ -7,6 +7,14 @@
 
 namespace gbt::planning
 {
+double meanStepLength(const double *a, const double *b, unsigned d)
+{
+    double s2 = 0.0;
+    for (unsigned i = 0; i < d; ++i)
+        s2 += (a[i] - b[i]) * (a[i] - b[i]);
+    return std::sqrt(s2);
+}
+
 PathLengthObjective::PathLengthObjective(const ompl::base::SpaceInformationPtr &si)
   : ompl::base::OptimizationObjective(si)
 {
@@ -24,12 +32,8 @@ ompl::base::Cost PathLengthObjective::stateCost(const ompl::base::State *) const
 
 ompl::base::Cost PathLengthObjective::motionCost(const ompl::base::State *s1, const ompl::base::State *s2) const
 {
-    const double *a = s1->as<belief::BeliefStateSpace::StateType>()->mean();
-    const double *b = s2->as<belief::BeliefStateSpace::StateType>()->mean();
-    double s = 0.0;
-    for (unsigned i = 0; i < d_; ++i)
-        s += (a[i] - b[i]) * (a[i] - b[i]);
-    return ompl::base::Cost(std::sqrt(s));
+    return ompl::base::Cost(meanStepLength(s1->as<belief::BeliefStateSpace::StateType>()->mean(),
+                                           s2->as<belief::BeliefStateSpace::StateType>()->mean(), d_));
 }
 
 ompl::base::Cost PathLengthObjective::motionCostHeuristic(const ompl::base::State *s1,

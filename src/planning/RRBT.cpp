@@ -3,6 +3,7 @@
 #include "gbt/belief/BeliefStateSpace.h"
 #include "gbt/geometry/CollisionWorld.h"
 #include "gbt/model/BeliefPropagator.h"
+#include "gbt/planning/EdgePropagator.h"
 #include "gbt/planning/PathLengthObjective.h"
 
 #include <Eigen/Cholesky>
@@ -139,7 +140,8 @@ void RRBT::setup()
                 s += (x[i] - y[i]) * (x[i] - y[i]);
             return std::sqrt(s);
         });
-    scratchA_.assign(stateSize_, 0.0);
+    edgePropagator_ = std::make_unique<EdgePropagator>(
+        si_, pdef_ && pdef_->hasOptimizationObjective() ? pdef_->getOptimizationObjective() : nullptr);
     query_.assign(n_, 0.0);
 }
 
@@ -294,7 +296,7 @@ bool RRBT::steer(const double *from, const double *to, Edge &edge) const
         {
             xNext.noalias() = A * x;
             xNext.noalias() += B * c.u;
-            length += (xNext.head(d_) - x.head(d_)).norm();
+            length += meanStepLength(x.data(), xNext.data(), d_);
             if (world && world->segmentHits(x.data(), xNext.data()))
                 return false;
             x.swap(xNext);
@@ -306,35 +308,28 @@ bool RRBT::steer(const double *from, const double *to, Edge &edge) const
 
 bool RRBT::propagateAlong(const double *state, std::uint32_t e, std::vector<double> &result, double &length) const
 {
-    std::vector<double> &cur = scratchA_;
     result.resize(stateSize_);
-    std::copy(state, state + stateSize_, cur.begin());
     length = 0.0;
     ++propagations_;
-    // One propagate() call per step of dt, then the validity check, exactly as OMPL's
-    // propagateWhileValid: propagate() also tests the mean segment of the step against the
-    // obstacle parts (a step across a thin wall gives a NaN mean, which the check rejects).
-    BeliefState from, view;
-    from.values = cur.data();
-    view.values = result.data();
+    // One step of dt at a time with every check (planning::EdgePropagator): the validity check and the
+    // test of the step's mean segment against the obstacle parts.
+    const StateView from(state);
+    BeliefState to;
+    to.values = result.data();
     ompl::control::RealVectorControlSpace::ControlType control;
+    bool first = true;
     for (const EdgeControl &c : edges_[e].controls)
     {
         control.values = const_cast<double *>(c.u.data());
-        for (unsigned s = 0; s < c.steps; ++s)
-        {
-            propagator_->propagate(&from, &control, propagator_->system().dt, &view);
-            ++propagationSteps_;
-            if (!si_->isValid(&view))
-                return false;
-            double s2 = 0.0;
-            for (unsigned i = 0; i < d_; ++i)
-                s2 += (result[i] - cur[i]) * (result[i] - cur[i]);
-            length += std::sqrt(s2);
-            std::swap_ranges(cur.begin(), cur.end(), result.begin());
-        }
+        const EdgeResult r = edgePropagator_->propagate(first ? from.get() : &to, &control, c.steps, 0.0, &to);
+        first = false;
+        propagationSteps_ += r.steps + (r.complete ? 0 : 1);
+        if (!r.complete)
+            return false;
+        length += r.cost;
     }
-    std::copy(cur.begin(), cur.end(), result.begin());
+    if (first)
+        std::copy(state, state + stateSize_, result.begin());
     return true;
 }
 

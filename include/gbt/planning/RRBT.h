@@ -16,6 +16,7 @@
 #include <deque>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -26,6 +27,8 @@ class BeliefPropagator;
 
 namespace gbt::planning
 {
+class EdgePropagator;
+
 /// \brief Rapidly-exploring Random Belief Trees (A. Bry and N. Roy, "Rapidly-exploring Random
 /// Belief Trees for Motion Planning Under Uncertainty", ICRA 2011) on the control space
 /// information of a planning::BeliefProblem.
@@ -195,8 +198,8 @@ public:
     /// \brief The belief nodes currently held by vertex \a v.
     std::vector<BeliefInfo> beliefsAt(std::uint32_t v) const;
     /// \brief Propagates the belief \a state (n + 2 n^2 values) along edge \a e with the planner's
-    /// propagator (propagate(), one step of dt at a time, with its segment test), checking every step; writes the
-    /// result and the added length. False if a step fails the validity check.
+    /// propagator (planning::EdgePropagator: one step of dt at a time, with the segment test and the validity
+    /// check of every step); writes the result and the added length. False if a step fails.
     bool propagateAlong(const double *state, std::uint32_t e, std::vector<double> &result, double &length) const;
 
     /// \brief Number of belief nodes held by the vertices.
@@ -248,8 +251,8 @@ private:
     std::size_t liveNodes_{0};
     ompl::RNG rng_;
     std::chrono::steady_clock::time_point t0_;
-    mutable std::vector<double> scratchA_; // propagation scratch
-    std::vector<double> query_;            // mean of the nearest-neighbour query (index kNone)
+    std::unique_ptr<EdgePropagator> edgePropagator_; // propagation along edges (scratch states inside)
+    std::vector<double> query_;                      // mean of the nearest-neighbour query (index kNone)
     mutable std::vector<ompl::base::State *> dataStates_;
 
     double goalBias_{0.05};
