@@ -91,12 +91,12 @@ bench::RunResult runOne(const bench::Study &study, const bench::RunSpec &spec, c
     scene.planner.time = study.time;
     ompl::RNG::setSeed(spec.seed);
 
-    planning::BeliefProblem problem(scene);
-    applyPlannerParams(*problem.planner(), cfg.params, paramsKey);
-    const planning::Plan plan = problem.solve(study.time, {}, study.maxIterations);
+    const auto problem = makeProblem(scene);
+    applyPlannerParams(*problem->planner(), cfg.params, paramsKey);
+    const planning::Plan plan = problem->solve(study.time, {}, study.maxIterations);
 
     bench::RunResult r;
-    r.plannerParams = plannerParams(*problem.planner());
+    r.plannerParams = plannerParams(*problem->planner());
     r.solved = plan.exact;
     r.status = plan.exact ? "exact" : plan.solved ? "approximate" : "timeout";
     if (plan.exact)
@@ -318,10 +318,10 @@ int runBench(const BenchArgs &args)
             io::Scene scene = scenes.front();
             scene.planner.name = study.configs[i].planner;
             scene.planner.metric = study.configs[i].metric;
-            const planning::BeliefProblem problem(scene);
+            const auto problem = makeProblem(scene);
             try
             {
-                applyPlannerParams(*problem.planner(), study.configs[i].params, key);
+                applyPlannerParams(*problem->planner(), study.configs[i].params, key);
             }
             catch (const std::invalid_argument &e)
             {

@@ -3,6 +3,7 @@
 
 #include "GbtBuildInfo.h"
 #include "gbt/belief/BeliefMetric.h"
+#include "gbt/io/SceneProblem.h"
 #include "gbt/planning/PlannerFactory.h"
 #include "gbt/risk/ChanceChecker.h"
 
@@ -148,40 +149,32 @@ std::vector<PlannerParam> parsePlannerParams(const std::vector<std::string> &ite
     return out;
 }
 
+std::unique_ptr<planning::BeliefProblem> makeProblem(const io::Scene &scene)
+{
+    problem::ProblemDescription description = io::problemDescription(scene);
+    try
+    {
+        return std::make_unique<planning::BeliefProblem>(std::move(description));
+    }
+    catch (const planning::SetupError &e)
+    {
+        throw io::SceneError(scene.sourcePath, e.key(), e.reason());
+    }
+}
+
 void applyPlannerParams(ompl::base::Planner &planner, const std::vector<PlannerParam> &params,
                         const std::string &origin)
 {
-    ompl::base::ParamSet &set = planner.params();
     for (const auto &[name, value] : params)
     {
-        if (!set.hasParam(name))
+        try
         {
-            std::vector<std::string> names;
-            set.getParamNames(names);
-            throw std::invalid_argument(origin + ": planner " + planner.getName() + " has no parameter '" + name +
-                                        "' (its parameters: " + (names.empty() ? "none" : joinNames(names)) + ")");
+            planning::setPlannerParam(planner, name, value);
         }
-        const std::string range = set[name].getRangeSuggestion();
-        const bool boolean = range == "0,1";
-        const bool boolValue = value == "0" || value == "1" || value == "true" || value == "false";
-        bool ok = !boolean || boolValue;
-        if (ok && !boolean)
+        catch (const std::invalid_argument &e)
         {
-            // A number must be one (and finite): OMPL's lexical cast would take "nan" or "inf".
-            char *end = nullptr;
-            const double v = std::strtod(value.c_str(), &end);
-            const bool numeric = range.find(':') != std::string::npos;
-            if (numeric && (end == value.c_str() || *end != '\0' || !std::isfinite(v)))
-                ok = false;
+            throw std::invalid_argument(origin + ": " + e.what());
         }
-        const ompl::msg::LogLevel level = ompl::msg::getLogLevel();
-        ompl::msg::setLogLevel(ompl::msg::LOG_NONE); // the error below says it better than OMPL's warning
-        ok = ok && set.setParam(name, boolean ? (value == "true" || value == "1" ? "1" : "0") : value);
-        ompl::msg::setLogLevel(level);
-        if (!ok)
-            throw std::invalid_argument(origin + ": bad value '" + value + "' for parameter '" + name +
-                                        "' of planner " + planner.getName() +
-                                        (range.empty() ? std::string() : " (suggested range " + range + ")"));
     }
 }
 

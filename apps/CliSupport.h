@@ -5,7 +5,9 @@
 
 #include "gbt/io/Provenance.h"
 #include "gbt/io/Scene.h"
+#include "gbt/planning/BeliefProblem.h"
 
+#include <memory>
 #include <ompl/base/Planner.h>
 #include <string>
 #include <utility>
@@ -45,13 +47,17 @@ void requireWritableDir(const std::string &option, const std::string &path);
 /// library code without one) gets a warning and passes.
 void checkPlanScene(const io::Provenance &plan, const std::string &planPath, const io::Scene &scene, bool force);
 
+/// \brief The planning problem of \a scene (io::problemDescription()). A planning::SetupError is
+/// reported as io::SceneError at its key of the scene file (exit 2, as every scene error).
+std::unique_ptr<planning::BeliefProblem> makeProblem(const io::Scene &scene);
+
 /// \brief A planner parameter: a name of the planner's OMPL ParamSet and its value.
 using PlannerParam = std::pair<std::string, std::string>;
 /// \brief Parses "name=value" items (--param). \throws std::invalid_argument naming the item.
 std::vector<PlannerParam> parsePlannerParams(const std::vector<std::string> &items);
-/// \brief Sets each parameter on \a planner through its ParamSet. \throws std::invalid_argument
-/// naming \a origin and the parameter for an unknown name (listing the planner's parameters) or a
-/// value the parameter does not take.
+/// \brief Sets each parameter on \a planner (planning::setPlannerParam(): checked against its declared
+/// range). \throws std::invalid_argument naming \a origin and the parameter for an unknown name
+/// (listing the planner's parameters) or a value outside the parameter's range.
 void applyPlannerParams(ompl::base::Planner &planner, const std::vector<PlannerParam> &params,
                         const std::string &origin);
 /// \brief The planner's parameters and those of its space information (as OMPL's Benchmark

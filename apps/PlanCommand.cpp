@@ -62,6 +62,7 @@ struct PlanArgs
     double time{-1.0};
     long long seed{-1};
     double samplingBias{-1.0};
+    unsigned long long iterations{0};
     std::vector<std::string> params;
     bool quiet{false};
     /// The options whose values override the scene's (given or not).
@@ -125,17 +126,19 @@ int runPlan(const PlanArgs &args)
     if (scene.planner.seed > 0)
         ompl::RNG::setSeed(scene.planner.seed);
 
-    gbt::planning::BeliefProblem problem(scene);
-    applyPlannerParams(*problem.planner(), parsePlannerParams(args.params), "--param");
+    const auto problem = makeProblem(scene);
+    applyPlannerParams(*problem->planner(), parsePlannerParams(args.params), "--param");
     std::cerr << "gbt: planning '" << scene.name << "' with " << scene.planner.name << " ("
-              << problem.beliefSpace()->getMetric()->name() << ", p_safe " << scene.pSafe << ", " << scene.checker
-              << ") for " << seconds(scene.planner.time) << " s\n";
+              << problem->beliefSpace()->getMetric()->name() << ", p_safe " << scene.pSafe << ", " << scene.checker
+              << ") for " << seconds(scene.planner.time) << " s"
+              << (args.iterations > 0 ? " or " + std::to_string(args.iterations) + " iterations" : std::string())
+              << '\n';
     auto progress = [&](const std::string &line)
     {
         if (!args.quiet)
             std::cerr << "gbt: " << line << '\n';
     };
-    const gbt::planning::Plan plan = problem.solve(scene.planner.time, progress);
+    const gbt::planning::Plan plan = problem->solve(scene.planner.time, progress, args.iterations);
 
     const gbt::io::Provenance origin = provenance(scene);
     if (!args.out.empty())
@@ -200,6 +203,10 @@ Command addPlanCommand(CLI::App &app)
         "--seed", args->seed, "Override the scene's random seed (0 ... 4294967295; 0: OMPL picks a random seed)");
     args->biasOption = plan->add_option("--sampling-bias", args->samplingBias,
                                         "Override the scene's covariance sampling bias p_bias (in [0, 1])");
+    plan->add_option("--iterations", args->iterations,
+                     "Stop after this many planner iterations (0: no limit), whichever of --time and this comes "
+                     "first; with a seed, an iteration-limited run gives the same plan on every machine")
+        ->capture_default_str();
     plan->add_option("--param", args->params,
                      "Set a parameter of the planner's OMPL ParamSet, NAME=VALUE (repeatable; an unknown name "
                      "lists the planner's parameters)")

@@ -3,6 +3,7 @@
 #include "gbt/geometry/DecompositionCache.h"
 #include "gbt/geometry/MeshLoader.h"
 #include "gbt/io/Scene.h"
+#include "gbt/io/SceneProblem.h"
 
 #include <Eigen/QR>
 #include <cmath>
@@ -52,7 +53,7 @@ const io::Scene &narrowPassageScene()
 
 planning::BeliefProblem &narrowPassageProblem()
 {
-    static planning::BeliefProblem problem(narrowPassageScene());
+    static planning::BeliefProblem problem(io::problemDescription(narrowPassageScene()));
     return problem;
 }
 

@@ -3,6 +3,7 @@
 #include "common.h"
 
 #include "gbt/io/Scene.h"
+#include "gbt/io/SceneProblem.h"
 #include "gbt/planning/BeliefProblem.h"
 #include "gbt/risk/Checkers.h"
 #include "gbt/risk/EllipsoidChecker.h"
@@ -30,7 +31,7 @@ const World &passage()
     static const World w = []
     {
         World out;
-        out.obstacles = planning::sceneObstacles(bench::narrowPassageScene());
+        out.obstacles = io::sceneObstacles(bench::narrowPassageScene());
         std::mt19937_64 rng(41);
         for (std::size_t k = 0; k < kInputs; ++k)
             out.beliefs.push_back({bench::randomInBox(rng, Eigen::Vector2d(40, 45), Eigen::Vector2d(53, 85)),
@@ -47,7 +48,7 @@ const World &forest()
     {
         ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
         World out;
-        out.obstacles = planning::sceneObstacles(io::loadScene(bench::sourcePath("examples/scenes/uav3d_forest.yaml")));
+        out.obstacles = io::sceneObstacles(io::loadScene(bench::sourcePath("examples/scenes/uav3d_forest.yaml")));
         std::mt19937_64 rng(42);
         for (std::size_t k = 0; k < kInputs; ++k)
             out.beliefs.push_back({bench::randomInBox(rng, Eigen::Vector3d(5, 5, 0), Eigen::Vector3d(95, 95, 20)),

@@ -3,6 +3,7 @@
 // plain sum of bounds over all parts and a linear point-in-part scan, linear bisection).
 #include "common.h"
 
+#include "gbt/io/SceneProblem.h"
 #include "gbt/risk/Checkers.h"
 #include "gbt/risk/Gaussian.h"
 
@@ -94,7 +95,7 @@ template <bool Reference> void BM_AutoLambdaMax(benchmark::State &state)
     for (auto _ : state)
     {
         lm = Reference ? referenceAutoLambdaMax(scene, obstacles, 41)
-                       : planning::autoLambdaMax(scene, obstacles, 41, {});
+                       : planning::autoLambdaMax(io::problemDescription(scene), obstacles, 41, {});
         benchmark::DoNotOptimize(lm.data());
     }
     state.counters["parts"] = static_cast<double>(n);

@@ -4,6 +4,7 @@
 
 #include "gbt/belief/BeliefMetric.h"
 #include "gbt/geometry/ConvexDecomposition.h"
+#include "gbt/io/SceneProblem.h"
 #include "gbt/planning/BeliefSST.h"
 
 #include <benchmark/benchmark.h>
@@ -50,8 +51,8 @@ void runBeliefPlanner(benchmark::State &state, const std::string &name, bool cou
     const double seconds = static_cast<double>(state.range(0));
     for (auto _ : state)
     {
-        planning::BeliefProblem problem(bench::narrowPassageScene());
-        if (name != problem.scene().planner.name)
+        planning::BeliefProblem problem(io::problemDescription(bench::narrowPassageScene()));
+        if (name != problem.description().planner.name)
             problem.setPlanner(name);
         std::shared_ptr<CountingMetric> counting;
         if (countDistances)
@@ -138,7 +139,7 @@ void BM_BeliefSST_Scene(benchmark::State &state)
     const double seconds = static_cast<double>(state.range(1));
     for (auto _ : state)
     {
-        planning::BeliefProblem problem(io::loadScene(file));
+        planning::BeliefProblem problem(io::problemDescription(io::loadScene(file)));
         problem.setPlanner("sst");
         bench::trimHeap();
         const std::size_t heap0 = bench::heapBytesInUse();
@@ -375,7 +376,7 @@ RateResult deterministicSst(const io::Scene &scene, double seconds)
     cspace->setBounds(cbounds);
     auto si = std::make_shared<ompl::control::SpaceInformation>(space, cspace);
     si->setStatePropagator(std::make_shared<LinearPropagator>(si, sys));
-    const auto obstacles = std::make_shared<geometry::ObstacleSet>(planning::inflatedObstacleParts(scene), d);
+    const auto obstacles = std::make_shared<geometry::ObstacleSet>(io::inflatedObstacleParts(scene), d);
     ompl::control::SpaceInformation *raw = si.get();
     si->setStateValidityChecker(
         [raw, obstacles](const ompl::base::State *s)
@@ -422,7 +423,7 @@ RateResult deterministicSst(const io::Scene &scene, double seconds)
 /// A belief planner on \a scene for \a seconds: iterations per CPU second of this thread.
 RateResult beliefRate(const io::Scene &scene, const std::string &planner, double seconds)
 {
-    planning::BeliefProblem problem(scene);
+    planning::BeliefProblem problem(io::problemDescription(scene));
     problem.setPlanner(planner);
     const double cpu0 = bench::threadCpuSeconds();
     const planning::Plan plan = problem.solve(seconds);

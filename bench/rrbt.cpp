@@ -3,6 +3,7 @@
 // epsilon-dominance).
 #include "common.h"
 
+#include "gbt/io/SceneProblem.h"
 #include "gbt/planning/RRBT.h"
 
 #include <benchmark/benchmark.h>
@@ -25,7 +26,7 @@ void runPlanner(benchmark::State &state, const std::string &planner)
         io::Scene s = io::loadScene(bench::sourcePath("examples/scenes/" + scene + ".yaml"));
         s.planner.name = planner;
         ompl::RNG::setSeed(s.planner.seed);
-        planning::BeliefProblem problem(s);
+        planning::BeliefProblem problem(io::problemDescription(s));
         const double cpu0 = bench::threadCpuSeconds();
         const planning::Plan plan = problem.solve(seconds);
         const double cpu = bench::threadCpuSeconds() - cpu0;
@@ -74,7 +75,7 @@ void BM_RRBT_Steer(benchmark::State &state)
     const std::string scene = state.range(0) == 0 ? "env2_narrow_passage" : "uav3d_double_integrator";
     io::Scene s = io::loadScene(bench::sourcePath("examples/scenes/" + scene + ".yaml"));
     s.planner.name = "rrbt";
-    planning::BeliefProblem problem(s);
+    planning::BeliefProblem problem(io::problemDescription(s));
     auto rrbt = std::dynamic_pointer_cast<planning::RRBT>(problem.planner());
     rrbt->setup();
     const auto &bounds = problem.beliefSpace()->getBounds();

@@ -6,6 +6,7 @@
 //   gbt_replanning_demo [--known SCENE] [--world SCENE] [--runs N] [--seed S] [--initial SECONDS]
 //                       [--budget SECONDS] [--executed STEPS] [--svg-dir DIR]
 #include "gbt/io/Scene.h"
+#include "gbt/io/SceneProblem.h"
 #include "gbt/io/Svg.h"
 #include "gbt/planning/Replanner.h"
 
@@ -69,7 +70,7 @@ int main(int argc, char **argv)
             ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
             ompl::RNG::setSeed(seed + r);
             ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-            gbt::planning::Replanner replanner(knownScene);
+            gbt::planning::Replanner replanner(gbt::io::problemDescription(knownScene));
             const gbt::planning::Plan first = replanner.plan(initial);
             if (!first.exact)
             {
@@ -79,12 +80,12 @@ int main(int argc, char **argv)
             const auto current = replanner.plannedBelief(executed);
 
             // Cold: a fresh problem in the full world from the same belief.
-            gbt::planning::BeliefProblem coldProblem(worldScene);
+            gbt::planning::BeliefProblem coldProblem(gbt::io::problemDescription(worldScene));
             coldProblem.setStartBelief(current.get());
             const gbt::planning::Plan coldPlan = coldProblem.solve(budget);
 
             // Warm: the same re-planner, world updated, previous tree reused.
-            replanner.setWorld(worldScene.obstacles, worldScene.measurementRegions);
+            replanner.setWorld(gbt::io::sceneObstacleSets(worldScene), worldScene.measurementRegions);
             const gbt::planning::ReplanResult w = replanner.replan(executed, budget, true);
 
             const bool wOk = w.plan.exact, cOk = coldPlan.exact;

@@ -5,6 +5,7 @@
 //
 //   gbt_uav_mesh_world [--mesh FILE] [--time SECONDS] [--replan-time SECONDS] [--execute STEPS] [--seed S]
 #include "gbt/io/Scene.h"
+#include "gbt/io/SceneProblem.h"
 #include "gbt/model/LinearSystem.h"
 #include "gbt/planning/Replanner.h"
 
@@ -131,7 +132,7 @@ int main(int argc, char **argv)
     try
     {
         const gbt::io::Scene scene = makeScene(mesh, planningTime, seed);
-        gbt::planning::Replanner replanner(scene);
+        gbt::planning::Replanner replanner(gbt::io::problemDescription(scene));
         const gbt::planning::Plan plan = replanner.plan(planningTime);
         std::printf("initial plan: %s, cost %.1f m, %zu steps, max collision bound %.4f, goal miss bound %.4f\n",
                     plan.exact ? "exact" : "not found", plan.cost, plan.states.size(), plan.maxCollisionBound,
@@ -160,7 +161,7 @@ int main(int argc, char **argv)
         gbt::io::ObstacleSpec crane;
         crane.region = gbt::geometry::Region::box(Eigen::Vector3d(c.x() - 1.5, c.y() - 1.5, 0),
                                                   Eigen::Vector3d(c.x() + 1.5, c.y() + 1.5, 25));
-        replanner.addObstacle(crane);
+        replanner.addObstacle(gbt::io::obstacleSet(crane, scene.robotRadius, scene.workspaceDim()));
         std::printf("map update: obstacle %s\n", crane.region.describe().c_str());
 
         // Re-plan from the filter's belief: mean x_hat, Sigma = P, Lambda = 0 (the estimate is known now).

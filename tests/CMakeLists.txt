@@ -36,8 +36,7 @@ add_test(NAME InstalledPackageConsumer
 set_tests_properties(InstalledPackageConsumer PROPERTIES TIMEOUT 300)
 
 # The module dependency graph (include/gbt/<module>, src/<module>): no cycle, and io and planning
-# independent of each other in both directions except planning's scene entry point
-# (planning/BeliefProblem.h still takes an io::Scene).
+# independent of each other in both directions (both build on problem/).
 add_test(NAME ModuleGraph
-  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} "-DFORBIDDEN=io>planning"
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} "-DFORBIDDEN=io>planning;planning>io"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/modules/ModuleGraph.cmake)

@@ -2,6 +2,7 @@
 /// \brief Embedding example: load a scene, build the belief planning problem, plan with an
 /// iteration limit and print the result. Usage: gbt_consumer <scene.yaml> [iterations].
 #include <gbt/io/Scene.h>
+#include <gbt/io/SceneProblem.h>
 #include <gbt/planning/BeliefProblem.h>
 
 #include <ompl/util/Console.h>
@@ -26,7 +27,7 @@ int main(int argc, char **argv)
         const gbt::io::Scene scene = gbt::io::loadScene(argv[1]);
         // Seed before the problem is built: an iteration-limited run is then repeatable.
         ompl::RNG::setSeed(scene.planner.seed);
-        gbt::planning::BeliefProblem problem(scene);
+        gbt::planning::BeliefProblem problem(gbt::io::problemDescription(scene));
         const gbt::planning::Plan plan = problem.solve(scene.planner.time, {}, iterations);
         std::cout << "scene " << plan.scene << ": " << (plan.exact ? "solved" : "not solved") << ", cost " << plan.cost
                   << ", " << plan.iterations << " iterations, " << plan.states.size() << " steps\n";

@@ -2,7 +2,9 @@
 /// \brief The Python module's calls into the planning library.
 #include "Library.h"
 
+#include "gbt/io/SceneProblem.h"
 #include "gbt/planning/BeliefProblem.h"
+#include "gbt/planning/PlannerFactory.h"
 
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
@@ -12,7 +14,21 @@ namespace gbt::python
 {
 struct Planning::Impl
 {
-    explicit Impl(const io::Scene &scene) : problem(scene) {}
+    explicit Impl(const io::Scene &s) : scene(s), problem(build(scene)) {}
+    /// The problem of \a s; a planning::SetupError becomes io::SceneError at its key (gbt.SceneError).
+    static planning::BeliefProblem build(const io::Scene &s)
+    {
+        problem::ProblemDescription description = io::problemDescription(s);
+        try
+        {
+            return planning::BeliefProblem(std::move(description));
+        }
+        catch (const planning::SetupError &e)
+        {
+            throw io::SceneError(s.sourcePath, e.key(), e.reason());
+        }
+    }
+    io::Scene scene;
     planning::BeliefProblem problem;
 };
 
@@ -124,22 +140,12 @@ std::map<std::string, std::string> Planning::params() const
 
 void Planning::setParam(const std::string &name, const std::string &value)
 {
-    ompl::base::ParamSet &params = impl_->problem.planner()->params();
-    if (!params.hasParam(name))
-    {
-        std::string known;
-        for (const auto &p : params.getParams())
-            known += (known.empty() ? "" : ", ") + p.first;
-        throw std::invalid_argument("planner '" + impl_->problem.scene().planner.name + "' has no parameter '" + name +
-                                    "' (known: " + known + ")");
-    }
-    if (!params.setParam(name, value))
-        throw std::invalid_argument("planner parameter '" + name + "': bad value '" + value + "'");
+    planning::setPlannerParam(*impl_->problem.planner(), name, value);
 }
 
 const io::Scene &Planning::scene() const
 {
-    return impl_->problem.scene();
+    return impl_->scene;
 }
 
 std::string Planning::metricName() const

@@ -2,6 +2,7 @@
 
 #include "gbt/geometry/CollisionWorld.h"
 #include "gbt/geometry/ConvexPolytope.h"
+#include "gbt/planning/SetupError.h"
 #include "gbt/risk/Checkers.h"
 #include "gbt/risk/Gaussian.h"
 
@@ -48,25 +49,23 @@ bool inSomePart(const geometry::ObstacleSet &obstacles, const double *x)
 }
 } // namespace
 
-Eigen::VectorXd autoLambdaMax(const io::Scene &scene, unsigned gridPerAxis)
+Eigen::VectorXd autoLambdaMax(const problem::ProblemDescription &problem, unsigned gridPerAxis)
 {
-    return autoLambdaMax(scene,
-                         std::make_shared<geometry::ObstacleSet>(inflatedObstacleParts(scene), scene.workspaceDim()),
-                         gridPerAxis);
+    return autoLambdaMax(problem, problem.obstacleSet(), gridPerAxis);
 }
 
-Eigen::VectorXd autoLambdaMax(const io::Scene &scene, const geometry::ObstacleSetPtr &obstacles, unsigned gridPerAxis,
-                              const util::ProgressSink &progress)
+Eigen::VectorXd autoLambdaMax(const problem::ProblemDescription &problem, const geometry::ObstacleSetPtr &obstacles,
+                              unsigned gridPerAxis, const util::ProgressSink &progress)
 {
-    const unsigned d = scene.workspaceDim();
-    const unsigned n = scene.system.stateDim();
-    const double delta = 1.0 - scene.pSafe;
+    const unsigned d = problem.workspaceDim();
+    const unsigned n = problem.system.stateDim();
+    const double delta = 1.0 - problem.chance.pSafe;
     // The planner's own sum_of_bounds checker: culled through the obstacle set's CollisionWorld in
     // worlds of risk::CheckerOptions::kDefaultCullingMinParts parts or more, so that a check costs
     // O(log N + parts near the belief), not O(N).
     const risk::ChanceCheckerPtr checker = risk::makeChecker("sum_of_bounds", obstacles, delta);
     const unsigned g = std::max(2u, d == 3 ? std::min(gridPerAxis, 21u) : gridPerAxis);
-    const Eigen::VectorXd lo = scene.workspaceLower, hi = scene.workspaceUpper;
+    const Eigen::VectorXd lo = problem.workspaceLower, hi = problem.workspaceUpper;
 
     // Grid of candidate means over the workspace (cell centres), outside every part.
     std::vector<risk::WorkspaceVector> means;
@@ -127,8 +126,7 @@ Eigen::VectorXd autoLambdaMax(const io::Scene &scene, const geometry::ObstacleSe
     for (unsigned axis = 0; axis < d; ++axis)
     {
         if (!safeSomewhere(axis, kEps))
-            throw io::SceneError(scene.sourcePath, "obstacles",
-                                 "no mean in the workspace satisfies the chance constraint");
+            throw SetupError("obstacles", "no mean in the workspace satisfies the chance constraint");
         report.advance();
         double a = kEps, b = (hi[axis] - lo[axis]) * (hi[axis] - lo[axis]);
         for (int k = 0; k < kMaxDoublings && safeSomewhere(axis, b); ++k)
@@ -154,7 +152,8 @@ Eigen::VectorXd autoLambdaMax(const io::Scene &scene, const geometry::ObstacleSe
         for (unsigned i = d; i < n; ++i)
         {
             const unsigned v = i - d;
-            const double w = scene.velocityUpper.size() > v ? scene.velocityUpper[v] - scene.velocityLower[v] : 1.0;
+            const double w =
+                problem.velocityUpper.size() > v ? problem.velocityUpper[v] - problem.velocityLower[v] : 1.0;
             lambdaMax[i] = (w / (2.0 * z)) * (w / (2.0 * z));
         }
     }

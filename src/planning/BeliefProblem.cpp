@@ -4,6 +4,7 @@
 #include "gbt/planning/EdgePropagator.h"
 #include "gbt/planning/PathLengthObjective.h"
 #include "gbt/planning/PlannerFactory.h"
+#include "gbt/planning/SetupError.h"
 
 #include <algorithm>
 #include <chrono>
@@ -20,238 +21,140 @@ namespace gbt::planning
 namespace
 {
 using Clock = std::chrono::steady_clock;
+} // namespace
 
-/// The repair options of a mesh obstacle, with progress on the console.
-geometry::RepairOptions repairOptions(const io::ObstacleSpec &obstacle)
+namespace
 {
-    geometry::RepairOptions repair = obstacle.repair;
-    repair.progress = util::omplProgressSink();
-    return repair;
-}
-
-/// The decomposition options of a mesh obstacle, with progress on the console.
-geometry::DecompositionOptions decompositionOptions(const io::ObstacleSpec &obstacle)
+/// Throws SetupError at \a key unless \a v has \a size entries.
+void expectSize(const Eigen::VectorXd &v, unsigned size, const std::string &key)
 {
-    geometry::DecompositionOptions options = obstacle.decomposition;
-    options.progress = util::omplProgressSink();
-    return options;
-}
-
-/// Logs what loading and repairing a mesh obstacle did.
-void logRepair(const io::ObstacleSpec &obstacle, const geometry::TriangleMesh &mesh,
-               const geometry::RepairReport &report, bool hit)
-{
-    std::size_t repaired = 0, closed = 0;
-    for (std::size_t c = 0; c < report.components.size(); ++c)
-    {
-        const geometry::ComponentRepair &r = report.components[c];
-        repaired += r.summary() != "none" ? 1 : 0;
-        closed += r.closed ? 1 : 0;
-        if (r.summary() != "none")
-            OMPL_DEBUG("gbt: %s component %zu repaired: %s", obstacle.meshFile.c_str(), c, r.summary().c_str());
-    }
-    OMPL_INFORM("gbt: %s: %zu triangles, %zu components (%zu closed, %zu repaired) in %.3f s%s",
-                obstacle.meshFile.c_str(), mesh.triangles.size(), report.components.size(), closed, repaired,
-                report.seconds, hit ? " (cached)" : "");
+    if (v.size() != static_cast<Eigen::Index>(size))
+        throw SetupError(key, "expected " + std::to_string(size) + " values (got " + std::to_string(v.size()) + ")");
 }
 } // namespace
 
-std::vector<geometry::ConvexPolytope> obstacleParts(const io::ObstacleSpec &obstacle,
-                                                    const geometry::CacheSettings &cache)
+BeliefProblem::BeliefProblem(problem::ProblemDescription description) : description_(std::move(description))
 {
-    if (!obstacle.isMesh)
-        return geometry::convexParts(obstacle.region, true);
-    geometry::DecompositionCache store(cache);
-    bool hit = false;
-    if (obstacle.footprint)
-    {
-        geometry::FootprintOptions footprint;
-        footprint.minThickness = obstacle.decomposition.minThickness;
-        const geometry::MeshFootprint f =
-            store.footprintFile(obstacle.meshFile, obstacle.placement, repairOptions(obstacle), footprint, &hit);
-        logRepair(obstacle, f.mesh, f.repair, hit);
-        OMPL_INFORM("gbt: %s: footprint %s%s", obstacle.meshFile.c_str(), f.footprint.report.summary().c_str(),
-                    hit ? " (cached)" : "");
-        return f.footprint.parts;
-    }
-    const geometry::MeshDecomposition m = store.decomposeFile(
-        obstacle.meshFile, obstacle.placement, repairOptions(obstacle), decompositionOptions(obstacle), &hit);
-    logRepair(obstacle, m.mesh, m.repair, hit);
-    const geometry::Decomposition &d = m.decomposition;
-    for (std::size_t c = 0; c < d.components.size(); ++c)
-        OMPL_DEBUG("gbt: %s component %zu: %zu triangles, %s, %zu parts", obstacle.meshFile.c_str(), c,
-                   d.components[c].triangles, d.components[c].method.c_str(), d.components[c].parts);
-    OMPL_INFORM("gbt: %s: %zu convex parts from %zu components in %.3f s%s", obstacle.meshFile.c_str(), d.parts.size(),
-                d.components.size(), d.seconds, hit ? " (cached)" : "");
-    return d.parts;
-}
-
-std::vector<geometry::ConvexPolytope> inflatedObstacleParts(const io::Scene &scene)
-{
-    std::vector<geometry::ConvexPolytope> parts;
-    for (std::size_t k = 0; k < scene.obstacles.size(); ++k)
-    {
-        try
-        {
-            for (const auto &p : obstacleParts(scene.obstacles[k]))
-                parts.push_back(p.inflated(scene.robotRadius));
-        }
-        catch (const geometry::MeshError &e)
-        {
-            throw io::SceneError(scene.sourcePath, "obstacles[" + std::to_string(k) + "].mesh", e.what());
-        }
-        catch (const std::invalid_argument &e)
-        {
-            throw io::SceneError(scene.sourcePath, "obstacles[" + std::to_string(k) + "]", e.what());
-        }
-    }
-    return parts;
-}
-
-geometry::ObstacleSetPtr sceneObstacles(const io::Scene &scene)
-{
-    std::vector<geometry::ConvexPolytope> parts;
-    std::vector<geometry::ClosedMesh> closed;
-    for (std::size_t k = 0; k < scene.obstacles.size(); ++k)
-    {
-        const io::ObstacleSpec &obstacle = scene.obstacles[k];
-        try
-        {
-            if (!obstacle.isMesh)
-            {
-                for (const auto &p : geometry::convexParts(obstacle.region, true))
-                    parts.push_back(p.inflated(scene.robotRadius));
-                continue;
-            }
-            if (obstacle.footprint)
-            {
-                // 2D: the footprint's convex parts (through the cache); no solid to test against.
-                for (const auto &p : obstacleParts(obstacle))
-                    parts.push_back(p.inflated(scene.robotRadius));
-                continue;
-            }
-            bool hit = false;
-            const geometry::MeshDecomposition m = geometry::DecompositionCache().decomposeFile(
-                obstacle.meshFile, obstacle.placement, repairOptions(obstacle), decompositionOptions(obstacle), &hit);
-            logRepair(obstacle, m.mesh, m.repair, hit);
-            const geometry::Decomposition &d = m.decomposition;
-            const std::vector<geometry::TriangleMesh> components = m.mesh.components();
-            std::size_t next = parts.size();
-            for (std::size_t c = 0; c < d.components.size() && c < components.size(); ++c)
-            {
-                std::vector<std::size_t> covered(d.components[c].parts);
-                for (auto &j : covered)
-                    j = next++;
-                if (d.components[c].closed)
-                    closed.emplace_back(components[c], scene.robotRadius, std::move(covered));
-            }
-            for (const auto &p : d.parts)
-                parts.push_back(p.inflated(scene.robotRadius));
-            OMPL_INFORM("gbt: %s: %zu convex parts from %zu components in %.3f s%s", obstacle.meshFile.c_str(),
-                        d.parts.size(), d.components.size(), d.seconds, hit ? " (cached)" : "");
-        }
-        catch (const geometry::MeshError &e)
-        {
-            throw io::SceneError(scene.sourcePath, "obstacles[" + std::to_string(k) + "].mesh", e.what());
-        }
-        catch (const std::invalid_argument &e)
-        {
-            throw io::SceneError(scene.sourcePath, "obstacles[" + std::to_string(k) + "]", e.what());
-        }
-    }
-    return std::make_shared<geometry::ObstacleSet>(std::move(parts), scene.workspaceDim(), std::move(closed));
-}
-
-BeliefProblem::BeliefProblem(const io::Scene &scene) : scene_(scene)
-{
-    const auto &sys = scene_.system;
-    const unsigned n = sys.stateDim(), d = scene_.workspaceDim(), m = sys.controlDim();
-    const std::string &file = scene_.sourcePath;
+    const auto &sys = description_.system;
+    const unsigned n = sys.stateDim(), d = description_.workspaceDim(), m = sys.controlDim();
+    if (d != 2 && d != 3)
+        throw SetupError("workspace.bounds", "expected 2 or 3 axes (got " + std::to_string(d) + ")");
+    expectSize(description_.workspaceUpper, d, "workspace.bounds");
     if (sys.workspaceDim != d)
-        throw io::SceneError(file, "system", "model workspace dimension differs from the workspace");
+        throw SetupError("system", "model workspace dimension differs from the workspace");
+    expectSize(description_.controlLower, m, "system.control_bounds");
+    expectSize(description_.controlUpper, m, "system.control_bounds");
+    expectSize(description_.startMean, n, "start.mean");
+    if (description_.startCovariance.rows() != n || description_.startCovariance.cols() != n)
+        throw SetupError("start.covariance", "expected " + std::to_string(n) + " x " + std::to_string(n));
+    if (description_.goal.dimension() != d)
+        throw SetupError("goal", "expected a region of the workspace's dimension " + std::to_string(d));
+    if (!description_.measurements)
+        throw SetupError("measurement_regions", "no measurement model");
 
-    space_ = std::make_shared<belief::BeliefStateSpace>(n, d, belief::makeMetric(scene_.planner.metric));
+    space_ = std::make_shared<belief::BeliefStateSpace>(n, d, belief::makeMetric(description_.planner.metric));
     ompl::base::RealVectorBounds bounds(n);
     for (unsigned i = 0; i < d; ++i)
     {
-        bounds.setLow(i, scene_.workspaceLower[i]);
-        bounds.setHigh(i, scene_.workspaceUpper[i]);
+        bounds.setLow(i, description_.workspaceLower[i]);
+        bounds.setHigh(i, description_.workspaceUpper[i]);
     }
     if (n > d)
     {
-        if (scene_.velocityLower.size() != static_cast<Eigen::Index>(n - d))
-            throw io::SceneError(file, "system.velocity_bounds",
-                                 "required: one pair for each of the " + std::to_string(n - d) +
-                                     " non-position states");
+        if (description_.velocityLower.size() != static_cast<Eigen::Index>(n - d) ||
+            description_.velocityUpper.size() != static_cast<Eigen::Index>(n - d))
+            throw SetupError("system.velocity_bounds",
+                             "required: one pair for each of the " + std::to_string(n - d) + " non-position states");
         for (unsigned i = d; i < n; ++i)
         {
-            bounds.setLow(i, scene_.velocityLower[i - d]);
-            bounds.setHigh(i, scene_.velocityUpper[i - d]);
+            bounds.setLow(i, description_.velocityLower[i - d]);
+            bounds.setHigh(i, description_.velocityUpper[i - d]);
         }
     }
     space_->setBounds(bounds);
 
-    // Obstacles first: meshes are loaded and decomposed once, for lambda_max and the checker.
-    obstacles_ = sceneObstacles(scene_);
+    joinObstacles();
 
     belief::CovarianceSamplingOptions sampling;
-    sampling.lambdaMax =
-        scene_.planner.lambdaMax.size() > 0 ? scene_.planner.lambdaMax : autoLambdaMax(scene_, obstacles_);
+    sampling.lambdaMax = description_.planner.lambdaMax.size() > 0 ? description_.planner.lambdaMax
+                                                                   : autoLambdaMax(description_, obstacles_);
     if (sampling.lambdaMax.size() != static_cast<Eigen::Index>(n))
-        throw io::SceneError(file, "planner.lambda_max", "needs one value per state dimension");
-    sampling.lambdaLow = Eigen::VectorXd::Constant(n, scene_.planner.lambdaLow);
-    sampling.pBias = scene_.planner.samplingBias;
+        throw SetupError("planner.lambda_max", "needs one value per state dimension");
+    sampling.lambdaLow = Eigen::VectorXd::Constant(n, description_.planner.lambdaLow);
+    sampling.pBias = description_.planner.samplingBias;
     space_->setCovarianceSampling(sampling);
 
     auto cspace = std::make_shared<ompl::control::RealVectorControlSpace>(space_, m);
     ompl::base::RealVectorBounds cbounds(m);
     for (unsigned i = 0; i < m; ++i)
     {
-        cbounds.setLow(i, scene_.controlLower[i]);
-        cbounds.setHigh(i, scene_.controlUpper[i]);
+        cbounds.setLow(i, description_.controlLower[i]);
+        cbounds.setHigh(i, description_.controlUpper[i]);
     }
     cspace->setBounds(cbounds);
 
     si_ = std::make_shared<ompl::control::SpaceInformation>(space_, cspace);
-    auto measurements = std::make_shared<model::MeasurementModel>(scene_.measurementRegions, scene_.measurementMargin);
-    propagator_ = std::make_shared<model::BeliefPropagator>(si_, sys, measurements);
+    try
+    {
+        propagator_ = std::make_shared<model::BeliefPropagator>(si_, sys, description_.measurements);
+    }
+    catch (const std::invalid_argument &e)
+    {
+        throw SetupError("measurement_regions", e.what());
+    }
     // Thin walls: the mean segment of every step must not cross a part (docs/math.md, "Between time steps").
     if (obstacles_->size() > 0)
         propagator_->setSegmentObstacles(obstacles_->worldPtr());
     si_->setStatePropagator(propagator_);
     si_->setPropagationStepSize(sys.dt);
-    si_->setMinMaxControlDuration(scene_.minSteps, scene_.maxSteps);
+    si_->setMinMaxControlDuration(description_.minSteps, description_.maxSteps);
 
     checker_ = std::make_shared<risk::BeliefValidityChecker>(si_, makeChanceChecker());
-    checker_->setMinSpeed(scene_.minSpeed);
+    try
+    {
+        checker_->setMinSpeed(description_.minSpeed);
+    }
+    catch (const std::invalid_argument &e)
+    {
+        throw SetupError("system.min_speed", e.what());
+    }
     si_->setStateValidityChecker(checker_);
     si_->setup();
 
-    const auto goalParts = geometry::convexParts(scene_.goal, false);
-    if (goalParts.size() != 1)
-        throw io::SceneError(file, "goal", "the goal must be convex (a box, convex polygon or ball)");
-    goal_ = std::make_shared<risk::ChanceGoal>(si_, goalParts.front(), 1.0 - scene_.pSafe);
+    goal_ = std::make_shared<risk::ChanceGoal>(si_, description_.goal, 1.0 - description_.chance.pSafe);
 
     ompl::base::ScopedState<> start(space_);
     auto *s = start->as<belief::BeliefStateSpace::StateType>();
-    Eigen::Map<Eigen::VectorXd>(s->mean(), n) = scene_.startMean;
-    Eigen::Map<Eigen::MatrixXd>(s->sigma(n), n, n) = scene_.startCovariance;
+    Eigen::Map<Eigen::VectorXd>(s->mean(), n) = description_.startMean;
+    Eigen::Map<Eigen::MatrixXd>(s->sigma(n), n, n) = description_.startCovariance;
     Eigen::Map<Eigen::MatrixXd>(s->lambda(n), n, n).setZero();
     if (!space_->satisfiesBounds(start.get()))
-        throw io::SceneError(file, "start.mean", "outside the state bounds");
+        throw SetupError("start.mean", "outside the state bounds");
     if (!checker_->isValid(start.get()))
     {
         std::ostringstream reason;
         reason << "the start belief violates the chance constraint (collision bound "
-               << checker_->collisionBound(start.get()) << " > Delta " << 1.0 - scene_.pSafe << ")";
-        throw io::SceneError(file, "start", reason.str());
+               << checker_->collisionBound(start.get()) << " > Delta " << 1.0 - description_.chance.pSafe << ")";
+        throw SetupError("start", reason.str());
     }
 
     pdef_ = std::make_shared<ompl::base::ProblemDefinition>(si_);
     pdef_->addStartState(start);
     pdef_->setGoal(goal_);
     pdef_->setOptimizationObjective(std::make_shared<PathLengthObjective>(si_));
-    setPlanner(scene_.planner.name);
+    setPlanner(description_.planner.name);
+}
+
+void BeliefProblem::joinObstacles()
+{
+    try
+    {
+        obstacles_ = problem::joinObstacles(description_.obstacles, description_.workspaceDim());
+    }
+    catch (const std::invalid_argument &e)
+    {
+        throw SetupError("obstacles", e.what());
+    }
 }
 
 risk::ChanceCheckerPtr BeliefProblem::makeChanceChecker() const
@@ -259,35 +162,43 @@ risk::ChanceCheckerPtr BeliefProblem::makeChanceChecker() const
     try
     {
         risk::CheckerOptions options;
-        options.seed = scene_.planner.seed;
-        return risk::makeChecker(scene_.checker, obstacles_, 1.0 - scene_.pSafe, options);
+        options.seed = description_.planner.seed;
+        return risk::makeChecker(description_.chance.checker, obstacles_, 1.0 - description_.chance.pSafe, options);
     }
     catch (const std::invalid_argument &e)
     {
-        throw io::SceneError(scene_.sourcePath, "chance", e.what());
+        throw SetupError("chance", e.what());
     }
     catch (const std::domain_error &e)
     {
-        throw io::SceneError(scene_.sourcePath, "chance.p_safe",
-                             std::string("too close to 1 for this checker: ") + e.what());
+        throw SetupError("chance.p_safe", std::string("too close to 1 for this checker: ") + e.what());
     }
 }
 
-void BeliefProblem::setObstacles(const std::vector<io::ObstacleSpec> &obstacles)
+void BeliefProblem::setObstacles(std::vector<geometry::ObstacleSetPtr> obstacles)
 {
-    io::Scene updated = scene_;
-    updated.obstacles = obstacles;
-    auto parts = sceneObstacles(updated);
-    scene_.obstacles = obstacles;
-    obstacles_ = std::move(parts);
-    checker_->setChecker(makeChanceChecker());
+    const geometry::ObstacleSetPtr previous = obstacles_;
+    std::vector<geometry::ObstacleSetPtr> kept = std::move(description_.obstacles);
+    description_.obstacles = std::move(obstacles);
+    try
+    {
+        joinObstacles();
+        checker_->setChecker(makeChanceChecker());
+    }
+    catch (...)
+    {
+        description_.obstacles = std::move(kept);
+        obstacles_ = previous;
+        throw;
+    }
     propagator_->setSegmentObstacles(obstacles_->size() > 0 ? obstacles_->worldPtr() : nullptr);
 }
 
 void BeliefProblem::setMeasurementRegions(const std::vector<model::MeasurementRegion> &regions)
 {
-    propagator_->setMeasurements(std::make_shared<model::MeasurementModel>(regions, scene_.measurementMargin));
-    scene_.measurementRegions = regions;
+    auto measurements = std::make_shared<model::MeasurementModel>(regions, description_.measurements->marginSigmas());
+    propagator_->setMeasurements(measurements);
+    description_.measurements = std::move(measurements);
 }
 
 void BeliefProblem::setStartBelief(const ompl::base::State *belief)
@@ -308,26 +219,26 @@ void BeliefProblem::setPlanner(const std::string &name)
 {
     try
     {
-        planner_ = makePlanner(name, si_, scene_.planner);
+        planner_ = makePlanner(name, si_, description_.planner);
     }
     catch (const std::invalid_argument &e)
     {
-        throw io::SceneError(scene_.sourcePath, "planner.name", e.what());
+        throw SetupError("planner.name", e.what());
     }
-    if (scene_.pathRisk)
+    if (description_.chance.pathRisk)
     {
         const auto &registry = plannerRegistry();
         const bool tracks = std::any_of(registry.begin(), registry.end(),
                                         [&](const PlannerInfo &p) { return p.name == name && p.tracksPathRisk; });
         auto *sst = dynamic_cast<BeliefSST *>(planner_.get());
         if (!tracks || sst == nullptr)
-            throw io::SceneError(scene_.sourcePath, "chance.risk",
-                                 "path-wise risk needs a planner that tracks the risk along a branch (sst), not '" +
-                                     name + "'");
+            throw SetupError("chance.risk",
+                             "path-wise risk needs a planner that tracks the risk along a branch (sst), not '" + name +
+                                 "'");
         sst->setPathRisk(true);
     }
     planner_->setProblemDefinition(pdef_);
-    scene_.planner.name = name;
+    description_.planner.name = name;
 }
 
 Plan BeliefProblem::solve(double seconds, const std::function<void(const std::string &)> &progress,
@@ -389,14 +300,14 @@ Plan BeliefProblem::run(double seconds, const std::function<void(const std::stri
         // Exact only if the re-propagated steps reproduce the planner's path and every one of
         // them, and the goal, passes the checks (an OMPL planner's path is not taken on trust).
         plan.exact = status == ompl::base::PlannerStatus::EXACT_SOLUTION && !pdef_->hasApproximateSolution() &&
-                     plan.verified && plan.goalMissBound <= 1.0 - scene_.pSafe;
+                     plan.verified && plan.goalMissBound <= 1.0 - description_.chance.pSafe;
     }
     plan.solved = pdef_->hasSolution();
-    plan.scene = scene_.name;
-    plan.planner = scene_.planner.name;
+    plan.scene = description_.name;
+    plan.planner = description_.planner.name;
     plan.metric = space_->getMetric()->name();
-    plan.seed = scene_.planner.seed;
-    plan.pSafe = scene_.pSafe;
+    plan.seed = description_.planner.seed;
+    plan.pSafe = description_.chance.pSafe;
     plan.checker = checker_->checker()->name();
     plan.planningTime = elapsed;
     if (stats != nullptr)
@@ -437,8 +348,8 @@ Plan BeliefProblem::makePlan(const ompl::control::PathControl &path) const
 {
     Plan plan;
     const unsigned n = space_->stateDim(), m = si_->getControlSpace()->getDimension();
-    const double dt = scene_.system.dt;
-    EdgePropagator edges(si_, pdef_->getOptimizationObjective(), scene_.pathRisk);
+    const double dt = description_.system.dt;
+    EdgePropagator edges(si_, pdef_->getOptimizationObjective(), description_.chance.pathRisk);
     ompl::base::State *cur = si_->allocState();
     si_->copyState(cur, path.getState(0));
 
@@ -498,8 +409,8 @@ Plan BeliefProblem::makePlan(const ompl::control::PathControl &path) const
             (!b.measured && b.missBound != 0.0))
             plan.verified = false;
     }
-    plan.pathRisk = scene_.pathRisk;
-    if (plan.pathRisk && plan.pathCollisionBound + plan.missBound > 1.0 - scene_.pSafe)
+    plan.pathRisk = description_.chance.pathRisk;
+    if (plan.pathRisk && plan.pathCollisionBound + plan.missBound > 1.0 - description_.chance.pSafe)
         plan.verified = false;
     return plan;
 }

@@ -4,12 +4,17 @@
 #include "gbt/planning/RRBT.h"
 #include "gbt/util/Names.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <map>
 #include <ompl/control/planners/est/EST.h>
 #include <ompl/control/planners/kpiece/KPIECE1.h>
 #include <ompl/control/planners/pdst/PDST.h>
 #include <ompl/control/planners/rrt/RRT.h>
 #include <ompl/control/planners/sst/SST.h>
+#include <ompl/util/Console.h>
+#include <optional>
 #include <stdexcept>
 
 namespace gbt::planning
@@ -74,5 +79,83 @@ ompl::base::PlannerPtr makePlanner(const std::string &name, const ompl::control:
         if (p.name == name)
             return p.make(si, config);
     throw std::invalid_argument("unknown planner '" + name + "' (expected " + util::listOf(plannerNames()) + ")");
+}
+
+namespace
+{
+/// The items of \a text separated by \a sep.
+std::vector<std::string> split(const std::string &text, char sep)
+{
+    std::vector<std::string> items;
+    std::size_t begin = 0;
+    for (std::size_t end; (end = text.find(sep, begin)) != std::string::npos; begin = end + 1)
+        items.push_back(text.substr(begin, end - begin));
+    items.push_back(text.substr(begin));
+    return items;
+}
+
+/// The finite number \a text is, or nothing.
+std::optional<double> finiteNumber(const std::string &text)
+{
+    char *end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text.empty() || end == text.c_str() || *end != '\0' || !std::isfinite(v))
+        return std::nullopt;
+    return v;
+}
+
+/// True if \a value lies in the declared \a range (see setPlannerParam()); \a set receives the value
+/// to pass to the ParamSet.
+bool inRange(const std::string &range, const std::string &value, std::string &set)
+{
+    set = value;
+    if (range == "0,1")
+    {
+        if (value != "0" && value != "1" && value != "true" && value != "false")
+            return false;
+        set = value == "true" || value == "1" ? "1" : "0";
+        return true;
+    }
+    if (range.find(':') != std::string::npos)
+    {
+        const std::vector<std::string> bounds = split(range, ':');
+        const auto v = finiteNumber(value), lo = finiteNumber(bounds.front()), hi = finiteNumber(bounds.back());
+        return v && (!lo || *v >= *lo) && (!hi || *v <= *hi);
+    }
+    if (range.find(',') != std::string::npos)
+    {
+        const std::vector<std::string> items = split(range, ',');
+        return std::find(items.begin(), items.end(), value) != items.end();
+    }
+    return true;
+}
+} // namespace
+
+void setPlannerParam(ompl::base::Planner &planner, const std::string &name, const std::string &value)
+{
+    ompl::base::ParamSet &set = planner.params();
+    if (!set.hasParam(name))
+    {
+        std::vector<std::string> names;
+        set.getParamNames(names);
+        std::string known;
+        for (const auto &n : names)
+            known += (known.empty() ? "" : ", ") + n;
+        throw std::invalid_argument("planner " + planner.getName() + " has no parameter '" + name +
+                                    "' (its parameters: " + (names.empty() ? "none" : known) + ")");
+    }
+    const std::string range = set[name].getRangeSuggestion();
+    std::string text;
+    bool ok = inRange(range, value, text);
+    if (ok)
+    {
+        const ompl::msg::LogLevel level = ompl::msg::getLogLevel();
+        ompl::msg::setLogLevel(ompl::msg::LOG_NONE); // the error below says it better than OMPL's warning
+        ok = set.setParam(name, text);
+        ompl::msg::setLogLevel(level);
+    }
+    if (!ok)
+        throw std::invalid_argument("bad value '" + value + "' for parameter '" + name + "' of planner " +
+                                    planner.getName() + (range.empty() ? std::string() : " (range " + range + ")"));
 }
 } // namespace gbt::planning

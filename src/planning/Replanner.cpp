@@ -12,8 +12,9 @@ namespace
 using Clock = std::chrono::steady_clock;
 }
 
-Replanner::Replanner(const io::Scene &scene)
-  : problem_(std::make_unique<BeliefProblem>(scene)), obstacles_(scene.obstacles), regions_(scene.measurementRegions)
+Replanner::Replanner(problem::ProblemDescription description)
+  : obstacles_(description.obstacles), regions_(description.measurements->regions()),
+    problem_(std::make_unique<BeliefProblem>(std::move(description)))
 {
 }
 
@@ -34,9 +35,11 @@ Plan Replanner::plan(double seconds, unsigned long long maxIterations)
     return plan_;
 }
 
-std::size_t Replanner::addObstacle(const io::ObstacleSpec &obstacle)
+std::size_t Replanner::addObstacle(geometry::ObstacleSetPtr obstacle)
 {
-    obstacles_.push_back(obstacle);
+    if (!obstacle || obstacle->dimension() != problem_->description().workspaceDim())
+        throw std::invalid_argument("Replanner::addObstacle: no obstacle set of the workspace's dimension");
+    obstacles_.push_back(std::move(obstacle));
     worldChanged_ = true;
     return obstacles_.size() - 1;
 }
@@ -64,7 +67,7 @@ void Replanner::removeMeasurementRegion(std::size_t index)
     worldChanged_ = true;
 }
 
-void Replanner::setWorld(const std::vector<io::ObstacleSpec> &obstacles,
+void Replanner::setWorld(const std::vector<geometry::ObstacleSetPtr> &obstacles,
                          const std::vector<model::MeasurementRegion> &regions)
 {
     obstacles_ = obstacles;

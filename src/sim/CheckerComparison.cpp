@@ -3,6 +3,7 @@
 #include "gbt/sim/CheckerComparison.h"
 
 #include "gbt/belief/CovarianceSampler.h"
+#include "gbt/io/SceneProblem.h"
 #include "gbt/planning/BeliefProblem.h"
 
 #include <algorithm>
@@ -41,7 +42,8 @@ double boxDistance(const geometry::ConvexPolytope &p, const risk::WorkspaceVecto
     return std::sqrt(s);
 }
 
-std::vector<CheckedBelief> sampleBeliefs(const io::Scene &scene, const geometry::ObstacleSetPtr &obstaclesPtr,
+std::vector<CheckedBelief> sampleBeliefs(const io::Scene &scene, const problem::ProblemDescription &description,
+                                         const geometry::ObstacleSetPtr &obstaclesPtr,
                                          const CheckerComparisonOptions &options)
 {
     const geometry::ObstacleSet &obstacles = *obstaclesPtr;
@@ -49,7 +51,7 @@ std::vector<CheckedBelief> sampleBeliefs(const io::Scene &scene, const geometry:
     belief::CovarianceSamplingOptions cov;
     Eigen::VectorXd lambdaMax = scene.planner.lambdaMax;
     if (lambdaMax.size() == 0)
-        lambdaMax = planning::autoLambdaMax(scene, obstaclesPtr);
+        lambdaMax = planning::autoLambdaMax(description, obstaclesPtr);
     cov.lambdaMax = lambdaMax.head(d);
     cov.lambdaLow = Eigen::VectorXd::Constant(d, scene.planner.lambdaLow);
     cov.pBias = scene.planner.samplingBias;
@@ -136,11 +138,12 @@ CheckerComparison compareCheckers(const io::Scene &scene, const planning::Plan *
     if (options.mcSamples == 0)
         throw std::invalid_argument("mc_samples must be positive");
     const double delta = 1.0 - scene.pSafe;
-    const geometry::ObstacleSetPtr obstacles = planning::sceneObstacles(scene);
+    const problem::ProblemDescription description = io::problemDescription(scene);
+    const geometry::ObstacleSetPtr obstacles = description.obstacleSet();
 
     CheckerComparison result;
     result.obstacles = obstacles;
-    result.beliefs = sampleBeliefs(scene, obstacles, options);
+    result.beliefs = sampleBeliefs(scene, description, obstacles, options);
     if (plan != nullptr)
         for (auto &b : planBeliefs(scene, *plan))
             result.beliefs.push_back(std::move(b));

@@ -1,6 +1,6 @@
 #include "gbt/sim/ClosedLoopSimulator.h"
 
-#include "gbt/planning/BeliefProblem.h"
+#include "gbt/io/SceneProblem.h"
 
 #include "gbt/geometry/CollisionWorld.h"
 
@@ -327,7 +327,7 @@ ClosedLoopSimulator::ClosedLoopSimulator(io::Scene scene, planning::Plan plan)
         if (o.isMesh)
             meshes.obstacles.push_back(o);
     if (!meshes.obstacles.empty())
-        meshObstacles_ = planning::sceneObstacles(meshes);
+        meshObstacles_ = io::sceneObstacles(meshes);
 }
 
 SimulationReport ClosedLoopSimulator::run(const SimulationOptions &options) const

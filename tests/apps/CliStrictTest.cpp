@@ -7,6 +7,7 @@
 #include <fstream>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -114,4 +115,68 @@ TEST(CliStrictTest, PlanOfAnotherSceneFileIsRefusedUnlessForced)
         EXPECT_NE(r.code, 2) << command << ": " << r.output;
         EXPECT_NE(r.output.find("warning"), std::string::npos) << r.output;
     }
+}
+
+TEST(CliStrictTest, ParamValuesOutsideTheDeclaredRangeAreRefused)
+{
+    const std::string plan = "plan " + scene("env3_block") + " -q --time 0.3 --svg '' --out '' ";
+    gbt::test::CliResult r = runCli(plan + "--param goal_bias=5");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("--param: bad value '5' for parameter 'goal_bias'"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("(range 0.:.05:1.)"), std::string::npos) << r.output;
+    r = runCli(plan + "--param sigma_dominance=2");
+    EXPECT_EQ(r.code, 2) << r.output;
+    r = runCli(plan + "--param goal_bias=-0.1");
+    EXPECT_EQ(r.code, 2) << r.output;
+    r = runCli(plan + "--param goal_bias=1 --param sigma_dominance=true");
+    EXPECT_NE(r.code, 2) << r.output;
+}
+
+TEST(CliStrictTest, IterationLimitGivesTheSamePlanEveryRun)
+{
+    const fs::path dir = tempDir();
+    std::vector<nlohmann::json> plans;
+    for (int run = 0; run < 2; ++run)
+    {
+        const fs::path out = dir / ("iterations" + std::to_string(run) + ".json");
+        const gbt::test::CliResult r = runCli("plan " + scene("env3_block") +
+                                              " --time 600 --iterations 300 --seed 4 --svg '' --out " + out.string());
+        ASSERT_NE(r.code, 2) << r.output;
+        EXPECT_NE(r.output.find("for 600.000 s or 300 iterations"), std::string::npos) << r.output;
+        EXPECT_NE(r.output.find(", 300 iterations, "), std::string::npos) << r.output;
+        nlohmann::json plan = nlohmann::json::parse(std::ifstream(out));
+        for (const char *key : {"planning_time", "time_to_first_solution", "cost_history", "provenance"})
+            plan.erase(key);
+        plans.push_back(plan);
+    }
+    EXPECT_EQ(plans[0], plans[1]);
+    EXPECT_EQ(plans[0]["iterations"], 300);
+}
+
+TEST(CliStrictTest, PlanningSetupErrorsNameTheSceneKey)
+{
+    // A start inside the block: planning's SetupError at "start" is reported at that key of the
+    // scene file, exit 2; so is a planner that cannot track path-wise risk ("chance.risk").
+    std::ifstream in(scene("env3_block"));
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string yaml = text.str();
+    const std::string start = "start: {mean: [10, 10], covariance: 5.0}";
+    ASSERT_NE(yaml.find(start), std::string::npos);
+    const fs::path file = tempDir() / "start_in_block.yaml";
+    std::ofstream(file) << std::string(yaml).replace(yaml.find(start), start.size(),
+                                                     "start: {mean: [60, 65], covariance: 5.0}");
+    gbt::test::CliResult r = runCli("plan " + file.string() + " -q --time 0.2 --svg '' --out ''");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find(file.string() + ": start: the start belief violates the chance constraint"),
+              std::string::npos)
+        << r.output;
+
+    const std::string chance = "chance: {p_safe: 0.95";
+    ASSERT_NE(yaml.find(chance), std::string::npos);
+    const fs::path pathRisk = tempDir() / "path_risk.yaml";
+    std::ofstream(pathRisk) << yaml.replace(yaml.find(chance), chance.size(), "chance: {risk: path, p_safe: 0.95");
+    r = runCli("plan " + pathRisk.string() + " -q --time 0.2 --svg '' --out '' --planner rrt");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find(pathRisk.string() + ": chance.risk: path-wise risk needs"), std::string::npos) << r.output;
 }

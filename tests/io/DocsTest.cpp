@@ -4,6 +4,7 @@
 // and types, and the worked example of the model "linear" plans.
 #include "gbt/io/PlanFile.h"
 #include "gbt/io/Scene.h"
+#include "gbt/io/SceneProblem.h"
 #include "gbt/planning/BeliefProblem.h"
 #include "support/Ompl.h"
 
@@ -399,7 +400,7 @@ TEST(DocsTest, LinearExampleScenePlansAndItsPlanMatchesTheSchema)
     EXPECT_NEAR(scene.system.closedLoopSpectralRadius(), 0.9145, 1e-3);
 
     gbt::test::reseedOmpl(scene.planner.seed);
-    gbt::planning::BeliefProblem problem(scene);
+    gbt::planning::BeliefProblem problem(gbt::io::problemDescription(scene));
     // Iteration-limited, so repeatable with the seed (a 30 s run of `gbt plan` on it made 10 600
     // iterations and had its first solution after 0.8 s of them).
     const gbt::planning::Plan plan = problem.solve(600.0, {}, 3000);

@@ -1,6 +1,7 @@
 // Mesh obstacles in scene files: parsing, path resolution, errors naming the key, and the
 // planning problem built on the decomposed parts.
 #include "gbt/io/Scene.h"
+#include "gbt/io/SceneProblem.h"
 #include "gbt/planning/BeliefProblem.h"
 #include "support/TempDir.h"
 
@@ -50,8 +51,8 @@ TEST(SceneMeshTest, MeshObstacleIsResolvedAndDecomposed)
     ASSERT_EQ(s.obstacles.size(), 1u);
     EXPECT_TRUE(s.obstacles[0].isMesh);
     EXPECT_EQ(s.obstacles[0].decomposition.fallback, geometry::MeshFallback::Slabs);
-    EXPECT_EQ(planning::obstacleParts(s.obstacles[0]).size(), 12u);
-    const planning::BeliefProblem problem(s);
+    EXPECT_EQ(io::obstacleParts(s.obstacles[0]).size(), 12u);
+    const planning::BeliefProblem problem(io::problemDescription(s));
     EXPECT_EQ(problem.obstacles()->size(), 12u);
 }
 
@@ -135,7 +136,7 @@ TEST(SceneMeshTest, BrokenMeshFileIsABadScene)
     const Scene s = parseScene(kHeader + "obstacles:\n  - {mesh: {file: empty.obj}}\n", (dir / "s.yaml").string());
     try
     {
-        planning::BeliefProblem problem(s);
+        planning::BeliefProblem problem(io::problemDescription(s));
         FAIL() << "expected a SceneError";
     }
     catch (const SceneError &e)

@@ -1,4 +1,5 @@
 #include "gbt/model/LinearizedUnicycle.h"
+#include "gbt/io/SceneProblem.h"
 
 #include "gbt/belief/BeliefStateSpace.h"
 #include "gbt/io/Scene.h"
@@ -225,7 +226,7 @@ TEST(LinearizedUnicycleTest, SingularityIsRejected)
     // The planning problem's validity checker enforces the scene's minimum nominal speed.
     const io::Scene scene = loadUnicycleScene(1);
     ASSERT_GT(scene.minSpeed, 0.0);
-    planning::BeliefProblem problem(scene);
+    planning::BeliefProblem problem(io::problemDescription(scene));
     EXPECT_EQ(problem.validityChecker()->minSpeed(), scene.minSpeed);
     const auto &si = problem.spaceInformation();
     ompl::base::State *state = si->allocState();
@@ -249,7 +250,7 @@ TEST(LinearizedUnicycleTest, PlannedPathMapsBackAndRolloutTracksIt)
     // Iteration-limited with a fixed seed, so the outcome does not depend on the machine's load.
     const io::Scene scene = loadUnicycleScene(1);
     quietReseed(scene.planner.seed);
-    planning::BeliefProblem problem(scene);
+    planning::BeliefProblem problem(io::problemDescription(scene));
     const planning::Plan plan = problem.solve(600.0, {}, 40000);
     ASSERT_TRUE(plan.exact) << "after " << plan.iterations << " iterations";
     EXPECT_LE(plan.maxCollisionBound, 1.0 - scene.pSafe);
@@ -307,7 +308,7 @@ TEST(LinearizedUnicycleTest, SceneParsesModelAndDefaultMinSpeed)
         EXPECT_EQ(scene.system.model, "linearized_unicycle");
         EXPECT_GT(model::minSpeedGuarantee(scene.minSpeed, scene.controlLower, scene.controlUpper, scene.system.dt),
                   0.0);
-        EXPECT_NO_THROW(planning::BeliefProblem{scene}) << "unicycle_env" << env;
+        EXPECT_NO_THROW(planning::BeliefProblem{io::problemDescription(scene)}) << "unicycle_env" << env;
     }
 }
 

@@ -1,6 +1,7 @@
 // lambda_max: auto uses the planner's own sum_of_bounds checker, culled through the obstacle set's
 // CollisionWorld in worlds of 16 parts or more: its answer follows the culled bound's closed form.
 #include "gbt/io/Scene.h"
+#include "gbt/io/SceneProblem.h"
 #include "gbt/planning/BeliefProblem.h"
 #include "gbt/risk/Checkers.h"
 #include "gbt/risk/Gaussian.h"
@@ -17,7 +18,7 @@ TEST(AutoLambdaMaxTest, CulledWorldFollowsTheCulledBound)
     // A wall across the workspace, y in [40, 60], as 20 boxes 5 m wide (culled: >= 16 parts).
     for (int k = 0; k < 20; ++k)
         scene.obstacles.push_back({geometry::Region::box(Eigen::Vector2d(5 * k, 40), Eigen::Vector2d(5 * k + 5, 60))});
-    const Eigen::VectorXd lm = autoLambdaMax(scene, 41);
+    const Eigen::VectorXd lm = autoLambdaMax(io::problemDescription(scene), 41);
     // At the best mean y = 20 with variance lambda on y, the first culling box (tail alpha = 0.1
     // Delta) meets one wall box (the one at the mean's x) and not all 20, so that box's bound is
     // alpha + Phi(-20 / sigma) (the wall box's face y = 40) plus leaving the workspace,
@@ -52,7 +53,7 @@ TEST(AutoLambdaMaxTest, ReturnedValueIsUnsafeEverywhereAndJustBelowIsSafeSomewhe
                                                               Eigen::Vector3d(25 * i + 15, 25 * j + 14, 7.5 * k + 4)));
     const auto obstacles = std::make_shared<geometry::ObstacleSet>(parts, 3);
     const unsigned g = 9;
-    const Eigen::VectorXd lm = autoLambdaMax(scene, obstacles, g, {});
+    const Eigen::VectorXd lm = autoLambdaMax(io::problemDescription(scene), obstacles, g, {});
     // The definition, checked over the same grid with the planner's checker.
     const auto checker = risk::makeChecker("sum_of_bounds", obstacles, 1.0 - scene.pSafe);
     const Eigen::VectorXd lo = scene.workspaceLower, hi = scene.workspaceUpper;

@@ -3,6 +3,7 @@
 // budget was spent after 9 steps); the executed path-wise collision frequency stays below the
 // plan's path-wise bound.
 #include "gbt/io/Scene.h"
+#include "gbt/io/SceneProblem.h"
 #include "gbt/planning/BeliefProblem.h"
 #include "gbt/risk/Checkers.h"
 #include "gbt/sim/ClosedLoopSimulator.h"
@@ -51,7 +52,7 @@ chance: {p_safe: 0.95, checker: sum_of_bounds, risk: path}
 planner: {name: sst, seed: 1, goal_bias: 0.2, lambda_max: 4}
 )");
     ompl::RNG::setSeed(1);
-    BeliefProblem problem(s);
+    BeliefProblem problem(io::problemDescription(s));
     const auto *culled =
         dynamic_cast<const risk::CulledSumOfBoundsChecker *>(problem.validityChecker()->checker().get());
     ASSERT_NE(culled, nullptr) << "a world of 20 parts is checked with culling";

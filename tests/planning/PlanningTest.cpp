@@ -3,6 +3,7 @@
 // constraint when re-checked independently, and SST's pruning keeps its tree small.
 #include "gbt/io/PlanFile.h"
 #include "gbt/io/Scene.h"
+#include "gbt/io/SceneProblem.h"
 #include "gbt/planning/BeliefProblem.h"
 #include "gbt/planning/BeliefSST.h"
 #include "gbt/risk/Checkers.h"
@@ -32,9 +33,8 @@ io::Scene loadQuiet(const std::string &name)
 /// Re-checks a plan independently of the planner: re-propagates the controls from the start,
 /// compares with the recorded steps, and bounds every step's collision probability and the goal
 /// miss probability with a freshly built sum_of_bounds checker on the scene's obstacles.
-void expectPlanSatisfiesChanceConstraints(const BeliefProblem &problem, const Plan &plan)
+void expectPlanSatisfiesChanceConstraints(const BeliefProblem &problem, const io::Scene &scene, const Plan &plan)
 {
-    const io::Scene &scene = problem.scene();
     const double delta = 1.0 - scene.pSafe;
     const unsigned n = scene.system.stateDim(), d = scene.workspaceDim();
     ASSERT_FALSE(plan.states.empty());
@@ -47,11 +47,12 @@ void expectPlanSatisfiesChanceConstraints(const BeliefProblem &problem, const Pl
 
     std::vector<geometry::ConvexPolytope> parts;
     for (const auto &o : scene.obstacles)
-        for (const auto &p : obstacleParts(o))
+        for (const auto &p : io::obstacleParts(o))
             parts.push_back(p.inflated(scene.robotRadius));
     // The planner's sum_of_bounds (culled in worlds of 16 parts or more, as makeChecker() decides),
     // built anew from the parts.
-    const auto freshChecker = risk::makeChecker("sum_of_bounds", std::make_shared<geometry::ObstacleSet>(parts, d), delta);
+    const auto freshChecker =
+        risk::makeChecker("sum_of_bounds", std::make_shared<geometry::ObstacleSet>(parts, d), delta);
     const risk::ChanceChecker &fresh = *freshChecker;
 
     std::vector<double> x(n + 2 * n * n);
@@ -130,13 +131,13 @@ TEST_P(SolvesEnvironment, WithFixedSeedAndEveryStepSafe)
     if (run.seed > 0)
         scene.planner.seed = run.seed;
     reseedOmpl(scene.planner.seed);
-    BeliefProblem problem(scene);
+    BeliefProblem problem(io::problemDescription(scene));
     // Iteration-limited (not timed) so that the outcome does not depend on the machine's load.
     const Plan plan = problem.solve(600.0, {}, run.iterations);
     ASSERT_TRUE(plan.exact) << run.scene << " with " << run.planner << " after " << plan.iterations << " iterations";
     EXPECT_GT(plan.timeToFirstSolution, 0.0);
     EXPECT_LE(plan.maxCollisionBound, 1.0 - scene.pSafe);
-    expectPlanSatisfiesChanceConstraints(problem, plan);
+    expectPlanSatisfiesChanceConstraints(problem, scene, plan);
 }
 
 // SST runs for its whole budget (it is anytime); RRT stops at its first solution.
@@ -173,7 +174,7 @@ TEST(BeliefSSTTest, PruningKeepsTreeSmallerThanRRT)
     {
         scene.planner.name = i == 0 ? "sst" : "rrt";
         reseedOmpl(3);
-        BeliefProblem problem(scene);
+        BeliefProblem problem(io::problemDescription(scene));
         const Plan plan = problem.solve(60.0, {}, 20000);
         EXPECT_FALSE(plan.exact);
         sizes[i] = plan.treeSize;
@@ -196,7 +197,7 @@ TEST(BeliefSSTTest, IterationLimitedRunsAreRepeatable)
     for (int i = 0; i < 2; ++i)
     {
         reseedOmpl(42);
-        BeliefProblem problem(scene);
+        BeliefProblem problem(io::problemDescription(scene));
         const Plan plan = problem.solve(60.0, {}, 3000);
         cost[i] = plan.cost;
         tree[i] = plan.treeSize;
@@ -209,7 +210,7 @@ TEST(BeliefSSTTest, CostImprovesMonotonically)
 {
     io::Scene scene = loadQuiet("env3_block");
     reseedOmpl(5);
-    BeliefProblem problem(scene);
+    BeliefProblem problem(io::problemDescription(scene));
     const Plan plan = problem.solve(600.0, {}, 40000);
     ASSERT_TRUE(plan.exact);
     ASSERT_FALSE(plan.costHistory.empty());
@@ -230,12 +231,12 @@ TEST(BeliefProblemTest, OtherOmplControlPlannersRun)
     {
         scene.planner.name = name;
         reseedOmpl(1);
-        BeliefProblem problem(scene);
+        BeliefProblem problem(io::problemDescription(scene));
         const Plan plan = problem.solve(600.0, {}, 5000);
         EXPECT_GT(plan.iterations, 0u) << name;
         EXPECT_GT(plan.treeSize, 1u) << name;
         if (plan.exact)
-            expectPlanSatisfiesChanceConstraints(problem, plan);
+            expectPlanSatisfiesChanceConstraints(problem, scene, plan);
     }
 }
 
@@ -246,10 +247,10 @@ TEST(BeliefProblemTest, StartViolatingChanceConstraintIsRejected)
     scene.startCovariance = Eigen::Matrix2d::Identity() * 25.0;
     try
     {
-        BeliefProblem problem(scene);
-        FAIL() << "expected a SceneError";
+        BeliefProblem problem(io::problemDescription(scene));
+        FAIL() << "expected a SetupError";
     }
-    catch (const io::SceneError &e)
+    catch (const SetupError &e)
     {
         EXPECT_EQ(e.key(), "start");
         EXPECT_NE(e.reason().find("chance constraint"), std::string::npos) << e.reason();
@@ -260,7 +261,7 @@ TEST(BeliefProblemTest, NonConvexGoalIsRejected)
 {
     io::Scene scene = loadQuiet("env1_open");
     scene.goal = geometry::Region::polygon({{80, 80}, {95, 80}, {95, 95}, {90, 95}, {90, 85}, {80, 85}});
-    EXPECT_THROW(BeliefProblem{scene}, io::SceneError);
+    EXPECT_THROW(BeliefProblem{io::problemDescription(scene)}, io::SceneError);
 }
 
 TEST(BeliefProblemTest, AutoLambdaMaxFollowsTheDefinition)
@@ -268,7 +269,7 @@ TEST(BeliefProblemTest, AutoLambdaMaxFollowsTheDefinition)
     // Environment 1 (no obstacles): the best mean is the centre, where leaving [0, 100] has
     // probability 2 Phi(-50 / sigma) = Delta, so lambda = (50 / Phi^-1(1 - Delta / 2))^2.
     const io::Scene open = loadQuiet("env1_open");
-    const Eigen::VectorXd lm = autoLambdaMax(open);
+    const Eigen::VectorXd lm = autoLambdaMax(io::problemDescription(open));
     const double z = 1.959963984540054;
     for (int i = 0; i < 2; ++i)
         EXPECT_NEAR(lm[i], (50.0 / z) * (50.0 / z), 0.02 * (50.0 / z) * (50.0 / z));
@@ -278,7 +279,7 @@ TEST(BeliefProblemTest, AutoLambdaMaxFollowsTheDefinition)
     walled.obstacles.push_back({geometry::Region::box(Eigen::Vector2d(0, 40), Eigen::Vector2d(100, 60))});
     // The means tried are the centres of a 41 x 41 grid, at most h / 2 = 100 / 82 m from the
     // best mean y = 20, so the margin found is at least 20 - h / 2 (and never above 20).
-    const Eigen::VectorXd w = autoLambdaMax(walled, 41);
+    const Eigen::VectorXd w = autoLambdaMax(io::problemDescription(walled), 41);
     const double h = 100.0 / 41.0;
     EXPECT_GE(w[1], ((20.0 - h / 2) / z) * ((20.0 - h / 2) / z));
     EXPECT_LE(w[1], 1.001 * (20.0 / z) * (20.0 / z));
@@ -289,7 +290,7 @@ TEST(BeliefProblemTest, PlanFileRoundTripsARealPlan)
 {
     io::Scene scene = loadQuiet("env3_block");
     reseedOmpl(2);
-    BeliefProblem problem(scene);
+    BeliefProblem problem(io::problemDescription(scene));
     const Plan plan = problem.solve(600.0, {}, 5000);
     ASSERT_TRUE(plan.solved);
     const auto file = gbt::test::tempPath("gbt_real_plan.json");

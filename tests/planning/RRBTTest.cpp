@@ -4,6 +4,7 @@
 // scene no simple path of RRBT's own graph beats RRBT's best plan.
 #include "gbt/planning/RRBT.h"
 #include "gbt/io/Scene.h"
+#include "gbt/io/SceneProblem.h"
 #include "gbt/planning/BeliefProblem.h"
 #include "gbt/risk/Checkers.h"
 
@@ -62,15 +63,14 @@ std::shared_ptr<RRBT> rrbtOf(const BeliefProblem &problem)
 /// Re-checks a plan without the planner: re-propagates its controls from the start belief,
 /// compares with the recorded steps and bounds every step's collision probability with a freshly
 /// built sum_of_bounds checker, and the goal miss probability at the end.
-void expectEveryStepSafe(const BeliefProblem &problem, const Plan &plan)
+void expectEveryStepSafe(const BeliefProblem &problem, const io::Scene &scene, const Plan &plan)
 {
-    const io::Scene &scene = problem.scene();
     const double delta = 1.0 - scene.pSafe;
     const unsigned n = scene.system.stateDim(), d = scene.workspaceDim();
     ASSERT_FALSE(plan.states.empty());
     std::vector<geometry::ConvexPolytope> parts;
     for (const auto &o : scene.obstacles)
-        for (const auto &p : obstacleParts(o))
+        for (const auto &p : io::obstacleParts(o))
             parts.push_back(p.inflated(scene.robotRadius));
     const risk::SumOfBoundsChecker fresh(std::make_shared<geometry::ObstacleSet>(parts, d), delta);
 
@@ -234,7 +234,7 @@ TEST(RRBTSteering, ReachesTargetsWithinBoundsForBothModels)
         io::Scene scene = io::loadScene(scenePath(name));
         scene.planner.name = "rrbt";
         reseed(1);
-        BeliefProblem problem(scene);
+        BeliefProblem problem(io::problemDescription(scene));
         auto rrbt = rrbtOf(problem);
         rrbt->setup();
         const auto &sys = problem.propagator()->system();
@@ -285,7 +285,7 @@ TEST(RRBTDominance, PruningNeverRemovesTheCheapestBeliefAtAVertex)
     io::Scene scene = io::loadScene(scenePath("env2_narrow_passage"));
     scene.planner.name = "rrbt";
     reseed(scene.planner.seed);
-    BeliefProblem problem(scene);
+    BeliefProblem problem(io::problemDescription(scene));
     auto rrbt = rrbtOf(problem);
     // Reference: the cheapest cost ever offered to each vertex (kept without any pruning).
     std::map<std::uint32_t, double> cheapest;
@@ -323,7 +323,7 @@ TEST(RRBTPlanning, SolvesEnv1WithEveryStepSafe)
     io::Scene scene = io::loadScene(scenePath("env1_open"));
     scene.planner.name = "rrbt";
     reseed(scene.planner.seed);
-    BeliefProblem problem(scene);
+    BeliefProblem problem(io::problemDescription(scene));
     const Plan plan = problem.solve(600.0, {}, 300);
     ASSERT_TRUE(plan.exact) << "after " << plan.iterations << " iterations";
     EXPECT_TRUE(plan.verified);
@@ -332,7 +332,7 @@ TEST(RRBTPlanning, SolvesEnv1WithEveryStepSafe)
     EXPECT_NEAR(plan.cost, rrbtOf(problem)->bestCost(), 1e-9 * plan.cost);
     // No path is shorter than the straight line to the goal ball's inscribed 16-gon.
     EXPECT_GE(plan.cost, (Eigen::Vector2d(90, 90) - scene.startMean).norm() - 10.0);
-    expectEveryStepSafe(problem, plan);
+    expectEveryStepSafe(problem, scene, plan);
 }
 
 TEST(RRBTPlanning, SolvesTheDoubleIntegratorUavSceneWithEveryStepSafe)
@@ -341,7 +341,7 @@ TEST(RRBTPlanning, SolvesTheDoubleIntegratorUavSceneWithEveryStepSafe)
     io::Scene scene = io::loadScene(scenePath("uav3d_double_integrator"));
     scene.planner.name = "rrbt";
     reseed(scene.planner.seed);
-    BeliefProblem problem(scene);
+    BeliefProblem problem(io::problemDescription(scene));
     const Plan plan = problem.solve(600.0, {}, 200);
     ASSERT_TRUE(plan.exact) << "after " << plan.iterations << " iterations";
     EXPECT_TRUE(plan.verified);
@@ -351,7 +351,7 @@ TEST(RRBTPlanning, SolvesTheDoubleIntegratorUavSceneWithEveryStepSafe)
             EXPECT_GE(s.mean[3 + i], scene.velocityLower[i]);
             EXPECT_LE(s.mean[3 + i], scene.velocityUpper[i]);
         }
-    expectEveryStepSafe(problem, plan);
+    expectEveryStepSafe(problem, scene, plan);
 }
 
 TEST(RRBTPlanning, TinySceneBestPlanIsNoWorseThanAnySimplePathOfItsGraph)
@@ -364,14 +364,14 @@ TEST(RRBTPlanning, TinySceneBestPlanIsNoWorseThanAnySimplePathOfItsGraph)
     {
         io::Scene scene = io::parseScene(kTinyScene, "rrbt_tiny");
         reseed(seed);
-        BeliefProblem problem(scene);
+        BeliefProblem problem(io::problemDescription(scene));
         auto rrbt = rrbtOf(problem);
         rrbt->setEpsilon(0.0);
         rrbt->setRange(6.0);
         const Plan plan = problem.solve(600.0, {}, 60);
         ASSERT_TRUE(plan.exact) << "seed " << seed;
         EXPECT_TRUE(plan.verified);
-        expectEveryStepSafe(problem, plan);
+        expectEveryStepSafe(problem, scene, plan);
         ASSERT_LE(rrbt->numVertices(), 61u);
 
         std::vector<double> start(belief::BeliefStateSpace::valueCount(problem.beliefSpace()->stateDim()));

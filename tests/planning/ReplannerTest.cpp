@@ -5,6 +5,7 @@
 // per-step bounds, and their simulated any-step collision frequency, within Delta.
 #include "gbt/planning/Replanner.h"
 #include "gbt/io/Scene.h"
+#include "gbt/io/SceneProblem.h"
 #include "gbt/planning/BeliefProblem.h"
 #include "gbt/planning/BeliefSST.h"
 #include "gbt/risk/Checkers.h"
@@ -53,12 +54,12 @@ Values valuesOf(const ompl::base::State *s, unsigned n)
 /// \a world's obstacles. Returns the number of edges checked.
 std::size_t expectTreeValidIn(const BeliefProblem &problem, const io::Scene &world)
 {
-    const BeliefProblem fresh(world);
+    const BeliefProblem fresh(io::problemDescription(world));
     const unsigned n = world.system.stateDim(), d = world.workspaceDim();
     const double delta = 1.0 - world.pSafe, dt = world.system.dt;
     std::vector<geometry::ConvexPolytope> parts;
     for (const auto &o : world.obstacles)
-        for (const auto &p : obstacleParts(o))
+        for (const auto &p : io::obstacleParts(o))
             parts.push_back(p.inflated(world.robotRadius));
     const risk::SumOfBoundsChecker checker(std::make_shared<geometry::ObstacleSet>(parts, d), delta);
     auto bound = [&](const Values &x)
@@ -116,7 +117,7 @@ protected:
         known_ = scene("fig5_known");
         world_ = scene("fig5_world");
         reseedOmpl(7);
-        replanner_ = std::make_unique<Replanner>(known_);
+        replanner_ = std::make_unique<Replanner>(io::problemDescription(known_));
         first_ = replanner_->plan(600.0, 30000);
         ASSERT_TRUE(first_.exact);
     }
@@ -130,7 +131,7 @@ TEST_F(ReplannerTest, ReusedTreeIsValidInTheNewWorld)
 {
     const unsigned executed = 10;
     const auto current = replanner_->plannedBelief(executed);
-    replanner_->setWorld(world_.obstacles, world_.measurementRegions);
+    replanner_->setWorld(io::sceneObstacleSets(world_), world_.measurementRegions);
     // One iteration: the tree is (almost exactly) what reuseTree() kept.
     const ReplanResult r = replanner_->replan(executed, 600.0, true, 1);
     EXPECT_TRUE(r.warm);
@@ -148,7 +149,7 @@ TEST_F(ReplannerTest, MeasurementUpdatesRepropagateTheKeptBeliefs)
 {
     // Removing every measurement region changes Sigma and Lambda along every kept edge that
     // passed a region; the kept tree must follow (re-propagated, not just re-checked).
-    replanner_->setWorld(known_.obstacles, {});
+    replanner_->setWorld(io::sceneObstacleSets(known_), {});
     const ReplanResult r = replanner_->replan(0, 600.0, true, 1);
     EXPECT_GT(r.keptNodes, 1u);
     io::Scene noMeasurements = known_;
@@ -160,7 +161,7 @@ TEST_F(ReplannerTest, WarmReplanReturnsAValidPlanFromTheCurrentBelief)
 {
     const unsigned executed = 0;
     const auto current = replanner_->plannedBelief(executed);
-    replanner_->setWorld(world_.obstacles, world_.measurementRegions);
+    replanner_->setWorld(io::sceneObstacleSets(world_), world_.measurementRegions);
     const ReplanResult r = replanner_->replan(executed, 600.0, true, 60000);
     ASSERT_TRUE(r.plan.exact) << "no re-plan within the iteration limit";
     EXPECT_TRUE(r.plan.verified);
@@ -169,7 +170,7 @@ TEST_F(ReplannerTest, WarmReplanReturnsAValidPlanFromTheCurrentBelief)
     EXPECT_LE(r.plan.maxCollisionBound, 1.0 - world_.pSafe);
     EXPECT_LE(r.plan.goalMissBound, 1.0 - world_.pSafe);
     // The re-planned path checked in a problem that only knows the new world.
-    const BeliefProblem fresh(world_);
+    const BeliefProblem fresh(io::problemDescription(world_));
     ompl::control::PathControl path(fresh.spaceInformation());
     const auto &solution =
         *replanner_->problem().problemDefinition()->getSolutionPath()->as<ompl::control::PathControl>();
@@ -187,16 +188,17 @@ TEST_F(ReplannerTest, ColdReplanAndWorldEditing)
 {
     EXPECT_THROW(replanner_->removeObstacle(5), std::out_of_range);
     EXPECT_THROW(replanner_->removeMeasurementRegion(5), std::out_of_range);
-    const std::size_t k = replanner_->addObstacle(world_.obstacles[1]);
+    const std::size_t k =
+        replanner_->addObstacle(io::obstacleSet(world_.obstacles[1], world_.robotRadius, world_.workspaceDim()));
     EXPECT_EQ(k, 1u);
     const ReplanResult r = replanner_->replan(0, 600.0, false, 150000);
     EXPECT_FALSE(r.warm);
     EXPECT_EQ(r.keptNodes, 0u);
     ASSERT_TRUE(r.plan.exact);
-    EXPECT_EQ(replanner_->problem().scene().obstacles.size(), 2u);
+    EXPECT_EQ(replanner_->problem().description().obstacles.size(), 2u);
     replanner_->removeObstacle(1);
     // A belief inside the re-added world's obstacle is rejected with a clear error.
-    replanner_->addObstacle(world_.obstacles[1]);
+    replanner_->addObstacle(io::obstacleSet(world_.obstacles[1], world_.robotRadius, world_.workspaceDim()));
     auto inside = replanner_->plannedBelief(0);
     auto *b = inside->as<belief::BeliefStateSpace::StateType>();
     b->mean()[0] = 20.0;
@@ -227,13 +229,13 @@ planner: {name: rrbt, metric: wasserstein, time: 60, seed: 1, lambda_max: 1, lam
     wall.region = geometry::Region::box(Eigen::Vector2d(9.0, 0.0), Eigen::Vector2d(11.0, 20.0));
 
     reseedOmpl(5);
-    Replanner replanner(open);
+    Replanner replanner(io::problemDescription(open));
     ASSERT_EQ(replanner.problem().planner()->getName(), "RRBT");
     const Plan first = replanner.plan(600.0, 400);
     ASSERT_TRUE(first.exact);
     const auto start = replanner.plannedBelief(0);
 
-    replanner.addObstacle(wall);
+    replanner.addObstacle(io::obstacleSet(wall, open.robotRadius, open.workspaceDim()));
     const ReplanResult closed = replanner.replanFrom(start.get(), 0, 600.0, false, 400);
     EXPECT_FALSE(closed.warm);
     EXPECT_FALSE(closed.plan.exact) << "the wall closes the workspace";
@@ -254,7 +256,7 @@ TEST(PathRiskTest, PathWisePlansBoundTheAnyStepRisk)
     const io::Scene s = io::parseScene(text, std::string(GBT_SOURCE_DIR) + "/examples/scenes/env1_open.yaml");
     ASSERT_TRUE(s.pathRisk);
     reseedOmpl(3);
-    BeliefProblem problem(s);
+    BeliefProblem problem(io::problemDescription(s));
     const Plan plan = problem.solve(600.0, {}, 60000);
     ASSERT_TRUE(plan.exact);
     EXPECT_TRUE(plan.pathRisk);
@@ -294,10 +296,10 @@ TEST(PathRiskTest, SceneKeyAndPlannerSupport)
     s.planner.name = "rrt";
     try
     {
-        BeliefProblem problem(s);
-        FAIL() << "expected a SceneError";
+        BeliefProblem problem(io::problemDescription(s));
+        FAIL() << "expected a SetupError";
     }
-    catch (const io::SceneError &e)
+    catch (const SetupError &e)
     {
         EXPECT_EQ(e.key(), "chance.risk");
     }

@@ -3,8 +3,10 @@
 // re-verification; every planner of the factory is run against it.
 #include "gbt/geometry/CollisionWorld.h"
 #include "gbt/io/Scene.h"
+#include "gbt/io/SceneProblem.h"
 #include "gbt/planning/BeliefProblem.h"
 #include "gbt/planning/PlannerFactory.h"
+#include "support/ThinWall.h"
 
 #include <gtest/gtest.h>
 #include <ompl/base/PlannerData.h>
@@ -16,50 +18,11 @@ namespace gbt::planning
 {
 namespace
 {
-// The wall x in [10, 10.05] spans the workspace; one step at the largest control moves 4 m.
-const char *kScene = R"(
-name: thin-wall
-workspace: {bounds: [[0, 20], [0, 20]]}
-robot: {radius: 0.0}
-system: {model: single_integrator, dt: 0.1, process_noise: 0.0001, feedback_gain: 7.0,
-         control_bounds: [-40, 40], steps: [1, 5]}
-obstacles:
-  - {box: {min: [10, 0], max: [10.05, 20]}}
-start: {mean: [8, 10], covariance: 0.01}
-goal: {box: {min: [15, 8], max: [17, 12]}}
-chance: {p_safe: 0.95, checker: sum_of_bounds}
-planner: {name: sst, metric: wasserstein, time: 1, seed: 1, lambda_max: 1, lambda_low: 0.01}
-)";
-
-struct Fixture
-{
-    BeliefProblem problem;
-    ompl::control::Control *control;
-    ompl::base::State *start;
-    explicit Fixture(const io::Scene &scene) : problem(scene)
-    {
-        const auto &si = problem.spaceInformation();
-        control = si->allocControl();
-        start = si->allocState();
-        si->copyState(start, problem.problemDefinition()->getStartState(0));
-    }
-    ~Fixture()
-    {
-        problem.spaceInformation()->freeControl(control);
-        problem.spaceInformation()->freeState(start);
-    }
-    void setControl(double ux, double uy)
-    {
-        double *u = control->as<ompl::control::RealVectorControlSpace::ControlType>()->values;
-        u[0] = ux;
-        u[1] = uy;
-    }
-};
+using Fixture = test::ProblemFixture;
 
 io::Scene scene()
 {
-    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-    return io::parseScene(kScene);
+    return test::thinWallScene();
 }
 
 double meanX(const ompl::base::State *s)
@@ -127,7 +90,7 @@ TEST_P(ThinWallPlanner, TreeStaysOnTheStartSide)
     ompl::RNG::setSeed(1);
     io::Scene s = scene();
     s.planner.name = GetParam();
-    BeliefProblem problem(s);
+    BeliefProblem problem(io::problemDescription(s));
     const Plan plan = problem.solve(30.0, {}, 3000);
     EXPECT_FALSE(plan.exact);
     EXPECT_FALSE(problem.problemDefinition()->hasExactSolution())
@@ -153,7 +116,7 @@ TEST_P(ThinWallPlanner, WithoutTheSegmentTestTheTreeJumpsTheWall)
     ompl::RNG::setSeed(1);
     io::Scene s = scene();
     s.planner.name = GetParam();
-    BeliefProblem problem(s);
+    BeliefProblem problem(io::problemDescription(s));
     problem.propagator()->setSegmentObstacles(nullptr);
     problem.solve(30.0, {}, 3000);
     ompl::base::PlannerData data(problem.spaceInformation());

@@ -1,7 +1,7 @@
 """Shared fixtures of the Python tests (run by ctest as PythonModule, see python/CMakeLists.txt).
 
-ctest sets PYTHONPATH to the build tree's package and GBT_SOURCE_DIR, GBT_CLI and
-GBT_PYTHON_REFERENCE to the source tree, the gbt executable and the C++ reference planner.
+ctest sets PYTHONPATH to the build tree's package and GBT_SOURCE_DIR and GBT_CLI to the source
+tree and the gbt executable.
 """
 
 import os

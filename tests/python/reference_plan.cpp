@@ -5,6 +5,7 @@
 // Usage: gbt_python_reference SCENE ITERATIONS PLAN.json [SEED]
 #include "gbt/io/PlanFile.h"
 #include "gbt/io/Scene.h"
+#include "gbt/io/SceneProblem.h"
 #include "gbt/planning/BeliefProblem.h"
 
 #include <chrono>
@@ -29,7 +30,7 @@ int main(int argc, char **argv)
             scene.planner.seed = static_cast<std::uint32_t>(std::stoul(argv[4]));
         if (scene.planner.seed > 0)
             ompl::RNG::setSeed(scene.planner.seed);
-        gbt::planning::BeliefProblem problem(scene);
+        gbt::planning::BeliefProblem problem(gbt::io::problemDescription(scene));
         const auto t0 = std::chrono::steady_clock::now();
         const gbt::planning::Plan plan = problem.solve(scene.planner.time, {}, std::stoull(argv[2]));
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

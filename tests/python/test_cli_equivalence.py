@@ -1,9 +1,8 @@
-"""The Python module plans exactly what the C++ library plans through the CLI's steps, and the CLI's
---trajectory file is the module's to_trajectory() text.
+"""The Python module plans exactly what `gbt plan` plans, and the CLI's --trajectory file is the
+module's to_trajectory() text.
 
-`gbt plan` has no iteration limit (a time limit gives machine-dependent plans), so the C++ side is
-gbt_python_reference (tests/python/reference_plan.cpp): the planning steps of `gbt plan` (load,
-seed OMPL with the scene's seed, build the problem, solve) with an iteration limit.
+Both sides plan with an iteration limit (`gbt plan --iterations`; a time limit alone gives
+machine-dependent plans) and the same seed.
 """
 
 import json
@@ -13,8 +12,8 @@ import numpy as np
 import gbt
 from conftest import SCENES, run, tool
 
-# Keys of the plan file that measure the run's time, not its result.
-TIMING_KEYS = ("planning_time", "time_to_first_solution", "cost_history")
+# Keys of the plan file that measure the run's time, or say who wrote it, not its result.
+TIMING_KEYS = ("planning_time", "time_to_first_solution", "cost_history", "provenance")
 # env2_narrow_passage after 2000 iterations: approximate plans of about 200 steps (0.2 s each).
 ITERATIONS = 2000
 
@@ -26,12 +25,13 @@ def without_timing(text):
     return plan
 
 
-def test_same_plan_as_the_cli_steps(tmp_path):
+def test_same_plan_as_the_cli(tmp_path):
     scene_path = SCENES / "env2_narrow_passage.yaml"
     for seed in (1, 2):
-        out = tmp_path / f"reference{seed}.json"
-        ref = run([tool("GBT_PYTHON_REFERENCE"), scene_path, ITERATIONS, out, seed])
-        assert ref.returncode == 0, ref.stderr
+        out = tmp_path / f"cli{seed}.json"
+        cli = run([tool("GBT_CLI"), "plan", scene_path, "-q", "--time", 600, "--iterations", ITERATIONS,
+                   "--seed", seed, "--svg", "", "--out", out])
+        assert cli.returncode in (0, 3), cli.stderr
         scene = gbt.load_scene(str(scene_path))
         plan = gbt.Problem(scene, seed=seed).solve(600.0, max_iterations=ITERATIONS)
         assert plan.iterations == ITERATIONS

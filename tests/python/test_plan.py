@@ -71,6 +71,11 @@ def test_overrides_and_params(env1):
     assert float(problem.params["certain_selection"]) == pytest.approx(0.25)
     with pytest.raises(ValueError, match="no parameter 'nonsense'"):
         problem.set_params({"nonsense": 1})
+    # Values are checked against the range the parameter declares (as the CLI's --param).
+    with pytest.raises(ValueError, match=r"bad value '5' for parameter 'goal_bias' of planner BeliefSST \(range 0.:.05:1.\)"):
+        problem.set_params({"goal_bias": 5})
+    problem.set_params({"goal_bias": 1, "sigma_dominance": True})
+    assert float(problem.params["goal_bias"]) == 1.0
     with pytest.raises(ValueError, match="unknown planner 'nope'"):
         gbt.Problem(env1, planner="nope")
 

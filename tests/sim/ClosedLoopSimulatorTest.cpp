@@ -2,6 +2,7 @@
 // covariance is the planner's Sigma + Lambda.
 #include "gbt/sim/ClosedLoopSimulator.h"
 #include "gbt/io/Scene.h"
+#include "gbt/io/SceneProblem.h"
 #include "gbt/planning/BeliefProblem.h"
 
 #include <cmath>
@@ -24,7 +25,7 @@ planning::Plan plan(const io::Scene &s, std::uint32_t seed, unsigned long long i
 {
     ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
     ompl::RNG::setSeed(seed);
-    planning::BeliefProblem problem(s);
+    planning::BeliefProblem problem(io::problemDescription(s));
     return problem.solve(600.0, {}, iterations);
 }
 

@@ -3,6 +3,7 @@
 // covers it; an uncounted measurement is not used, so the execution's covariance stays the
 // planner's Sigma + Lambda even where the robot often is inside a region.
 #include "gbt/io/Scene.h"
+#include "gbt/io/SceneProblem.h"
 #include "gbt/planning/BeliefProblem.h"
 #include "gbt/sim/ClosedLoopSimulator.h"
 
@@ -18,7 +19,7 @@ namespace
 /// every step's bounds and miss accounting as BeliefProblem::makePlan records them.
 planning::Plan straightPlan(const planning::BeliefProblem &problem, const Eigen::VectorXd &u, unsigned steps)
 {
-    const io::Scene &s = problem.scene();
+    const problem::ProblemDescription &s = problem.description();
     const unsigned n = s.system.stateDim();
     const auto &space = problem.beliefSpace();
     ompl::base::State *state = space->allocState();
@@ -75,7 +76,7 @@ goal: {box: {min: [45, -5], max: [55, 5]}}
 chance: {p_safe: 0.95, checker: sum_of_bounds, measurement_margin: 1}
 planner: {name: sst, lambda_max: 5}
 )");
-    const planning::BeliefProblem problem(s);
+    const planning::BeliefProblem problem(io::problemDescription(s));
     const planning::Plan plan = straightPlan(problem, Eigen::Vector2d(10.0, 0.0), 45);
     int counted = 0;
     for (const auto &ps : plan.states)
@@ -141,7 +142,7 @@ goal: {box: {min: [-5, -5], max: [5, 5]}}
 chance: {p_safe: 0.95, checker: sum_of_bounds, measurement_margin: 3}
 planner: {name: sst, lambda_max: [5, 5, 5, 5]}
 )");
-    const planning::BeliefProblem problem(s);
+    const planning::BeliefProblem problem(io::problemDescription(s));
     const planning::Plan plan = straightPlan(problem, Eigen::Vector2d::Zero(), 9);
     for (const auto &ps : plan.states)
         ASSERT_FALSE(ps.measured) << "step " << ps.step;

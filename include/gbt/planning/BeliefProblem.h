@@ -1,13 +1,13 @@
 /// \file BeliefProblem.h
-/// \brief Builds the belief-space planning problem of a scene (like oc::SimpleSetup) and solves it.
+/// \brief Builds the belief-space planning problem of a problem description (like oc::SimpleSetup) and solves it.
 #pragma once
 
 #include "gbt/belief/BeliefStateSpace.h"
-#include "gbt/geometry/DecompositionCache.h"
 #include "gbt/geometry/ObstacleSet.h"
-#include "gbt/io/Scene.h"
 #include "gbt/model/BeliefPropagator.h"
 #include "gbt/planning/Plan.h"
+#include "gbt/planning/SetupError.h"
+#include "gbt/problem/ProblemDescription.h"
 #include "gbt/risk/BeliefValidityChecker.h"
 #include "gbt/risk/ChanceGoal.h"
 #include "gbt/util/Progress.h"
@@ -20,24 +20,6 @@
 
 namespace gbt::planning
 {
-/// \brief The convex parts of a scene obstacle (W frame, not yet inflated): a box or polygon
-/// region split into convex parts, or a mesh loaded and decomposed: in a 3D scene by
-/// geometry::decomposeMesh, in a 2D scene (ObstacleSpec::footprint) by geometry::footprintPartition,
-/// through the decomposition cache (\a cache; default: on, in geometry::defaultCacheDirectory()).
-/// \throws geometry::MeshError for a broken mesh file.
-std::vector<geometry::ConvexPolytope> obstacleParts(const io::ObstacleSpec &obstacle,
-                                                    const geometry::CacheSettings &cache = {});
-
-/// \brief Every obstacle's convex parts grown by the robot radius (W frame).
-/// \throws io::SceneError naming the obstacle's key for a broken mesh or polygon.
-std::vector<geometry::ConvexPolytope> inflatedObstacleParts(const io::Scene &scene);
-
-/// \brief The scene's obstacle set: inflatedObstacleParts() plus, for every closed mesh component
-/// (decomposed exactly or not), its raw surface as a geometry::ClosedMesh covering its parts, so that
-/// the ellipsoid checker and the Monte Carlo truth use the exact inflated solid.
-/// \throws io::SceneError naming the obstacle's key for a broken mesh or polygon.
-geometry::ObstacleSetPtr sceneObstacles(const io::Scene &scene);
-
 /// \brief lambda_max by the paper's definition (section IV-A): for each state axis i, the smallest
 /// lambda such that the belief with variance lambda on axis i and a tiny epsilon on the others
 /// violates the chance constraint at every mean. Leaving the workspace counts as a collision
@@ -46,22 +28,26 @@ geometry::ObstacleSetPtr sceneObstacles(const io::Scene &scene);
 /// sum_of_bounds checker the planner uses (risk::makeChecker: culled through the obstacle set's
 /// CollisionWorld in worlds of 16 parts or more), to a relative tolerance of 1e-3. Velocity axes
 /// (no collision) use the same rule against their bounds.
-Eigen::VectorXd autoLambdaMax(const io::Scene &scene, unsigned gridPerAxis = 41);
-/// \brief autoLambdaMax() with the scene's obstacle parts already built (inflatedObstacleParts());
-/// progress (bisection steps done / total) goes to \a progress at most once a second.
-Eigen::VectorXd autoLambdaMax(const io::Scene &scene, const geometry::ObstacleSetPtr &obstacles,
+/// The obstacles are \a problem's (ProblemDescription::obstacleSet()).
+/// \throws SetupError (key "obstacles") if no mean in the workspace satisfies the chance constraint.
+Eigen::VectorXd autoLambdaMax(const problem::ProblemDescription &problem, unsigned gridPerAxis = 41);
+/// \brief autoLambdaMax() with \a problem's obstacles already joined into \a obstacles; progress
+/// (bisection steps done / total) goes to \a progress at most once a second.
+Eigen::VectorXd autoLambdaMax(const problem::ProblemDescription &problem, const geometry::ObstacleSetPtr &obstacles,
                               unsigned gridPerAxis = 41, const util::ProgressSink &progress = util::omplProgressSink());
 
-/// \brief The belief-A planning problem of a scene: belief state space with its metric and
-/// covariance sampling, control space and bounds, propagator (step size dt, steps per control
-/// from the scene), validity checker with the scene's chance checker on the inflated convex
-/// obstacle parts, chance goal, path-length objective and the planner.
+/// \brief The belief-A planning problem of a problem::ProblemDescription: belief state space with its
+/// metric and covariance sampling, control space and bounds, propagator (step size dt, steps per
+/// control from the description), validity checker with the chance checker on the inflated convex
+/// obstacle parts, chance goal, path-length objective and the planner. Setup errors are
+/// SetupError naming the description's field (as its scene key).
 class BeliefProblem
 {
 public:
-    /// \brief Builds everything from \a scene. \throws io::SceneError (key "start") if the start
-    /// belief violates the chance constraint or lies outside the bounds, and on bad settings.
-    explicit BeliefProblem(const io::Scene &scene);
+    /// \brief Builds everything from \a description (io::problemDescription() makes one of a scene).
+    /// \throws SetupError (key "start") if the start belief violates the chance constraint or lies
+    /// outside the bounds, and (at the field's key) on wrong sizes and bad settings.
+    explicit BeliefProblem(problem::ProblemDescription description);
 
     /// \brief Replaces the planner (by name, see makePlanner()) and its metric.
     void setPlanner(const std::string &name);
@@ -78,10 +64,11 @@ public:
     Plan resume(double seconds, const std::function<void(const std::string &)> &progress = {},
                 unsigned long long maxIterations = 0);
 
-    /// \brief World update: replaces the obstacles (scene keys as in io::Scene::obstacles) and
-    /// rebuilds the chance checker on their inflated parts. Call between planning calls, not while
-    /// a planner runs. lambda_max and the goal are kept. \throws io::SceneError for a broken obstacle.
-    void setObstacles(const std::vector<io::ObstacleSpec> &obstacles);
+    /// \brief World update: replaces the obstacles (one set per obstacle, as
+    /// problem::ProblemDescription::obstacles) and rebuilds the chance checker on them. Call between
+    /// planning calls, not while a planner runs. lambda_max and the goal are kept.
+    /// \throws SetupError (the world unchanged) for a set of another dimension.
+    void setObstacles(std::vector<geometry::ObstacleSetPtr> obstacles);
     /// \brief World update: replaces the measurement regions (between planning calls).
     /// \throws std::invalid_argument if a region's noise has the wrong size.
     void setMeasurementRegions(const std::vector<model::MeasurementRegion> &regions);
@@ -110,15 +97,16 @@ public:
     const std::shared_ptr<model::BeliefPropagator> &propagator() const { return propagator_; }
     /// \brief The obstacle parts (inflated by the robot radius).
     const geometry::ObstacleSetPtr &obstacles() const { return obstacles_; }
-    /// \brief The scene.
-    const io::Scene &scene() const { return scene_; }
+    /// \brief The problem description (its world is the current world).
+    const problem::ProblemDescription &description() const { return description_; }
 
 private:
     risk::ChanceCheckerPtr makeChanceChecker() const;
+    void joinObstacles();
     Plan run(double seconds, const std::function<void(const std::string &)> &progress, unsigned long long maxIterations,
              bool clearFirst, const std::function<bool()> &stop = {});
 
-    io::Scene scene_;
+    problem::ProblemDescription description_;
     std::shared_ptr<belief::BeliefStateSpace> space_;
     ompl::control::SpaceInformationPtr si_;
     std::shared_ptr<model::BeliefPropagator> propagator_;

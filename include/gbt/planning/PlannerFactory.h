@@ -44,4 +44,12 @@ const std::vector<std::string> &plannerNames();
 /// \throws std::invalid_argument for an unknown name.
 ompl::base::PlannerPtr makePlanner(const std::string &name, const ompl::control::SpaceInformationPtr &si,
                                    const PlannerConfig &config = {});
+
+/// \brief Sets the parameter \a name of \a planner's OMPL ParamSet to \a value, checked against the
+/// range the parameter declares: "0,1" takes 0, 1, true or false; "lo:step:hi" or "lo:hi" a finite
+/// number in [lo, hi]; another comma list one of its items. The CLI (--param, a study's params:) and
+/// the Python module set parameters through it.
+/// \throws std::invalid_argument "planner P has no parameter 'n' (its parameters: ...)" or
+/// "bad value 'v' for parameter 'n' of planner P (range R)".
+void setPlannerParam(ompl::base::Planner &planner, const std::string &name, const std::string &value);
 } // namespace gbt::planning

@@ -41,16 +41,19 @@ struct ReplanResult
 class Replanner
 {
 public:
-    /// \brief A re-planner for \a scene (its start belief, world and planner settings).
-    /// \throws io::SceneError as BeliefProblem does.
-    explicit Replanner(const io::Scene &scene);
+    /// \brief A re-planner for \a description (its start belief, world and planner settings);
+    /// obstacle k of the world is description.obstacles[k].
+    /// \throws SetupError as BeliefProblem does.
+    explicit Replanner(problem::ProblemDescription description);
 
     /// \brief Plans from the current start belief for up to \a seconds (and at most
     /// \a maxIterations iterations if > 0), from scratch. The result becomes the current plan.
     Plan plan(double seconds, unsigned long long maxIterations = 0);
 
-    /// \brief Adds an obstacle to the world; returns its index.
-    std::size_t addObstacle(const io::ObstacleSpec &obstacle);
+    /// \brief Adds an obstacle (its inflated parts, e.g. io::obstacleSet() of a scene obstacle) to
+    /// the world; returns its index. \throws std::invalid_argument for a null set or one of another
+    /// dimension.
+    std::size_t addObstacle(geometry::ObstacleSetPtr obstacle);
     /// \brief Removes the obstacle at \a index. \throws std::out_of_range.
     void removeObstacle(std::size_t index);
     /// \brief Adds a measurement region; returns its index.
@@ -58,7 +61,8 @@ public:
     /// \brief Removes the measurement region at \a index. \throws std::out_of_range.
     void removeMeasurementRegion(std::size_t index);
     /// \brief Replaces the whole world (obstacles and measurement regions).
-    void setWorld(const std::vector<io::ObstacleSpec> &obstacles, const std::vector<model::MeasurementRegion> &regions);
+    void setWorld(const std::vector<geometry::ObstacleSetPtr> &obstacles,
+                  const std::vector<model::MeasurementRegion> &regions);
 
     /// \brief The planned belief (mean, Sigma, Lambda and the miss charge) at propagation step \a step of the current
     /// plan (the last step if \a step is beyond it). \throws std::logic_error without a plan.
@@ -84,9 +88,9 @@ public:
 private:
     void applyWorld();
 
-    std::unique_ptr<BeliefProblem> problem_;
-    std::vector<io::ObstacleSpec> obstacles_;
+    std::vector<geometry::ObstacleSetPtr> obstacles_;
     std::vector<model::MeasurementRegion> regions_;
+    std::unique_ptr<BeliefProblem> problem_;
     bool worldChanged_{false};
     bool planned_{false};
     Plan plan_;
