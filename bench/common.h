@@ -2,6 +2,7 @@
 /// \brief Shared fixtures of the benchmarks: random SPD matrices, the narrow-passage scene, memory.
 #pragma once
 
+#include "gbt/io/Scene.h"
 #include "gbt/planning/BeliefProblem.h"
 
 #include <Eigen/Core>

@@ -72,11 +72,6 @@ if(GBT_BUILD_TESTS)
     message(STATUS "gbt: Python tests skipped (${Python3_EXECUTABLE} cannot import pytest and numpy: python3-pytest, python3-numpy)")
     return()
   endif()
-  # The C++ reference of the plan-equality test: the CLI's planning steps with an iteration limit.
-  add_executable(gbt_python_reference ${PROJECT_SOURCE_DIR}/tests/python/reference_plan.cpp)
-  target_link_libraries(gbt_python_reference PRIVATE gbt)
-  target_compile_options(gbt_python_reference PRIVATE -Wall -Wextra)
-  add_dependencies(gbt_python gbt_python_reference)
   # PythonModule: the API; PythonExamples: the scripts of examples/python/ (they need matplotlib,
   # the test skips without it; apart because starting matplotlib three times takes seconds).
   set(gbt_pytest ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider)
@@ -84,7 +79,7 @@ if(GBT_BUILD_TESTS)
   add_test(NAME PythonModule COMMAND ${gbt_pytest} --ignore=${gbt_examples_test} ${PROJECT_SOURCE_DIR}/tests/python)
   add_test(NAME PythonExamples COMMAND ${gbt_pytest} ${gbt_examples_test})
   set_tests_properties(PythonModule PythonExamples PROPERTIES TIMEOUT 300
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GBT_SOURCE_DIR=${PROJECT_SOURCE_DIR};GBT_CLI=$<TARGET_FILE:gbt_cli>;GBT_PYTHON_REFERENCE=$<TARGET_FILE:gbt_python_reference>;GBT_CACHE_DIR=${PROJECT_BINARY_DIR}/tests/decomposition-cache")
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GBT_SOURCE_DIR=${PROJECT_SOURCE_DIR};GBT_CLI=$<TARGET_FILE:gbt_cli>;GBT_CACHE_DIR=${PROJECT_BINARY_DIR}/tests/decomposition-cache")
   # The installed package: `cmake --install` into a staging prefix, then import it from there.
   add_test(NAME PythonInstalled
     COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-test
