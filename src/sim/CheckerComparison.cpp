@@ -51,7 +51,16 @@ std::vector<CheckedBelief> sampleBeliefs(const io::Scene &scene, const problem::
     belief::CovarianceSamplingOptions cov;
     Eigen::VectorXd lambdaMax = scene.planner.lambdaMax;
     if (lambdaMax.size() == 0)
-        lambdaMax = planning::autoLambdaMax(description, obstaclesPtr);
+    {
+        try
+        {
+            lambdaMax = planning::autoLambdaMax(description, obstaclesPtr);
+        }
+        catch (const planning::SetupError &e)
+        {
+            throw io::SceneError(scene.sourcePath, e.key(), e.reason()); // reported at the scene's key
+        }
+    }
     cov.lambdaMax = lambdaMax.head(d);
     cov.lambdaLow = Eigen::VectorXd::Constant(d, scene.planner.lambdaLow);
     cov.pBias = scene.planner.samplingBias;

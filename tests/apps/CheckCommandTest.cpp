@@ -128,3 +128,23 @@ TEST(CheckCommand, BadInputExitsTwo)
     EXPECT_NE(r.output.find("/nonexistent/plan.json"), std::string::npos) << r.output;
     EXPECT_EQ(runCli("check").code, 2) << "the scene is required";
 }
+
+TEST(CheckCommand, AWorldWithoutASafeMeanNamesTheObstacles)
+{
+    // lambda_max auto finds no mean of the workspace that satisfies the chance constraint: the
+    // planning setup error is reported at the scene key "obstacles" (exit 2).
+    const fs::path file = tempDir() / "blocked.yaml";
+    std::ofstream(file) << "name: blocked\n"
+                           "workspace: {bounds: [[0, 10], [0, 10]]}\n"
+                           "system: {model: single_integrator, dt: 0.1, process_noise: 0.01, feedback_gain: 5,\n"
+                           "         control_bounds: [-1, 1]}\n"
+                           "obstacles:\n"
+                           "  - {box: {min: [-1, -1], max: [11, 11]}}\n"
+                           "start: {mean: [1, 1], covariance: 0.1}\n"
+                           "goal: {box: {min: [8, 8], max: [9, 9]}}\n";
+    const Result r = runCli("check " + file.string() + " --samples 2 --mc-samples 100");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find(file.string() + ": obstacles: no mean in the workspace satisfies the chance constraint"),
+              std::string::npos)
+        << r.output;
+}

@@ -87,7 +87,8 @@ struct CheckerComparison
 
 /// \brief Compares the checkers on random beliefs of \a scene plus, if \a plan is given, its states.
 /// \throws std::invalid_argument for zero mcSamples, no beliefs, or a plan that does not fit the
-/// scene's state dimension; io::SceneError for a broken obstacle.
+/// scene's state dimension; io::SceneError for a broken obstacle, and at the key "obstacles" when no mean of the
+/// workspace satisfies the chance constraint (lambda_max auto).
 CheckerComparison compareCheckers(const io::Scene &scene, const planning::Plan *plan,
                                   const CheckerComparisonOptions &options = {});
 } // namespace gbt::sim
