@@ -106,8 +106,8 @@ namespace
 {
 /// The corpus meshes (scripts/generate_corpus.py): the small committed ones and the full-size ones
 /// generated into the build folder.
-const char *const kCorpus[] = {"double_sided",  "cracked",    "room_walls", "trap",
-                               "twisted_small", "city_small", "twisted",    "city"};
+const char *const kCorpus[] = {"double_sided", "cracked",     "room_walls", "trap",  "twisted_small",
+                               "city_small",   "world_small", "twisted",    "world", "city"};
 
 /// The corpus mesh \a name's file, or "" after SkipWithError if it was not generated.
 std::string corpusFile(benchmark::State &state, const std::string &name)

@@ -23,6 +23,10 @@ benchmarks). Each mesh is in metres, with its origin at the corner of its boundi
   8..40 m tall, facades tessellated, every seventh without a floor as city models often are):
   1 688 / 136 272 triangles. Streets: every lot corner (16 i, 16 j) is at least 2.5 m from any
   building.
+- world_small.obj / world.obj: a world of the two kinds: a 3 x 3 / 12 x 12 city as above and a
+  twisted tower of 12 / 48 outline vertices and 6 / 114 layers beside it (centred at
+  (16 (n // 2), 16 n + 16) for n x n lots): 404 / 30 210 triangles, the second the size of the
+  30k-triangle world of the decomposition targets.
 """
 import argparse
 import math
@@ -178,18 +182,19 @@ def trap():
     return m
 
 
-def twisted(k, layers):
+def twisted(k, layers, m=None, centre=(10.0, 10.0)):
     """Closed star prism: k outline vertices alternating radius 10 and 5, 20 m tall, twisted a
-    quarter turn per 10 m, centred at (10, 10)."""
-    m = Mesh(f"closed twisted star prism, {k} outline vertices, {layers} layers")
+    quarter turn per 10 m, centred at centre; added to m if given."""
+    m = m or Mesh(f"closed twisted star prism, {k} outline vertices, {layers} layers")
+    cx, cy = centre
     H = 20.0
     ring = []
     for l in range(layers + 1):
         z = H * l / layers
         twist = (math.pi / 2) * z / 10.0
-        ring.append([m.vertex(10 + r * math.cos(a), 10 + r * math.sin(a), z)
+        ring.append([m.vertex(cx + r * math.cos(a), cy + r * math.sin(a), z)
                      for a, r in ((2 * math.pi * i / k + twist, 10.0 if i % 2 == 0 else 5.0) for i in range(k))])
-    bottom, top = m.vertex(10, 10, 0), m.vertex(10, 10, H)
+    bottom, top = m.vertex(cx, cy, 0), m.vertex(cx, cy, H)
     for i in range(k):
         j = (i + 1) % k
         m.tri(bottom, ring[0][j], ring[0][i])
@@ -233,8 +238,8 @@ def building(m, poly, apex, h, cols, rows, floor):
             m.tri(bottom, ring[0][(i + 1) % n], ring[0][i])
 
 
-def city(grid, cols, rows):
-    m = Mesh(f"city of {grid} x {grid} buildings on 16 m lots")
+def city(grid, cols, rows, m=None):
+    m = m or Mesh(f"city of {grid} x {grid} buildings on 16 m lots")
     rng = Lcg(12345)
     lot = 16.0
     for bj in range(grid):
@@ -256,6 +261,16 @@ def city(grid, cols, rows):
     return m
 
 
+def world(grid, cols, rows, k, layers):
+    """A city of grid x grid lots and a twisted tower beside it, centred on the street line
+    x = 16 (grid // 2), 16 m north of the last row of lots (its arms end 6 m before that row)."""
+    m = Mesh(f"city of {grid} x {grid} buildings and a twisted tower ({k} outline vertices, {layers} layers)")
+    city(grid, cols, rows, m)
+    m.group("tower")
+    twisted(k, layers, m, centre=(16.0 * (grid // 2), 16.0 * grid + 16.0))
+    return m
+
+
 MESHES = {
     "double_sided": double_sided,
     "cracked": cracked,
@@ -265,8 +280,10 @@ MESHES = {
     "city_small": lambda: city(8, 1, 2),
     "twisted": lambda: twisted(48, 104),
     "city": lambda: city(32, 3, 4),
+    "world_small": lambda: world(3, 1, 2, 12, 6),
+    "world": lambda: world(12, 3, 4, 48, 114),
 }
-SMALL = ["double_sided", "cracked", "room_walls", "trap", "twisted_small", "city_small"]
+SMALL = ["double_sided", "cracked", "room_walls", "trap", "twisted_small", "city_small", "world_small"]
 
 
 def main():

@@ -75,7 +75,13 @@ struct CoverCase
 {
     std::string mesh;
     MeshFallback fallback;
+    /// Closed components of more faces get the fast cover.
+    std::size_t maxExactFaces{DecompositionOptions{}.maxExactFaces};
 };
+
+/// The world's tower (168 faces) beyond the exact budget, as the 30k-triangle world's tower (11 040
+/// faces) is with the default one: its exact decomposition (256 parts) takes seconds.
+constexpr std::size_t kWorldExactFaces = 100;
 
 class CorpusSurface : public ::testing::TestWithParam<CoverCase>
 {
@@ -86,6 +92,7 @@ TEST_P(CorpusSurface, EveryPointOfTheSurfaceLiesInSomePart)
 {
     DecompositionOptions options;
     options.fallback = GetParam().fallback;
+    options.maxExactFaces = GetParam().maxExactFaces;
     const Decomposed d(GetParam().mesh, options);
     ASSERT_FALSE(d.decomposition.parts.empty());
     const auto samples = surfaceSamples(d.mesh);
@@ -101,11 +108,13 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(CoverCase{"double_sided", MeshFallback::Hull}, CoverCase{"cracked", MeshFallback::Hull},
                       CoverCase{"room_walls", MeshFallback::Hull}, CoverCase{"trap", MeshFallback::Hull},
                       CoverCase{"twisted_small", MeshFallback::Hull}, CoverCase{"city_small", MeshFallback::Hull},
+                      CoverCase{"world_small", MeshFallback::Hull, kWorldExactFaces},
                       CoverCase{"double_sided", MeshFallback::Slabs}, CoverCase{"cracked", MeshFallback::Slabs},
                       CoverCase{"room_walls", MeshFallback::Slabs}, CoverCase{"trap", MeshFallback::Slabs},
-                      CoverCase{"city_small", MeshFallback::Slabs}),
+                      CoverCase{"city_small", MeshFallback::Slabs},
+                      CoverCase{"world_small", MeshFallback::Slabs, kWorldExactFaces}),
     [](const auto &info)
-    { return info.param.mesh + (info.param.fallback == MeshFallback::Hull ? "_default" : "_slabs"); });
+    { return info.param.mesh + (info.param.fallback == MeshFallback::Hull ? "_hull" : "_slabs"); });
 
 // The trap (open, double-sided): its chamber and its exit tunnel are free space, the walls are
 // 2 m or more away from these points.
@@ -182,6 +191,31 @@ TEST(CorpusTest, CityStreetsAreFree)
                 EXPECT_FALSE(d.covered(Eigen::Vector3d(16.0 * i, 16.0 * j, z))) << i << ", " << j << ", " << z;
     // The first building's footprint starts at (2.5, 2.5) and is at least 6 x 6 m, 8 m tall.
     EXPECT_TRUE(d.covered(Eigen::Vector3d(4, 4, 4)));
+}
+
+// The world (a 3 x 3 city and a twisted tower centred at (16, 64), the small one of the 30k-triangle
+// world of the benchmarks): its streets, the street between the city and the tower, and the space
+// between the tower's arms are free; the buildings and the tower's core are covered. The tower
+// gets the fast cover (beyond the exact budget, as in the large world).
+TEST(CorpusTest, WorldStreetsAndTowerNotchesAreFree)
+{
+    DecompositionOptions options;
+    options.maxExactFaces = kWorldExactFaces;
+    const Decomposed d("world_small", options);
+    for (int i = 1; i < 3; ++i)
+        for (int j = 1; j <= 3; ++j)
+            for (double z : {1.0, 7.0})
+                EXPECT_FALSE(d.covered(Eigen::Vector3d(16.0 * i, 16.0 * j, z))) << i << ", " << j << ", " << z;
+    EXPECT_TRUE(d.covered(Eigen::Vector3d(4, 4, 4)));
+    const Eigen::Vector3d centre(16, 64, 0);
+    EXPECT_TRUE(d.covered(centre + Eigen::Vector3d(0, 0, 10)));
+    // At the ring z = 20 / 6, radius 8 on the bisector of two arm tips (the outline passes at 5).
+    const double z = 20.0 / 6.0, a = 2.0 * M_PI / 12.0 + (M_PI / 2.0) * z / 10.0;
+    EXPECT_FALSE(d.covered(centre + Eigen::Vector3d(8 * std::cos(a), 8 * std::sin(a), z)));
+    ASSERT_EQ(d.decomposition.components.size(), 10u);
+    EXPECT_EQ(d.decomposition.components.back().triangles, 168u);
+    EXPECT_EQ(d.decomposition.components.back().method.rfind("cover", 0), 0u)
+        << d.decomposition.components.back().method;
 }
 } // namespace gbt::geometry
 
