@@ -1,17 +1,24 @@
 #include "gbt/geometry/DecompositionCache.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
+#include <cerrno>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iomanip>
+#include <memory>
 #include <ompl/util/Console.h>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
+#include <sys/mman.h>
+#include <sys/stat.h>
 #include <type_traits>
 #include <unistd.h>
 
@@ -22,48 +29,228 @@ namespace
 namespace fs = std::filesystem;
 
 /// Bump whenever the file layout or the meaning of a decomposition changes.
-constexpr std::uint32_t kFormatVersion = 4;
+constexpr std::uint32_t kFormatVersion = 5;
 /// Kinds of cache entry of decomposeFile() and footprintFile().
 constexpr char kFileKind3 = 'M', kFileKind2 = 'F';
 constexpr char kMagic[8] = {'G', 'B', 'T', 'D', 'C', 'A', 'C', 'H'};
 
-/// Two independent 64-bit hashes (a multiply-xor and a multiply-rotate mix) over the same bytes,
-/// eight at a time (~1 GB/s: a 10 MB mesh file costs ~10 ms).
+/// Bytes read in one go when a file is streamed (hashed or compared).
+constexpr std::size_t kChunk = 1 << 16;
+
+/// Two independent 64-bit hashes (a multiply-xor and a multiply-rotate mix) over a stream of
+/// bytes, eight at a time (~1 GB/s: a 10 MB mesh file costs ~10 ms). The result depends on the
+/// bytes only, not on how they were split into calls of update().
 class Hasher
 {
 public:
-    void bytes(const void *data, std::size_t n)
+    void update(const void *data, std::size_t n)
     {
         const auto *p = static_cast<const unsigned char *>(data);
-        std::size_t i = 0;
-        for (; i + 8 <= n; i += 8)
+        length_ += n;
+        while (pending_ > 0 && n > 0) // complete a word begun by the previous call
         {
-            std::uint64_t w;
-            std::memcpy(&w, p + i, 8);
-            mix(w);
+            word_[pending_++] = *p++;
+            --n;
+            if (pending_ == 8)
+            {
+                mix(load(word_));
+                pending_ = 0;
+            }
         }
-        std::uint64_t tail = n - i; // the length of the tail, so trailing zeros count
-        for (; i < n; ++i)
-            tail = (tail << 8) | p[i];
-        mix(tail);
+        if (pending_ > 0)
+            return; // all of it went into the unfinished word
+        for (; n >= 8; p += 8, n -= 8)
+            mix(load(p));
+        std::memcpy(word_, p, n);
+        pending_ = n;
     }
+    template <class T> void value(const T &v) { update(&v, sizeof(T)); }
+    /// The hash of everything so far as 32 hex digits.
     std::string hex() const
     {
+        const auto [a, b] = finish();
         std::ostringstream s;
-        s << std::hex << std::setfill('0') << std::setw(16) << a_ << std::setw(16) << b_;
+        s << std::hex << std::setfill('0') << std::setw(16) << a << std::setw(16) << b;
         return s.str();
     }
-    std::uint64_t first() const { return a_; }
+    /// The first 64-bit hash of everything so far.
+    std::uint64_t first() const { return finish().first; }
 
 private:
-    void mix(std::uint64_t w)
+    static std::uint64_t load(const unsigned char *p)
     {
-        a_ = (a_ ^ w) * 0x100000001b3ULL;
-        a_ ^= a_ >> 32;
-        b_ = (b_ + w) * 0x9e3779b97f4a7c15ULL;
-        b_ = (b_ << 31) | (b_ >> 33);
+        std::uint64_t w;
+        std::memcpy(&w, p, 8);
+        return w;
     }
-    std::uint64_t a_{0xcbf29ce484222325ULL}, b_{0x84222325cbf29ce4ULL};
+    void mix(std::uint64_t w) { mix(w, a_, b_); }
+    static void mix(std::uint64_t w, std::uint64_t &a, std::uint64_t &b)
+    {
+        a = (a ^ w) * 0x100000001b3ULL;
+        a ^= a >> 32;
+        b = (b + w) * 0x9e3779b97f4a7c15ULL;
+        b = (b << 31) | (b >> 33);
+    }
+    /// The hashes with the last partial word and the total length mixed in (so that trailing
+    /// zeros count).
+    std::pair<std::uint64_t, std::uint64_t> finish() const
+    {
+        std::uint64_t a = a_, b = b_, tail = 0;
+        for (std::size_t i = 0; i < pending_; ++i)
+            tail = (tail << 8) | word_[i];
+        mix(tail, a, b);
+        mix(length_, a, b);
+        return {a, b};
+    }
+    std::uint64_t a_{0xcbf29ce484222325ULL}, b_{0x84222325cbf29ce4ULL}, length_{0};
+    unsigned char word_[8]{};
+    std::size_t pending_{0};
+};
+
+/// An open file descriptor, closed on destruction.
+class FileHandle
+{
+public:
+    explicit FileHandle(const std::string &file) : fd_(::open(file.c_str(), O_RDONLY | O_CLOEXEC)) {}
+    ~FileHandle()
+    {
+        if (fd_ >= 0)
+            ::close(fd_);
+    }
+    FileHandle(const FileHandle &) = delete;
+    FileHandle &operator=(const FileHandle &) = delete;
+    int fd() const { return fd_; }
+    /// The file's size; false if it is not open or not a regular file.
+    bool size(std::size_t &n) const
+    {
+        struct stat st
+        {
+        };
+        if (fd_ < 0 || ::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode))
+            return false;
+        n = static_cast<std::size_t>(st.st_size);
+        return true;
+    }
+    /// Reads up to \a n bytes; -1 on an error.
+    long read(char *out, std::size_t n) const
+    {
+        for (;;)
+        {
+            const ssize_t got = ::read(fd_, out, n);
+            if (got >= 0 || errno != EINTR)
+                return static_cast<long>(got);
+        }
+    }
+
+private:
+    int fd_;
+};
+
+/// Streams \a file through \a f(data, n) (false: stop) after \a start(size); true if every byte
+/// was read, exactly as many as the file's size when it was opened, and neither callback stopped.
+/// Uses one small buffer: no copy of the whole file is made.
+template <class Start, class F> bool streamFile(const std::string &file, Start start, F f)
+{
+    const FileHandle in(file);
+    std::size_t size = 0;
+    if (!in.size(size) || !start(size))
+        return false;
+    ::posix_fadvise(in.fd(), 0, 0, POSIX_FADV_SEQUENTIAL);
+    std::unique_ptr<char[]> buf(new char[kChunk]);
+    std::size_t total = 0;
+    for (;;)
+    {
+        const long got = in.read(buf.get(), kChunk);
+        if (got < 0)
+            return false;
+        if (got == 0)
+            return total == size;
+        total += static_cast<std::size_t>(got);
+        if (total > size || !f(buf.get(), static_cast<std::size_t>(got)))
+            return false;
+    }
+}
+
+/// True if \a file holds exactly the bytes [data, data + n).
+bool fileEquals(const std::string &file, const char *data, std::size_t n)
+{
+    std::size_t at = 0;
+    return streamFile(
+        file, [&](std::size_t size) { return size == n; },
+        [&](const char *chunk, std::size_t m)
+        {
+            const bool same = m <= n - at && std::memcmp(data + at, chunk, m) == 0;
+            at += m;
+            return same;
+        });
+}
+
+/// The bytes of \a file; false if it cannot be read.
+bool readBytes(const std::string &file, std::string &bytes)
+{
+    bytes.clear();
+    return streamFile(
+        file,
+        [&](std::size_t size)
+        {
+            bytes.reserve(size);
+            return true;
+        },
+        [&](const char *chunk, std::size_t m)
+        {
+            bytes.append(chunk, m);
+            return true;
+        });
+}
+
+/// A file's bytes, read-only: mapped into memory (no copy; the pages come from the page cache), or
+/// read into an uninitialised buffer where mapping fails. For cache files only, which are replaced
+/// by a rename and never written in place (a mapped file that another process truncated would
+/// fault on access).
+class FileBytes
+{
+public:
+    explicit FileBytes(const std::string &file)
+    {
+        const FileHandle in(file);
+        if (!in.size(size_))
+            return;
+        if (size_ == 0)
+        {
+            ok_ = true;
+            return;
+        }
+        void *p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, in.fd(), 0);
+        if (p != MAP_FAILED)
+        {
+            mapped_ = static_cast<const char *>(p);
+            ok_ = true;
+            return;
+        }
+        copy_.reset(new char[size_]);
+        std::size_t at = 0;
+        for (long got = 0; at < size_; at += static_cast<std::size_t>(got))
+            if ((got = in.read(copy_.get() + at, size_ - at)) <= 0)
+                return;
+        ok_ = true;
+    }
+    ~FileBytes()
+    {
+        if (mapped_ != nullptr)
+            ::munmap(const_cast<char *>(mapped_), size_);
+    }
+    FileBytes(const FileBytes &) = delete;
+    FileBytes &operator=(const FileBytes &) = delete;
+    /// Whether the file was read.
+    bool ok() const { return ok_; }
+    const char *data() const { return mapped_ != nullptr ? mapped_ : copy_.get(); }
+    std::size_t size() const { return size_; }
+
+private:
+    const char *mapped_{nullptr};
+    std::unique_ptr<char[]> copy_;
+    std::size_t size_{0};
+    bool ok_{false};
 };
 
 /// Binary writer into a string.
@@ -103,11 +290,12 @@ struct Writer
     }
 };
 
-/// \brief The exact identity of a cached result: every byte it depends on
-/// (format version, kind, options, placed mesh). A cache file stores it in full
-/// and a load compares it in full, so a file whose name (a 128-bit hash of the
-/// fingerprint) collides never yields another mesh's parts. A new option that
-/// changes the result must be added with field() in fingerprint() below.
+/// \brief The exact identity of a cached result: every byte it depends on (format version, kind,
+/// options, placed mesh; for a mesh file, its length and bytes last). A cache file stores it in
+/// full and a load compares it in full, so a file whose name (a 128-bit hash of the fingerprint)
+/// collides never yields another mesh's parts. A mesh file's bytes are not held in memory: they
+/// are streamed from the file for the hash and for the comparison. A new option that changes the
+/// result must be added with field() in fingerprint() below.
 class Fingerprint
 {
 public:
@@ -120,34 +308,90 @@ public:
     template <class T> Fingerprint &field(const T &v)
     {
         static_assert(std::is_trivially_copyable_v<T>, "fingerprint fields are raw bytes");
-        w_.value(v);
+        head_.value(v);
         return *this;
     }
-    /// Appends the placed mesh: vertex positions and triangles, with their
-    /// counts.
+    /// Appends the placed mesh: vertex positions and triangles, with their counts.
     Fingerprint &mesh(const TriangleMesh &m)
     {
-        w_.mesh(m);
+        head_.mesh(m);
         return *this;
     }
-    /// Appends a string with its length (e.g. a file's bytes).
+    /// Appends a string with its length.
     Fingerprint &text(const std::string &s)
     {
-        w_.text(s);
+        head_.text(s);
         return *this;
     }
-    const std::string &bytes() const { return w_.buf; }
-    /// The file name stem: a hash of bytes().
-    std::string key() const
+    /// Ends the fingerprint with the length and the bytes of \a path, as they are when read.
+    Fingerprint &file(const std::string &path)
+    {
+        file_ = path;
+        return *this;
+    }
+    /// The file name stem: a hash of every byte (reads the file); false if the file cannot be read.
+    bool key(std::string &out) const
     {
         Hasher h;
-        h.bytes(w_.buf.data(), w_.buf.size());
-        return h.hex();
+        h.update(head_.buf.data(), head_.buf.size());
+        if (!file_.empty() && !streamFile(
+                                  file_,
+                                  [&](std::size_t size)
+                                  {
+                                      h.value(static_cast<std::uint64_t>(size));
+                                      return true;
+                                  },
+                                  [&](const char *chunk, std::size_t n)
+                                  {
+                                      h.update(chunk, n);
+                                      return true;
+                                  }))
+            return false;
+        out = h.hex();
+        return true;
+    }
+    /// Whether the \a n bytes at \a stored are this fingerprint, the file's bytes as they are now.
+    bool matches(const char *stored, std::size_t n) const
+    {
+        const std::string &head = head_.buf;
+        if (n < head.size() || std::memcmp(stored, head.data(), head.size()) != 0)
+            return false;
+        if (file_.empty())
+            return n == head.size();
+        std::uint64_t length = 0;
+        if (n - head.size() < sizeof(length))
+            return false;
+        std::memcpy(&length, stored + head.size(), sizeof(length));
+        const std::size_t at = head.size() + sizeof(length);
+        return length == n - at && fileEquals(file_, stored + at, n - at);
+    }
+    /// Every byte (reads the file); false if the file cannot be read.
+    bool bytes(std::string &out) const
+    {
+        out = head_.buf;
+        std::string file;
+        if (file_.empty())
+            return true;
+        if (!readBytes(file_, file))
+            return false;
+        Writer w;
+        w.text(file);
+        out += w.buf;
+        return true;
     }
 
 private:
-    Writer w_;
+    Writer head_;
+    std::string file_;
 };
+
+/// The hash of \a bytes as 32 hex digits (Fingerprint::key() of a fingerprint of these bytes).
+std::string hashHex(const std::string &bytes)
+{
+    Hasher h;
+    h.update(bytes.data(), bytes.size());
+    return h.hex();
+}
 
 void addOptions(Fingerprint &f, const DecompositionOptions &o)
 {
@@ -182,8 +426,8 @@ Fingerprint fingerprint(const TriangleMesh &mesh, const FootprintOptions &o)
 /// The identity of a mesh file's decomposition: the options, the repair options, the placement, the
 /// reader's version, the file's extension (it chooses the reader) and the file's bytes.
 template <class Options>
-Fingerprint fileFingerprint(char kind, const std::string &bytes, const std::string &path,
-                            const MeshPlacement &placement, const RepairOptions &repair, const Options &o)
+Fingerprint fileFingerprint(char kind, const std::string &path, const MeshPlacement &placement,
+                            const RepairOptions &repair, const Options &o)
 {
     Fingerprint f(kind);
     addOptions(f, o);
@@ -192,63 +436,51 @@ Fingerprint fileFingerprint(char kind, const std::string &bytes, const std::stri
     f.field(placement.scale);
     for (int i = 0; i < 3; ++i)
         f.field(placement.translation[i]).field(placement.rotationRpy[i]);
-    f.text(meshReaderVersion()).text(fs::path(path).extension().string()).text(bytes);
+    f.text(meshReaderVersion()).text(fs::path(path).extension().string()).file(path);
     return f;
 }
 
-/// The bytes of \a file; false if it cannot be read.
-bool readBytes(const std::string &file, std::string &bytes)
-{
-    std::ifstream in(file, std::ios::binary | std::ios::ate);
-    if (!in)
-        return false;
-    const std::streamoff size = in.tellg();
-    if (size < 0)
-        return false;
-    bytes.resize(static_cast<std::size_t>(size));
-    in.seekg(0);
-    in.read(bytes.data(), size);
-    return static_cast<bool>(in) && in.gcount() == size;
-}
-
-/// Bounds-checked binary reader; throws std::runtime_error on any overrun or
-/// bad value.
+/// Bounds-checked binary reader over bytes it does not own; throws std::runtime_error on any
+/// overrun or bad value.
 struct Reader
 {
-    const std::string &buf;
+    const char *data;
+    std::size_t size;
     std::size_t pos{0};
     template <class T> T value()
     {
         T v;
         need(sizeof(T));
-        std::memcpy(&v, buf.data() + pos, sizeof(T));
+        std::memcpy(&v, data + pos, sizeof(T));
         pos += sizeof(T);
         return v;
     }
     void need(std::size_t n) const
     {
-        if (n > buf.size() - pos)
+        if (n > size - pos)
             throw std::runtime_error("truncated");
     }
     std::size_t count(std::size_t itemBytes)
     {
         const auto n = value<std::uint64_t>();
-        if (itemBytes > 0 && n > (buf.size() - pos) / itemBytes)
+        if (itemBytes > 0 && n > (size - pos) / itemBytes)
             throw std::runtime_error("bad count");
         return static_cast<std::size_t>(n);
     }
-    std::string text()
+    /// A length-prefixed string, as a view of the bytes (valid as long as they are).
+    std::string_view view()
     {
         const std::size_t n = count(1);
-        std::string s = buf.substr(pos, n);
+        const std::string_view s(data + pos, n);
         pos += n;
         return s;
     }
+    std::string text() { return std::string(view()); }
     void doubles(double *out, std::size_t n)
     {
-        if (n > (buf.size() - pos) / sizeof(double))
+        if (n > (size - pos) / sizeof(double))
             throw std::runtime_error("truncated");
-        std::memcpy(out, buf.data() + pos, n * sizeof(double));
+        std::memcpy(out, data + pos, n * sizeof(double));
         pos += n * sizeof(double);
     }
     std::vector<ConvexPolytope> parts()
@@ -257,7 +489,7 @@ struct Reader
         for (auto &p : out)
         {
             const auto d = value<std::uint32_t>(), f = value<std::uint32_t>(), nv = value<std::uint32_t>();
-            if ((d != 2 && d != 3) || f == 0 || nv == 0 || f > buf.size() || nv > buf.size())
+            if ((d != 2 && d != 3) || f == 0 || nv == 0 || f > size || nv > size)
                 throw std::runtime_error("bad part");
             Eigen::MatrixXd N(f, d);
             Eigen::VectorXd b(f);
@@ -278,48 +510,48 @@ struct Reader
         m.vertices.resize(count(3 * sizeof(double)));
         for (auto &v : m.vertices)
             doubles(v.data(), 3);
-        m.triangles.resize(count(sizeof(m.triangles[0])));
-        need(m.triangles.size() * sizeof(m.triangles[0]));
-        std::memcpy(m.triangles.data(), buf.data() + pos, m.triangles.size() * sizeof(m.triangles[0]));
-        pos += m.triangles.size() * sizeof(m.triangles[0]);
-        const auto n = static_cast<int>(m.vertices.size());
-        for (const auto &t : m.triangles)
+        const std::size_t n = count(sizeof(m.triangles[0]));
+        need(n * sizeof(m.triangles[0]));
+        m.triangles.reserve(n);
+        const int nv = static_cast<int>(m.vertices.size());
+        for (std::size_t k = 0; k < n; ++k, pos += sizeof(m.triangles[0]))
+        {
+            std::array<int, 3> t;
+            std::memcpy(t.data(), data + pos, sizeof(t));
             for (int i : t)
-                if (i < 0 || i >= n)
+                if (i < 0 || i >= nv)
                     throw std::runtime_error("bad triangle");
+            m.triangles.push_back(t);
+        }
         return m;
     }
 };
 
-std::uint64_t checksum(const std::string &payload)
+std::uint64_t checksum(const char *payload, std::size_t n)
 {
     Hasher h;
-    h.bytes(payload.data(), payload.size());
+    h.update(payload, n);
     return h.first();
 }
 
-/// The payload of a cache file (false if there is none), or throws std::runtime_error if it is
-/// corrupted or holds another input.
-bool readPayload(const std::string &file, const std::string &fingerprint, std::string &payload)
+/// The payload of the cache file \a bytes (a view of them) if it holds \a fingerprint; throws
+/// std::runtime_error if it is not a valid cache file of this fingerprint.
+std::string_view payloadOf(const FileBytes &bytes, const Fingerprint &fingerprint)
 {
-    std::string all;
-    if (!readBytes(file, all))
-        return false;
-    Reader r{all};
+    Reader r{bytes.data(), bytes.size()};
     r.need(sizeof(kMagic));
-    if (std::memcmp(all.data(), kMagic, sizeof(kMagic)) != 0)
+    if (std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0)
         throw std::runtime_error("not a gbt cache file");
     r.pos = sizeof(kMagic);
     if (r.value<std::uint32_t>() != kFormatVersion)
         throw std::runtime_error("other format version");
-    const std::size_t n = r.count(1);
-    if (n != fingerprint.size() || std::memcmp(all.data() + r.pos, fingerprint.data(), n) != 0)
+    const std::string_view stored = r.view();
+    if (!fingerprint.matches(stored.data(), stored.size()))
         throw std::runtime_error("fingerprint mismatch: the file holds another mesh or other options");
-    r.pos += n;
-    payload = r.text();
-    if (r.value<std::uint64_t>() != checksum(payload) || r.pos != all.size())
+    const std::string_view payload = r.view();
+    if (r.value<std::uint64_t>() != checksum(payload.data(), payload.size()) || r.pos != bytes.size())
         throw std::runtime_error("checksum mismatch");
-    return true;
+    return payload;
 }
 
 void writeFile(const std::string &file, const std::string &fingerprint, const std::string &payload)
@@ -329,7 +561,7 @@ void writeFile(const std::string &file, const std::string &fingerprint, const st
     w.value(kFormatVersion);
     w.text(fingerprint);
     w.text(payload);
-    w.value(checksum(payload));
+    w.value(checksum(payload.data(), payload.size()));
     // Write next to the target and rename, so that a concurrent reader never sees
     // half a file.
     static std::atomic<unsigned> counter{0};
@@ -448,9 +680,9 @@ template <class Result> std::string encode(const Result &result)
 }
 
 /// A payload as a result; throws std::runtime_error unless it is exactly one result.
-template <class Result> Result decode(const std::string &payload)
+template <class Result> Result decode(std::string_view payload)
 {
-    Reader r{payload};
+    Reader r{payload.data(), payload.size()};
     Result result;
     read(r, result);
     if (r.pos != payload.size())
@@ -462,7 +694,11 @@ template <class Result> Result decode(const std::string &payload)
 /// their bytes: a hit needs them unchanged.
 struct Dependencies
 {
+    /// The files and their bytes as the reader found them (what is stored).
     std::vector<std::pair<std::string, std::string>> files;
+    /// The files and their bytes as a cache file holds them (views of its bytes, valid while they
+    /// are mapped).
+    std::vector<std::pair<std::string, std::string_view>> stored;
 
     Dependencies() = default;
     Dependencies(const std::string &path, const std::vector<std::string> &opened)
@@ -476,16 +712,13 @@ struct Dependencies
             files.emplace_back(fs::absolute(fs::path(f)).lexically_relative(folder).generic_string(), std::move(bytes));
         }
     }
-    /// Throws std::runtime_error if a file differs from its stored bytes now.
+    /// Throws std::runtime_error if a stored file differs from its bytes now.
     void check(const std::string &path) const
     {
         const fs::path folder = fs::absolute(fs::path(path)).parent_path();
-        for (const auto &[name, bytes] : files)
-        {
-            std::string now;
-            if (!readBytes((folder / name).string(), now) || now != bytes)
+        for (const auto &[name, bytes] : stored)
+            if (!fileEquals((folder / name).string(), bytes.data(), bytes.size()))
                 throw std::runtime_error(name + ", which the mesh file refers to, has changed");
-        }
     }
 };
 
@@ -501,11 +734,11 @@ void write(Writer &w, const Dependencies &d)
 
 void read(Reader &r, Dependencies &d)
 {
-    d.files.resize(r.count(16));
-    for (auto &[name, bytes] : d.files)
+    d.stored.resize(r.count(16));
+    for (auto &[name, bytes] : d.stored)
     {
         name = r.text();
-        bytes = r.text();
+        bytes = r.view();
     }
 }
 
@@ -550,21 +783,23 @@ template <class Loaded> void read(Reader &r, FileResult<Loaded> &f)
     read(r, body(f.loaded));
 }
 
-/// Loads from the cache (a hit also needs \a accept(result) not to throw) or computes and stores.
+/// Loads from the cache (a hit also needs \a accept(result) not to throw; it runs while the cache
+/// file is mapped) or computes and stores.
 template <class Result, class Compute, class Accept>
 Result cached(const std::string &directory, const Fingerprint &id, bool *hit, Compute compute, Accept accept)
 {
     if (hit != nullptr)
         *hit = false;
-    if (directory.empty())
-        return compute();
-    const std::string file = (fs::path(directory) / (id.key() + ".gbtdc")).string();
+    std::string key;
+    if (directory.empty() || !id.key(key))
+        return compute(); // no cache, or a mesh file that cannot be read: loadMesh() names the reason
+    const std::string file = (fs::path(directory) / (key + ".gbtdc")).string();
     try
     {
-        std::string payload;
-        if (readPayload(file, id.bytes(), payload))
+        const FileBytes bytes(file);
+        if (bytes.ok())
         {
-            Result r = decode<Result>(payload);
+            Result r = decode<Result>(payloadOf(bytes, id));
             accept(r);
             if (hit != nullptr)
                 *hit = true;
@@ -575,10 +810,16 @@ Result cached(const std::string &directory, const Fingerprint &id, bool *hit, Co
     {
         OMPL_WARN("gbt: ignoring the cache file %s (%s); recomputing", file.c_str(), e.what());
     }
+    // The fingerprint as it is before the computation; stored only if it is still so after it (a
+    // mesh file rewritten meanwhile may have been read in either version).
+    std::string stored;
+    const bool readable = id.bytes(stored);
     Result r = compute();
     try
     {
-        writeFile(file, id.bytes(), encode(r));
+        if (!readable || !id.matches(stored.data(), stored.size()))
+            throw std::runtime_error("the mesh file changed while it was decomposed");
+        writeFile((fs::path(directory) / (hashHex(stored) + ".gbtdc")).string(), stored, encode(r));
     }
     catch (const std::exception &e)
     {
@@ -609,16 +850,7 @@ Loaded cachedFile(const std::string &directory, char kind, const std::string &pa
         body(r.loaded) = make(r.loaded.mesh, r.loaded.repair);
         return r;
     };
-    std::string bytes;
-    if (directory.empty() || !readBytes(path, bytes))
-    {
-        if (hit != nullptr)
-            *hit = false;
-        return compute().loaded; // an unreadable file: loadMesh() names the reason
-    }
-    const Fingerprint id = fileFingerprint(kind, bytes, path, placement, repair, options);
-    bytes.clear();
-    bytes.shrink_to_fit();
+    const Fingerprint id = fileFingerprint(kind, path, placement, repair, options);
     return cached<Result>(directory, id, hit, compute, [&](const Result &r) { r.dependencies.check(path); }).loaded;
 }
 } // namespace
@@ -661,40 +893,38 @@ DecompositionCache::DecompositionCache(const CacheSettings &settings)
     directory_ = dir;
 }
 
+namespace
+{
+/// The cache file of \a id in \a directory ("" if there is no cache or its mesh file cannot be read).
+std::string cacheFileOf(const std::string &directory, const Fingerprint &id)
+{
+    std::string key;
+    if (directory.empty() || !id.key(key))
+        return "";
+    return (fs::path(directory) / (key + ".gbtdc")).string();
+}
+} // namespace
+
 std::string DecompositionCache::fileFor(const TriangleMesh &mesh, const DecompositionOptions &options) const
 {
-    return directory_.empty() ? "" : (fs::path(directory_) / (fingerprint(mesh, options).key() + ".gbtdc")).string();
+    return cacheFileOf(directory_, fingerprint(mesh, options));
 }
 
 std::string DecompositionCache::fileFor(const TriangleMesh &mesh, const FootprintOptions &options) const
 {
-    return directory_.empty() ? "" : (fs::path(directory_) / (fingerprint(mesh, options).key() + ".gbtdc")).string();
+    return cacheFileOf(directory_, fingerprint(mesh, options));
 }
-
-namespace
-{
-template <class Options>
-std::string cacheFileOf(const std::string &directory, char kind, const std::string &path,
-                        const MeshPlacement &placement, const RepairOptions &repair, const Options &options)
-{
-    std::string bytes;
-    if (directory.empty() || !readBytes(path, bytes))
-        return "";
-    return (fs::path(directory) / (fileFingerprint(kind, bytes, path, placement, repair, options).key() + ".gbtdc"))
-        .string();
-}
-} // namespace
 
 std::string DecompositionCache::fileFor(const std::string &path, const MeshPlacement &placement,
                                         const RepairOptions &repair, const DecompositionOptions &options) const
 {
-    return cacheFileOf(directory_, kFileKind3, path, placement, repair, options);
+    return cacheFileOf(directory_, fileFingerprint(kFileKind3, path, placement, repair, options));
 }
 
 std::string DecompositionCache::fileFor(const std::string &path, const MeshPlacement &placement,
                                         const RepairOptions &repair, const FootprintOptions &options) const
 {
-    return cacheFileOf(directory_, kFileKind2, path, placement, repair, options);
+    return cacheFileOf(directory_, fileFingerprint(kFileKind2, path, placement, repair, options));
 }
 
 Decomposition DecompositionCache::decompose(const TriangleMesh &mesh, const DecompositionOptions &options, bool *hit)
@@ -713,7 +943,7 @@ MeshDecomposition DecompositionCache::decomposeFile(const std::string &path, con
                                                     const RepairOptions &repair, const DecompositionOptions &options,
                                                     bool *hit)
 {
-    return cachedFile<MeshDecomposition>(directory_, 'M', path, placement, repair, options, hit,
+    return cachedFile<MeshDecomposition>(directory_, kFileKind3, path, placement, repair, options, hit,
                                          [&](const TriangleMesh &mesh, const RepairReport &report)
                                          {
                                              DecompositionOptions o = options;

@@ -346,6 +346,56 @@ TEST(DecompositionCacheTest, CollidingFileOfAnotherMeshIsRecomputed)
     }
 }
 
+TEST(DecompositionCacheTest, CollidingFileOfAnotherMeshFileIsRecomputed)
+{
+    // Two mesh files of 150 kB (the cracked cube and comments, so that they are hashed and
+    // compared in several reads) that differ in their last byte only: the cache file of one under
+    // the name of the other is a miss, recomputed and rewritten.
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    const fs::path dir = freshDir("file_collision");
+    fs::create_directories(dir);
+    std::ifstream in(meshPath("cracked.obj"));
+    std::stringstream cube;
+    cube << in.rdbuf();
+    const auto write = [&](const fs::path &path, char last)
+    {
+        std::ofstream out(path, std::ios::binary | std::ios::trunc);
+        out << cube.str();
+        for (int i = 0; i < 15000; ++i)
+            out << "# padding\n";
+        out << "# " << last << '\n';
+    };
+    const std::string a = (dir / "a.obj").string(), b = (dir / "b.obj").string();
+    write(a, 'a');
+    write(b, 'b');
+    CacheSettings settings;
+    settings.directory = (dir / "cache").string();
+    DecompositionCache cache(settings);
+    bool hit = true;
+    const MeshDecomposition reference = cache.decomposeFile(b, {}, {}, {}, &hit);
+    EXPECT_FALSE(hit);
+    const std::string fileA = cache.fileFor(a, {}, {}, DecompositionOptions{});
+    const std::string fileB = cache.fileFor(b, {}, {}, DecompositionOptions{});
+    // fileFor() hashes the file as it reads it; the file was named after the bytes it stores.
+    EXPECT_EQ(fs::path(fileB), onlyCacheFile(dir / "cache"));
+    ASSERT_NE(fileA, fileB);
+    forgeCollision(fileB, fileA);
+    const MeshDecomposition loaded = cache.decomposeFile(a, {}, {}, {}, &hit);
+    EXPECT_FALSE(hit);
+    expectSameParts(reference.decomposition.parts, loaded.decomposition.parts);
+    cache.decomposeFile(a, {}, {}, {}, &hit);
+    EXPECT_TRUE(hit) << "the recomputed result is written back";
+    cache.decomposeFile(b, {}, {}, {}, &hit);
+    EXPECT_TRUE(hit);
+    // A file that is a proper prefix of the stored one is a miss too.
+    const std::string prefix = (dir / "prefix.obj").string();
+    fs::copy_file(b, prefix);
+    fs::resize_file(prefix, fs::file_size(b) - 2);
+    forgeCollision(fileB, cache.fileFor(prefix, {}, {}, DecompositionOptions{}));
+    cache.decomposeFile(prefix, {}, {}, {}, &hit);
+    EXPECT_FALSE(hit);
+}
+
 TEST(DecompositionCacheTest, TestRunDoesNotTouchTheUsersCache)
 {
     // support/CacheEnv points GBT_CACHE_DIR at the build tree for the whole test process and the
