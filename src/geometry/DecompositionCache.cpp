@@ -47,18 +47,18 @@ public:
     {
         const auto *p = static_cast<const unsigned char *>(data);
         length_ += n;
-        while (pending_ > 0 && n > 0) // complete a word begun by the previous call
+        if (pending_ > 0) // complete the word begun by the previous call
         {
-            word_[pending_++] = *p++;
-            --n;
-            if (pending_ == 8)
-            {
-                mix(load(word_));
-                pending_ = 0;
-            }
+            const std::size_t m = std::min(n, 8 - pending_);
+            std::memcpy(word_ + pending_, p, m);
+            pending_ += m;
+            p += m;
+            n -= m;
+            if (pending_ < 8)
+                return; // all of it went into the unfinished word
+            mix(load(word_));
+            pending_ = 0;
         }
-        if (pending_ > 0)
-            return; // all of it went into the unfinished word
         for (; n >= 8; p += 8, n -= 8)
             mix(load(p));
         std::memcpy(word_, p, n);
@@ -480,7 +480,8 @@ struct Reader
     {
         if (n > (size - pos) / sizeof(double))
             throw std::runtime_error("truncated");
-        std::memcpy(out, data + pos, n * sizeof(double));
+        if (n > 0)
+            std::memcpy(out, data + pos, n * sizeof(double));
         pos += n * sizeof(double);
     }
     std::vector<ConvexPolytope> parts()
@@ -507,22 +508,20 @@ struct Reader
     TriangleMesh mesh()
     {
         TriangleMesh m;
-        m.vertices.resize(count(3 * sizeof(double)));
-        for (auto &v : m.vertices)
-            doubles(v.data(), 3);
-        const std::size_t n = count(sizeof(m.triangles[0]));
-        need(n * sizeof(m.triangles[0]));
-        m.triangles.reserve(n);
-        const int nv = static_cast<int>(m.vertices.size());
-        for (std::size_t k = 0; k < n; ++k, pos += sizeof(m.triangles[0]))
-        {
-            std::array<int, 3> t;
-            std::memcpy(t.data(), data + pos, sizeof(t));
-            for (int i : t)
-                if (i < 0 || i >= nv)
-                    throw std::runtime_error("bad triangle");
-            m.triangles.push_back(t);
-        }
+        static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double), "vertices are stored as packed x, y, z");
+        m.vertices.resize(count(sizeof(Eigen::Vector3d)));
+        doubles(m.vertices.empty() ? nullptr : m.vertices.front().data(), 3 * m.vertices.size());
+        m.triangles.resize(count(sizeof(m.triangles[0])));
+        const std::size_t bytes = m.triangles.size() * sizeof(m.triangles[0]);
+        need(bytes);
+        if (bytes > 0)
+            std::memcpy(m.triangles.data(), data + pos, bytes);
+        pos += bytes;
+        const auto n = static_cast<unsigned>(m.vertices.size());
+        for (const auto &t : m.triangles)
+            if (static_cast<unsigned>(t[0]) >= n || static_cast<unsigned>(t[1]) >= n ||
+                static_cast<unsigned>(t[2]) >= n)
+                throw std::runtime_error("bad triangle");
         return m;
     }
 };

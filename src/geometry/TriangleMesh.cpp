@@ -86,6 +86,18 @@ std::vector<TriangleMesh> TriangleMesh::components() const
     for (int l : label)
         count = std::max(count, l + 1);
     std::vector<TriangleMesh> out(static_cast<std::size_t>(count));
+    // Sizes first (one allocation per component and array, no regrowth).
+    std::vector<std::size_t> vertexCount(out.size(), 0), triangleCount(out.size(), 0);
+    for (int l : label)
+        if (l >= 0)
+            ++vertexCount[static_cast<std::size_t>(l)];
+    for (const auto &t : triangles)
+        ++triangleCount[static_cast<std::size_t>(label[static_cast<std::size_t>(t[0])])];
+    for (std::size_t c = 0; c < out.size(); ++c)
+    {
+        out[c].vertices.reserve(vertexCount[c]);
+        out[c].triangles.reserve(triangleCount[c]);
+    }
     std::vector<int> local(vertices.size(), -1);
     for (const auto &t : triangles)
     {
