@@ -171,8 +171,41 @@ void BM_DecomposeCorpusCached(benchmark::State &state, const std::string &name)
     state.counters["mesh_file_MB"] = static_cast<double>(std::filesystem::file_size(path)) / 1e6;
 }
 
+/// decomposeMesh() alone (the mesh loaded and repaired once) on \a threads worker threads: wall
+/// and process CPU time (every thread's), so that the two runs show the parallel speed-up and
+/// its overhead side by side.
+void BM_DecomposeCorpusThreads(benchmark::State &state, const std::string &name, unsigned threads)
+{
+    const std::string path = corpusFile(state, name);
+    if (path.empty())
+        return;
+    RepairReport repair;
+    const TriangleMesh mesh = loadMesh(path, {}, {}, &repair);
+    DecompositionOptions options;
+    options.margin = repair.maxDisplacement;
+    options.threads = threads;
+    std::size_t parts = 0;
+    for (auto _ : state)
+    {
+        const Decomposition d = decomposeMesh(mesh, options);
+        parts = d.parts.size();
+        benchmark::DoNotOptimize(parts);
+    }
+    state.counters["threads"] = threads;
+    state.counters["parts"] = static_cast<double>(parts);
+}
+
 const bool kCorpusRegistered = []
 {
+    for (const char *name : {"city", "world"})
+        for (unsigned threads : {1u, 2u})
+            benchmark::RegisterBenchmark(
+                (std::string("BM_DecomposeCorpusThreads/") + name + "/" + std::to_string(threads)).c_str(),
+                BM_DecomposeCorpusThreads, name, threads)
+                ->Unit(benchmark::kMillisecond)
+                ->Iterations(1)
+                ->MeasureProcessCPUTime()
+                ->UseRealTime();
     for (const char *name : kCorpus)
     {
         benchmark::RegisterBenchmark((std::string("BM_DecomposeCorpus/") + name).c_str(), BM_DecomposeCorpus, name)
