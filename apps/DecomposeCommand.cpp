@@ -86,7 +86,7 @@ int runDecompose(const DecomposeArgs &args)
             mesh = std::move(m.mesh);
             repairs = std::move(m.repair);
             decomposition = std::move(m.decomposition);
-            parts = decomposition.parts;
+            parts = std::move(decomposition.parts);
             computeSeconds = decomposition.seconds;
         }
     }
