@@ -49,9 +49,11 @@ struct MeshFootprint
 
 /// \brief Decompositions cached in a directory, one binary file per input (\c <hash>.gbtdc, a 128-bit
 /// non-cryptographic hash of the input's fingerprint) holding the fingerprint itself in full (format
-/// version, options, the placed mesh's vertices and triangles), the parts (halfspaces and vertices)
-/// and the report, with a checksum. A load compares the stored fingerprint byte for byte with the
-/// requested one, so a hash collision can never load another mesh's parts. A missing, corrupted or
+/// version, options, the placed mesh's vertices and triangles, or for a mesh file its placement,
+/// repair options and bytes), the parts (halfspaces and vertices) and the report, with a checksum. A
+/// load compares the stored fingerprint byte for byte with the requested one, so a hash collision
+/// can never load another mesh's parts; it maps the cache file (read-only) and reads the mesh file
+/// through a small buffer, copying neither whole. A missing, corrupted or
 /// mismatching file is a miss (the result is recomputed and the file rewritten); a directory that
 /// cannot be written gives one warning (OMPL_WARN) and the cache is bypassed.
 class DecompositionCache
