@@ -154,6 +154,14 @@ endif()
 if(GBT_BUILD_TESTS OR GBT_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
+# libFuzzer's coverage instrumentation goes only into the code the fuzz targets run (the library,
+# its CGAL part and the fuzz checks), not into the tests and the CLI that share the sanitizer build
+# (scripts/sanitizer-build.sh): they compile faster and run without the per-branch callbacks.
+if(GBT_BUILD_FUZZERS)
+  foreach(target gbt gbt_cgal gbt_fuzz_entry)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+  endforeach()
+endif()
 if(GBT_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

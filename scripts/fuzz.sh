@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (fuzz/; clang-14, ASan + UBSan, build dir build-asan shared with
-# scripts/sanitize.sh) and runs each for GBT_FUZZ_SECONDS (default 60) from seed corpora made of
-# examples/ and meshes/ (plus fuzz/seeds). A finding (crash, hang over 10 s, leak, or a wrong answer
-# as fuzz/FuzzEntry.h defines it) stops that target, leaves the input under
-# build-asan/fuzz/artifacts/<target>/ and fails the script; fix it, then keep the input under
+# scripts/sanitize.sh) and runs each for GBT_FUZZ_SECONDS (default 60), GBT_JOBS (default 2) at a
+# time, from seed corpora made of examples/ and meshes/ (plus fuzz/seeds). A finding (crash, hang
+# over 10 s, leak, or a wrong answer as fuzz/FuzzEntry.h defines it) stops that target, leaves the
+# input under build-asan/fuzz/artifacts/<target>/ and fails the script; fix it, then keep the input under
 # fuzz/regressions/<target>/ (the FuzzRegressions ctest test replays them).
 # Usage: scripts/fuzz.sh [target...]   (targets: scene plan mesh; default all)
 set -euo pipefail
@@ -40,18 +40,39 @@ seed()
     esac
 }
 
-status=0
-summary=()
-for t in "${targets[@]}"; do
+# One target: a fresh corpus, its exit status in $work/<target>.rc.
+fuzz_one()
+{
+    local t=$1 rc=0
     seed "$t"
     rm -rf "$work/corpus/$t"
     mkdir -p "$work/corpus/$t" "$work/artifacts/$t"
-    log="$work/$t.log"
-    echo "fuzz: $t for $seconds s" >&2
-    rc=0
     "$gbt_sanitizer_dir/fuzz/fuzz_$t" -max_total_time="$seconds" -seed="$fuzz_seed" -timeout=10 -rss_limit_mb=2048 \
         -print_final_stats=1 -artifact_prefix="$work/artifacts/$t/" \
-        "$work/corpus/$t" "$work/seeds/$t" >"$log" 2>&1 || rc=$?
+        "$work/corpus/$t" "$work/seeds/$t" >"$work/$t.log" 2>&1 || rc=$?
+    echo "$rc" >"$work/$t.rc"
+}
+
+# Each libFuzzer process uses one core.
+jobs="${GBT_JOBS:-2}"
+running=0
+for t in "${targets[@]}"; do
+    echo "fuzz: $t for $seconds s" >&2
+    rm -f "$work/$t.rc"
+    fuzz_one "$t" &
+    running=$((running + 1))
+    if [ "$running" -ge "$jobs" ]; then
+        wait -n
+        running=$((running - 1))
+    fi
+done
+wait
+
+status=0
+summary=()
+for t in "${targets[@]}"; do
+    log="$work/$t.log"
+    rc=$(cat "$work/$t.rc")
     execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
     line="$t: ${execs:-?} executions in ${seconds} s, exit $rc"
     if [ "$rc" -ne 0 ]; then

@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config git
+  build-essential cmake ninja-build pkg-config git
   libompl-dev libboost-dev libboost-filesystem-dev libboost-serialization-dev libboost-system-dev
   libfcl-dev libccd-dev libeigen3-dev
   libassimp-dev libcgal-dev libgmp-dev libmpfr-dev
