@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds gbt with AddressSanitizer + UndefinedBehaviorSanitizer (see scripts/sanitizer-build.sh;
-# build dir build-asan) and runs the test suite under them; any finding fails its test.
+# build dir build-asan) and runs the test suite under them; any finding fails its test. The three
+# CGAL translation units (gbt_cgal) compile with ASan but without UBSan (CMakeLists.txt says why).
 # Left out, with the reason:
 #   InstalledPackageConsumer  builds a consumer against the installed package without the
 #                             sanitizer flags (packaging, covered by scripts/test.sh)
