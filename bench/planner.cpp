@@ -125,17 +125,15 @@ BENCHMARK(BM_BeliefSST_NarrowPassage_CountDistances)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 
-/// Belief-SST iteration rates per state dimension in one run (ratios are what matter on a loaded
-/// machine): state.range(0) selects the scene (0: env2_narrow_passage, 2D; 1: uav3d_mesh_single,
-/// 3D single integrator; 2: uav3d_double_integrator, 6D; 3: uav3d_window, 3D localize-then-pass),
-/// state.range(1) the seconds. Reports iterations per CPU second, tree size, W2 evaluations per
-/// iteration (the planner's own count) and heap bytes per node.
-void BM_BeliefSST_Scene(benchmark::State &state)
+/// The scenes of BM_BeliefSST_Scene and BM_BeliefSST_SceneIterations, by state.range(0).
+const char *const kScenes[] = {"env2_narrow_passage", "uav3d_mesh_single", "uav3d_double_integrator", "uav3d_window"};
+
+/// Plans scene state.range(0) of kScenes with belief-SST for up to \a seconds and, if
+/// \a maxIterations > 0, at most that many iterations; reports iterations per CPU second, tree
+/// size, W2 evaluations per iteration (the planner's own count) and heap bytes per node.
+void runScene(benchmark::State &state, double seconds, unsigned long long maxIterations)
 {
-    static const char *const kScenes[] = {"env2_narrow_passage", "uav3d_mesh_single", "uav3d_double_integrator",
-                                          "uav3d_window"};
     const std::string file = bench::sourcePath(std::string("examples/scenes/") + kScenes[state.range(0)] + ".yaml");
-    const double seconds = static_cast<double>(state.range(1));
     for (auto _ : state)
     {
         planning::BeliefProblem problem(io::loadScene(file));
@@ -143,13 +141,14 @@ void BM_BeliefSST_Scene(benchmark::State &state)
         bench::trimHeap();
         const std::size_t heap0 = bench::heapBytesInUse();
         const double cpu0 = bench::threadCpuSeconds();
-        const planning::Plan plan = problem.solve(seconds);
+        const planning::Plan plan = problem.solve(seconds, {}, maxIterations);
         const double cpu = bench::threadCpuSeconds() - cpu0;
         bench::trimHeap();
         const std::size_t heap1 = bench::heapBytesInUse();
         state.SetIterationTime(plan.planningTime);
         const auto *sst = dynamic_cast<const planning::BeliefSST *>(problem.planner().get());
         const double iterations = static_cast<double>(std::max<unsigned long long>(1, plan.iterations));
+        state.counters["iterations"] = iterations;
         state.counters["iterations_per_cpu_s"] = iterations / cpu;
         state.counters["tree_size"] = static_cast<double>(plan.treeSize);
         state.counters["distances_per_iteration"] = static_cast<double>(sst->distanceEvaluations()) / iterations;
@@ -161,12 +160,38 @@ void BM_BeliefSST_Scene(benchmark::State &state)
         state.counters["time_to_first_s"] = plan.timeToFirstSolution;
     }
 }
+
+/// Belief-SST iteration rates per state dimension in one run (ratios are what matter on a loaded
+/// machine): state.range(0) selects the scene (0: env2_narrow_passage, 2D; 1: uav3d_mesh_single,
+/// 3D single integrator; 2: uav3d_double_integrator, 6D; 3: uav3d_window, 3D localize-then-pass),
+/// state.range(1) the seconds.
+void BM_BeliefSST_Scene(benchmark::State &state)
+{
+    runScene(state, static_cast<double>(state.range(1)), 0);
+}
 BENCHMARK(BM_BeliefSST_Scene)
     ->ArgNames({"scene", "seconds"})
     ->Args({0, 5})
     ->Args({1, 5})
     ->Args({2, 5})
     ->Args({3, 5})
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+
+/// BM_BeliefSST_Scene with a fixed number of planner iterations, state.range(1) thousands, instead
+/// of a fixed time: run alone (one benchmark per process, OMPL's seed fixed in main()), the same
+/// tree is grown on any machine, so a loaded machine changes the rate but not the work measured.
+void BM_BeliefSST_SceneIterations(benchmark::State &state)
+{
+    runScene(state, 600.0, static_cast<unsigned long long>(state.range(1)) * 1000ULL);
+}
+BENCHMARK(BM_BeliefSST_SceneIterations)
+    ->ArgNames({"scene", "kiloiterations"})
+    ->Args({0, 400})
+    ->Args({1, 100})
+    ->Args({2, 30})
+    ->Args({3, 100})
     ->Iterations(1)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
