@@ -27,7 +27,99 @@ template <int N> double traceSqrtProductFixed(const double *P1, const double *P2
         s += std::sqrt(std::max(0.0, ev[i]));
     return s;
 }
+
+/// Matrices up to kMaxStateDim x kMaxStateDim without heap allocation.
+using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxStateDim, kMaxStateDim>;
+
+/// sum_i sqrt(f_i^T P f_i) over the columns f_i of the N x N factor F.
+template <int N> double diagonalRootSumFixed(const double *F, const double *P)
+{
+    using Matrix = Eigen::Matrix<double, N, N>;
+    const Eigen::Map<const Matrix> f(F), p(P);
+    const Matrix g = p * f;
+    double s = 0.0;
+    for (int i = 0; i < N; ++i)
+        s += std::sqrt(std::max(0.0, f.col(i).dot(g.col(i))));
+    return s;
+}
+
+double diagonalRootSum(const double *F, const double *P, unsigned n)
+{
+    if (n == 3)
+        return diagonalRootSumFixed<3>(F, P);
+    if (n == 4)
+        return diagonalRootSumFixed<4>(F, P);
+    if (n == 6)
+        return diagonalRootSumFixed<6>(F, P);
+    double s = 0.0;
+    for (unsigned i = 0; i < n; ++i)
+    {
+        const double *f = F + i * n;
+        double q = 0.0;
+        for (unsigned c = 0; c < n; ++c)
+        {
+            double pc = 0.0;
+            for (unsigned r = 0; r < n; ++r)
+                pc += P[c * n + r] * f[r];
+            q += f[c] * pc;
+        }
+        s += std::sqrt(std::max(0.0, q));
+    }
+    return s;
+}
 } // namespace
+
+void WassersteinQuery::prepare(const double *mu, const double *P, unsigned n)
+{
+    if (n == 0 || n > kMaxStateDim)
+        throw std::invalid_argument("WassersteinQuery: dimension must be in [1, " + std::to_string(kMaxStateDim) + "]");
+    n_ = n;
+    trace_ = 0.0;
+    for (unsigned i = 0; i < n; ++i)
+    {
+        mu_[i] = mu[i];
+        trace_ += P[i * (n + 1)];
+    }
+    const Eigen::Map<const SmallMatrix> A(P, n, n);
+    const Eigen::SelfAdjointEigenSolver<SmallMatrix> eigen(A);
+    Eigen::Map<SmallMatrix> spectral(factor_[1], n, n), cholesky(factor_[0], n, n);
+    spectral = eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+    const Eigen::LLT<SmallMatrix> llt(A);
+    if (llt.info() == Eigen::Success)
+        cholesky = llt.matrixL();
+    else
+        cholesky = spectral; // P not positive definite: the spectral factor twice
+}
+
+double WassersteinQuery::lowerBoundSquared(const double *mu2, const double *P2) const
+{
+    double d2 = 0.0, trace2 = 0.0;
+    for (unsigned i = 0; i < n_; ++i)
+    {
+        d2 += (mu_[i] - mu2[i]) * (mu_[i] - mu2[i]);
+        trace2 += P2[i * (n_ + 1)];
+    }
+    // The cross term tr((P1^1/2 P2 P1^1/2)^1/2) is at most each of: sqrt(tr P1 tr P2) (the key's
+    // bound, BeliefMetric::key) and the diagonal sums of both factors.
+    double cross = std::sqrt(std::max(0.0, trace_ * trace2));
+    cross = std::min(cross, diagonalRootSum(factor_[0], P2, n_));
+    cross = std::min(cross, diagonalRootSum(factor_[1], P2, n_));
+    return d2 + trace_ + trace2 - 2.0 * cross;
+}
+
+bool WassersteinQuery::exceeds(const double *mu2, const double *P2, double bound) const
+{
+    double d2 = 0.0, trace2 = 0.0;
+    for (unsigned i = 0; i < n_; ++i)
+    {
+        d2 += (mu_[i] - mu2[i]) * (mu_[i] - mu2[i]);
+        trace2 += P2[i * (n_ + 1)];
+    }
+    // Round-off of the exact path (square roots of near-zero eigenvalues, about sqrt(eps |P1| |P2|)
+    // each) and of the factors (F F^T = P1 up to eps |P1|): a generous margin costs no pruning.
+    const double margin = 1e-6 * std::sqrt(std::max(0.0, trace_ * trace2)) + 1e-9 * (d2 + trace_ + trace2);
+    return lowerBoundSquared(mu2, P2) - margin > bound * bound;
+}
 
 double WassersteinMetric::traceSqrtProductGeneral(const double *P1, const double *P2, unsigned n)
 {

@@ -48,6 +48,7 @@ BeliefStateSpace::BeliefStateSpace(unsigned n, unsigned workspaceDim, BeliefMetr
     if (!metric_)
         throw std::invalid_argument("BeliefStateSpace: no metric");
     fastW2x2_ = n_ == 2 && dynamic_cast<const WassersteinMetric *>(metric_.get()) != nullptr;
+    boundedW2_ = n_ >= 3 && dynamic_cast<const WassersteinMetric *>(metric_.get()) != nullptr;
     setName("Belief" + std::to_string(n) + getName());
     type_ = ompl::base::STATE_SPACE_UNKNOWN;
     sampling_.lambdaMax = Eigen::VectorXd::Ones(n);
@@ -68,6 +69,7 @@ void BeliefStateSpace::setMetric(BeliefMetricPtr metric)
         throw std::invalid_argument("BeliefStateSpace: no metric");
     metric_ = std::move(metric);
     fastW2x2_ = n_ == 2 && dynamic_cast<const WassersteinMetric *>(metric_.get()) != nullptr;
+    boundedW2_ = n_ >= 3 && dynamic_cast<const WassersteinMetric *>(metric_.get()) != nullptr;
 }
 
 void BeliefStateSpace::setCovarianceSampling(const CovarianceSamplingOptions &options)
@@ -91,6 +93,25 @@ void BeliefStateSpace::key(const ompl::base::State *state, double *k) const
     double P[kMaxStateDim * kMaxStateDim];
     totalCovariance(state, P);
     metric_->key(state->as<StateType>()->mean(), P, n_, k);
+}
+
+void BeliefStateSpace::prepareDistanceQuery(const ompl::base::State *query, DistanceQuery &out) const
+{
+    out.bounded = boundedW2_;
+    if (!boundedW2_)
+        return;
+    double P[kMaxStateDim * kMaxStateDim];
+    totalCovariance(query, P);
+    out.w2.prepare(query->as<StateType>()->mean(), P, n_);
+}
+
+bool BeliefStateSpace::distanceExceeds(const DistanceQuery &query, const ompl::base::State *state, double bound) const
+{
+    if (!query.bounded)
+        return false;
+    double P[kMaxStateDim * kMaxStateDim];
+    totalCovariance(state, P);
+    return query.w2.exceeds(state->as<StateType>()->mean(), P, bound);
 }
 
 double BeliefStateSpace::getMaximumExtent() const

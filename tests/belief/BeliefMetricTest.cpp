@@ -30,6 +30,7 @@ using gbt::belief::MetricInfo;
 using gbt::belief::metricNamesAndAliases;
 using gbt::belief::metricRegistry;
 using gbt::belief::WassersteinMetric;
+using gbt::belief::WassersteinQuery;
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
@@ -518,6 +519,83 @@ TEST(WassersteinMetricTest, HandComputedValue)
 
 // ------------------------------------------------------------------------------------------------
 // Euclidean metric and the factory.
+
+// ------------------------------------------------------------------------------------------------
+// WassersteinQuery: the lower bounds that let nearest-neighbour searches skip exact W2.
+
+TEST(WassersteinQueryTest, LowerBoundNeverExceedsW2)
+{
+    std::mt19937 gen(31);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (unsigned n : {2u, 3u, 4u, 5u, 6u})
+        for (SpdKind k1 : kKinds)
+            for (SpdKind k2 : kKinds)
+            {
+                WorstCase worst;
+                for (int trial = 0; trial < 100; ++trial)
+                {
+                    const Belief a = randomBelief(gen, n, k1);
+                    Belief b = randomBelief(gen, n, k2);
+                    if (trial % 4 == 1) // near pairs, where the bound is tightest
+                    {
+                        b = a;
+                        b.mean[0] += 1e-3;
+                        b.P *= 1.0 + 1e-3 * unit(gen);
+                    }
+                    else if (trial % 4 == 2) // the same belief
+                        b = a;
+                    WassersteinQuery query;
+                    query.prepare(a.mean.data(), a.P.data(), n);
+                    const double ref = referenceW2Squared(a.mean, a.P, b.mean, b.P);
+                    const double d = w2(a, b);
+                    const std::string where = caseName(n, trial, int(k1), int(k2));
+                    worst.add(std::max(0.0, query.lowerBoundSquared(b.mean.data(), b.P.data()) - ref),
+                              1e-9 * w2Scale(a.mean, a.P, b.mean, b.P), where);
+                    // Never claims that the computed distance exceeds itself.
+                    EXPECT_FALSE(query.exceeds(b.mean.data(), b.P.data(), d)) << where;
+                }
+                EXPECT_LE(worst.ratio(), 1.0) << worst.report();
+            }
+}
+
+TEST(WassersteinQueryTest, ExactForCommutingCovariancesAndPrunesFarBeliefs)
+{
+    // Diagonal P1, P2: the Cholesky factor diagonalizes F^T P2 F, so the bound is W2^2 itself.
+    std::mt19937 gen(32);
+    std::uniform_real_distribution<double> unit(0.1, 4.0);
+    for (unsigned n : {3u, 6u})
+        for (int trial = 0; trial < 50; ++trial)
+        {
+            VectorXd m1 = randomMean(gen, n), m2 = randomMean(gen, n);
+            MatrixXd P1 = MatrixXd::Zero(n, n), P2 = MatrixXd::Zero(n, n);
+            for (unsigned i = 0; i < n; ++i)
+            {
+                P1(i, i) = unit(gen);
+                P2(i, i) = unit(gen);
+            }
+            WassersteinQuery query;
+            query.prepare(m1.data(), P1.data(), n);
+            const double ref = referenceW2Squared(m1, P1, m2, P2);
+            EXPECT_NEAR(query.lowerBoundSquared(m2.data(), P2.data()), ref, 1e-12 * w2Scale(m1, P1, m2, P2));
+            // So a bound slightly below the distance is certainly exceeded.
+            EXPECT_TRUE(query.exceeds(m2.data(), P2.data(), 0.99 * std::sqrt(ref))) << n << " trial " << trial;
+        }
+}
+
+TEST(WassersteinQueryTest, SingularQueryCovariance)
+{
+    // A zero query covariance (no Cholesky factor): W2^2 = |dmu|^2 + tr P2, bounded exactly.
+    const unsigned n = 3;
+    const VectorXd m1 = VectorXd::Zero(n), m2 = VectorXd::Ones(n);
+    const MatrixXd P1 = MatrixXd::Zero(n, n);
+    const MatrixXd P2 = 2.0 * MatrixXd::Identity(n, n);
+    WassersteinQuery query;
+    query.prepare(m1.data(), P1.data(), n);
+    EXPECT_NEAR(query.lowerBoundSquared(m2.data(), P2.data()), 3.0 + 6.0, 1e-12);
+    EXPECT_FALSE(query.exceeds(m2.data(), P2.data(), 3.0));
+    EXPECT_TRUE(query.exceeds(m2.data(), P2.data(), 2.9));
+    EXPECT_THROW(query.prepare(m1.data(), P1.data(), 0), std::invalid_argument);
+}
 
 TEST(BeliefMetricTest, EuclideanIgnoresCovariance)
 {

@@ -194,7 +194,78 @@ TEST(BeliefNeighborsTest, QueriesEqualALinearScan)
             space->freeState(q);
             for (Node &v : nodes)
                 space->freeState(v.state);
+            // W2 with n >= 3 skips candidates by the space's lower bounds; the answers above are exact.
+            if (std::string(c.metric) == "wasserstein" && c.n >= 3)
+                EXPECT_GT(index.boundRejections(), 0u) << c.n << " cell " << cell;
+            else
+                EXPECT_EQ(index.boundRejections(), 0u) << c.n << " cell " << cell;
         }
+}
+
+/// \brief W2 that records which beliefs it is evaluated on (by the address of the second mean).
+class RecordingMetric : public gbt::belief::BeliefMetric
+{
+public:
+    std::string name() const override { return "recording"; }
+    double distance(const double *mu1, const double *P1, const double *mu2, const double *P2, unsigned n) const override
+    {
+        seen.push_back(mu2);
+        return w2_.distance(mu1, P1, mu2, P2, n);
+    }
+    unsigned keyDim(unsigned n) const override { return w2_.keyDim(n); }
+    void key(const double *mu, const double *P, unsigned n, double *k) const override { w2_.key(mu, P, n, k); }
+    mutable std::vector<const double *> seen;
+
+private:
+    gbt::belief::WassersteinMetric w2_;
+};
+
+TEST(BeliefNeighborsTest, NearestEvaluatesNoItemTwice)
+{
+    // Sample-like queries with large covariances far from a tree of small ones: the keys bound
+    // loosely, so the search widens its radius several times. Each item is evaluated at most once
+    // per query (the doubling search used to re-evaluate the candidates of its earlier rounds).
+    std::mt19937 gen(7);
+    for (unsigned n : {3u, 6u})
+    {
+        auto metric = std::make_shared<RecordingMetric>();
+        auto space = std::make_shared<BeliefStateSpace>(n, 3, metric);
+        ob::RealVectorBounds bounds(n);
+        bounds.setLow(0.0);
+        bounds.setHigh(20.0);
+        space->setBounds(bounds);
+        BeliefNeighbors<Node *> index(space.get(), 1.0);
+        std::vector<Node> nodes(300);
+        for (Node &v : nodes)
+        {
+            v.state = space->allocState();
+            auto *b = v.state->as<StateType>();
+            Eigen::Map<Eigen::VectorXd>(b->mean(), n) = gbt::test::randomVector(gen, n, 0.0, 20.0);
+            Eigen::Map<Eigen::MatrixXd>(b->sigma(n), n, n) = gbt::test::randomSpd(gen, n, 1e-3, 1.0);
+            Eigen::Map<Eigen::MatrixXd>(b->lambda(n), n, n).setZero();
+            v.handle = index.add(&v, v.state);
+        }
+        ob::State *q = space->allocState();
+        std::size_t evaluations = 0;
+        for (int trial = 0; trial < 50; ++trial)
+        {
+            auto *b = q->as<StateType>();
+            Eigen::Map<Eigen::VectorXd>(b->mean(), n) = gbt::test::randomVector(gen, n, 0.0, 20.0);
+            Eigen::Map<Eigen::MatrixXd>(b->sigma(n), n, n) = gbt::test::randomSpd(gen, n, 1.0, 100.0);
+            Eigen::Map<Eigen::MatrixXd>(b->lambda(n), n, n).setZero();
+            metric->seen.clear();
+            Node *got = nullptr;
+            ASSERT_TRUE(index.nearest(q, got));
+            std::vector<const double *> seen = metric->seen;
+            evaluations += seen.size();
+            std::sort(seen.begin(), seen.end());
+            EXPECT_EQ(std::adjacent_find(seen.begin(), seen.end()), seen.end()) << n << " trial " << trial;
+        }
+        EXPECT_GE(evaluations, 50u);
+        space->freeState(q);
+        for (Node &v : nodes)
+            space->freeState(v.state);
+    }
 }
 
 TEST(BeliefNeighborsTest, EmptyIndexAndBadCellSize)

@@ -9,6 +9,9 @@
 
 namespace gbt::belief
 {
+/// \brief Largest supported state dimension (keeps per-call scratch memory on the stack).
+constexpr unsigned kMaxStateDim = 12;
+
 /// \brief A distance between Gaussian beliefs N(mu1, P1) and N(mu2, P2) in R^n, with P the
 /// total covariance Sigma + Lambda (state frame, column-major n x n). Implementations are
 /// stateless and thread-safe.
@@ -66,6 +69,32 @@ public:
     /// \brief (mu, sqrt(tr P)): W2^2 >= |mu1 - mu2|^2 + (sqrt(tr P1) - sqrt(tr P2))^2, since
     /// tr((P1^1/2 P2 P1^1/2)^1/2) = |P1^1/2 P2^1/2|_* <= |P1^1/2|_F |P2^1/2|_F = sqrt(tr P1 tr P2).
     void key(const double *mu, const double *P, unsigned n, double *k) const override;
+};
+
+/// \brief Lower bounds on W2 from one query belief N(mu1, P1) to many others, cheap enough to skip
+/// most exact evaluations (the eigenvalue solve) of a nearest-neighbour search. For any factor
+/// P1 = F F^T, tr((P1^1/2 P2 P1^1/2)^1/2) = tr((F^T P2 F)^1/2) <= sum_i sqrt((F^T P2 F)_ii): the
+/// diagonal of a symmetric PSD matrix is majorized by its eigenvalues (Schur-Horn) and sqrt is
+/// concave. Two factors are tried, the Cholesky factor of P1 and V D^1/2 from its eigen
+/// decomposition P1 = V D V^T; the bound uses the smaller sum. n x n matrices are column-major,
+/// in the state frame. After prepare(), the const methods are thread-safe.
+class WassersteinQuery
+{
+public:
+    /// \brief Prepares the bounds from query (mu, P) in R^n, n <= kMaxStateDim.
+    void prepare(const double *mu, const double *P, unsigned n);
+    /// \brief A lower bound on W2^2 between the query and N(mu2, P2) (P2 is the total covariance),
+    /// up to round-off: compare it with a margin of roundOff(), as exceeds() does.
+    double lowerBoundSquared(const double *mu2, const double *P2) const;
+    /// \brief True if W2(query, N(mu2, P2)) > bound for certain (round-off included); false means
+    /// nothing (W2 may or may not exceed it).
+    bool exceeds(const double *mu2, const double *P2, double bound) const;
+
+private:
+    unsigned n_{0};
+    double mu_[kMaxStateDim]{};
+    double trace_{0.0};
+    double factor_[2][kMaxStateDim * kMaxStateDim]{}; // Cholesky factor, V D^1/2 (column-major)
 };
 
 /// \brief Euclidean distance of the means (covariances ignored: a pseudometric).

@@ -161,36 +161,40 @@ public:
     /// \a out and its distance into \a dist; false if there is none.
     bool nearestWithin(const ompl::base::State *query, double r, T &out, double &dist) const
     {
-        double q[kMaxStateDim + 1];
+        Probe probe(query);
         if (kd_ > 0)
-            space_->key(query, q);
-        double best = r, seen = r;
-        const bool found = scanNearest(query, q, r, best, out, seen);
+            space_->key(query, probe.key);
+        double best = r;
+        const bool found = scanNearest(probe, -1.0, r, best, out);
         dist = best;
         return found;
     }
 
-    /// \brief The item nearest to \a query (searches with a doubling radius, carrying the least
-    /// distance evaluated as a bound); false if empty.
+    /// \brief The item nearest to \a query; false if empty. The radius doubles (from one cell
+    /// side) until some key lies within it; then the candidates are evaluated in increasing key
+    /// distance, and if the nearest one found is farther than the radius, one more scan takes the
+    /// keys between the radius and that distance: no item is evaluated twice.
     bool nearest(const ompl::base::State *query, T &out) const
     {
         if (size_ == 0)
             return false;
-        double q[kMaxStateDim + 1];
+        Probe probe(query);
         if (kd_ > 0)
-            space_->key(query, q);
-        // best: the least distance evaluated so far, an upper bound on the nearest one's. An item
-        // found within min(best, r) is the nearest: every item within r had its key within r.
-        double best = std::numeric_limits<double>::infinity();
-        for (double r = layout_.cellSize(); r < kWholeGrid * layout_.cellSize(); r *= 2.0)
+            space_->key(query, probe.key);
+        double best = std::numeric_limits<double>::infinity(), lo = -1.0;
+        bool found = false;
+        for (double r = layout_.cellSize();;)
         {
-            double bound = std::min(best, r);
-            if (scanNearest(query, q, r, bound, out, best))
+            // Every item with a key within lo has been a candidate already.
+            found = scanNearest(probe, lo, r, best, out) || found;
+            if (found && best <= r)
                 return true;
+            lo = r;
+            if (found)
+                r = best;
+            else
+                r = r < kWholeGrid * layout_.cellSize() ? 2.0 * r : std::numeric_limits<double>::infinity();
         }
-        double bound = best;
-        scanNearest(query, q, best, bound, out, best);
-        return true;
     }
 
     /// \brief Among the items within distance \a r of \a query (inclusive), the first one in the
@@ -199,9 +203,10 @@ public:
     /// is within \a r.
     template <class Better> bool bestWithin(const ompl::base::State *query, double r, Better better, T &out) const
     {
-        double q[kMaxStateDim + 1];
+        Probe probe(query);
+        const double *q = probe.key;
         if (kd_ > 0)
-            space_->key(query, q);
+            space_->key(query, probe.key);
         // First the preferred item whose key is within r, in one pass; it is the answer if its
         // distance is within r.
         const double r2 = r * r;
@@ -223,7 +228,7 @@ public:
                  });
         if (!have)
             return false;
-        if (exact(query, firstHandle) <= r)
+        if (evaluate(probe, firstHandle, r) <= r)
         {
             out = first;
             return true;
@@ -248,7 +253,7 @@ public:
             for (std::size_t c = 1; c < candidates.size(); ++c)
                 if (better(candidates[c].first, candidates[first].first))
                     first = c;
-            if (exact(query, candidates[first].second) <= r)
+            if (evaluate(probe, candidates[first].second, r) <= r)
             {
                 out = candidates[first].first;
                 return true;
@@ -261,6 +266,9 @@ public:
 
     /// \brief Number of distance() evaluations by the queries so far (diagnostics).
     unsigned long long distanceEvaluations() const { return evaluations_; }
+    /// \brief Number of candidates that the queries skipped by BeliefStateSpace::distanceExceeds()
+    /// instead of evaluating distance() (diagnostics).
+    unsigned long long boundRejections() const { return rejections_; }
 
 private:
     /// Radii beyond this many cell sides cover any grid of at most kMaxCells cells.
@@ -277,20 +285,32 @@ private:
         bool used{false};
     };
 
-    /// Scans the cells within \a r of key \a q for an item within distance \a best (in/out, which
-    /// also bounds the search); true if one was found (the nearest, into \a out). The candidates
-    /// (key distance within best) are evaluated in increasing key distance, up to the first whose
-    /// key distance exceeds the best distance found: few exact distances even where keys bound
-    /// loosely (for n > 2; for n = 2, in cell order). \a seen becomes the least distance evaluated if that is smaller.
-    bool scanNearest(const ompl::base::State *query, const double *q, double r, double &best, T &out,
-                     double &seen) const
+    /// One query: the query's state and key, and the distance bounds of the space, prepared on
+    /// the second evaluation (a query that evaluates once does not pay for them).
+    struct Probe
+    {
+        explicit Probe(const ompl::base::State *s) : state(s) {}
+        const ompl::base::State *state;
+        double key[kMaxStateDim + 1]{};
+        BeliefStateSpace::DistanceQuery bounds;
+        bool prepared{false};
+        unsigned evaluated{0};
+    };
+
+    /// Scans the cells within \a r of the query's key for an item within distance \a best (in/out,
+    /// which also bounds the search) among the items whose key distance is in (lo, r]; true if one
+    /// was found (the nearest of them, into \a out). The candidates are evaluated in increasing key
+    /// distance, up to the first whose key distance exceeds the best distance found: few exact
+    /// distances even where keys bound loosely (for n > 2; for n = 2, in cell order).
+    bool scanNearest(Probe &probe, double lo, double r, double &best, T &out) const
     {
         bool found = false;
-        // Evaluates one candidate exactly and keeps it if it is no farther than the best so far.
+        const double *q = probe.key;
+        const double lo2 = lo < 0.0 ? -1.0 : lo * lo;
+        // Evaluates one candidate and keeps it if it is no farther than the best so far.
         const auto consider = [&](Handle h)
         {
-            const double d = exact(query, h);
-            seen = std::min(seen, d);
+            const double d = evaluate(probe, h, best);
             if (d <= best)
             {
                 best = d;
@@ -300,22 +320,23 @@ private:
         };
         if (!sortCandidates_)
         {
-            forCells(q, r,
+            forCells(q, std::min(r, best),
                      [&](const double *e)
                      {
-                         if (keyDistanceSquared(q, e + kKeyAt) <= best * best)
+                         const double k2 = keyDistanceSquared(q, e + kKeyAt);
+                         if (k2 > lo2 && k2 <= best * best)
                              consider(static_cast<Handle>(e[0]));
                      });
             return found;
         }
         thread_local std::vector<std::pair<double, Handle>> candidates;
         candidates.clear();
-        const double bound2 = best * best;
-        forCells(q, r,
+        const double reach = std::min(r, best), reach2 = reach * reach;
+        forCells(q, reach,
                  [&](const double *e)
                  {
                      const double k2 = keyDistanceSquared(q, e + kKeyAt);
-                     if (k2 <= bound2)
+                     if (k2 > lo2 && k2 <= reach2)
                          candidates.emplace_back(k2, static_cast<Handle>(e[0]));
                  });
         std::sort(candidates.begin(), candidates.end());
@@ -328,18 +349,35 @@ private:
         return found;
     }
 
+    /// The distance from the probe's query to item \a h if it is within \a bound; otherwise the
+    /// distance or +infinity (the space's bound showed it to be farther).
+    double evaluate(Probe &probe, Handle h, double bound) const
+    {
+        const ompl::base::State *state = items_[h].state;
+        if (probe.evaluated > 0 && bound < std::numeric_limits<double>::infinity())
+        {
+            if (!probe.prepared)
+            {
+                space_->prepareDistanceQuery(probe.state, probe.bounds);
+                probe.prepared = true;
+            }
+            if (space_->distanceExceeds(probe.bounds, state, bound))
+            {
+                ++rejections_;
+                return std::numeric_limits<double>::infinity();
+            }
+        }
+        ++probe.evaluated;
+        ++evaluations_;
+        return space_->distance(probe.state, state);
+    }
+
     double keyDistanceSquared(const double *q, const double *k) const
     {
         double s = 0.0;
         for (unsigned i = 0; i < kd_; ++i)
             s += (q[i] - k[i]) * (q[i] - k[i]);
         return s;
-    }
-
-    double exact(const ompl::base::State *query, Handle h) const
-    {
-        ++evaluations_;
-        return space_->distance(query, items_[h].state);
     }
 
     /// Calls f(entry) for the items of every cell that lies within \a r of key \a q in the
@@ -385,5 +423,6 @@ private:
     std::vector<Handle> free_;
     std::size_t size_{0};
     mutable unsigned long long evaluations_{0};
+    mutable unsigned long long rejections_{0};
 };
 } // namespace gbt::belief

@@ -12,9 +12,6 @@
 
 namespace gbt::belief
 {
-/// \brief Largest supported state dimension (keeps per-call scratch memory on the stack).
-constexpr unsigned kMaxStateDim = 12;
-
 /// \brief Belief space for an n-dimensional state: each state holds the nominal mean x_nominal
 /// (n), the estimation-error covariance Sigma (n x n) and the estimate spread Lambda (n x n),
 /// all in the state frame, contiguous and column-major. The first d mean entries are the
@@ -93,6 +90,23 @@ public:
     /// Euclidean distance of two keys is at most distance() of the states.
     void key(const ompl::base::State *state, double *k) const;
 
+    /// \brief A query belief prepared for distanceExceeds(): one query against many states.
+    struct DistanceQuery
+    {
+        /// \brief True if distanceExceeds() has a bound (W2 with n >= 3); false: it always answers false.
+        bool bounded{false};
+        /// \brief The W2 bounds of the query (if bounded).
+        WassersteinQuery w2;
+    };
+    /// \brief Prepares \a query for distanceExceeds(). The W2 metric with n >= 3 gets the bounds
+    /// of WassersteinQuery (an eigen decomposition and a Cholesky factor of the query's Sigma +
+    /// Lambda, about one distance() in cost); other metrics, and n = 2 (whose closed form costs
+    /// less than the bound), none.
+    void prepareDistanceQuery(const ompl::base::State *query, DistanceQuery &out) const;
+    /// \brief True only if distance(query, state) > bound for certain, decided without distance():
+    /// a search skips such a state. False says nothing.
+    bool distanceExceeds(const DistanceQuery &query, const ompl::base::State *state, double bound) const;
+
     /// \brief n: the dimension of the mean (the covariances are not counted as free dimensions).
     unsigned int getDimension() const override { return n_; }
     /// \brief An upper bound on distance() over the bounded space.
@@ -141,7 +155,8 @@ private:
     BeliefMetricPtr metric_;
     ompl::base::RealVectorBounds bounds_;
     CovarianceSamplingOptions sampling_;
-    bool fastW2x2_{false}; // W2 with n = 2: distance() inlines the closed form
+    bool fastW2x2_{false};  // W2 with n = 2: distance() inlines the closed form
+    bool boundedW2_{false}; // W2 with n >= 3: distanceExceeds() bounds
 };
 
 /// \brief Samples beliefs: means uniform in the bounds (or near/Gaussian around a mean), covariance

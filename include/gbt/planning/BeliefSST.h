@@ -169,8 +169,6 @@ private:
     double certainSelection_{0.5};
 
     Motion *bestGoal_{nullptr};
-    Motion *bestApprox_{nullptr};
-    double bestApproxDistance_{0.0};
     std::size_t treeSize_{0};
 };
 } // namespace gbt::planning
