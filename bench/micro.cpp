@@ -112,6 +112,36 @@ void BM_W2TraceSqrt(benchmark::State &state)
 }
 BENCHMARK(BM_W2TraceSqrt)->ArgName("n")->Arg(6);
 
+/// belief::WassersteinQuery: prepare() for one query (an eigen decomposition and a Cholesky
+/// factor), then the per-candidate lowerBoundSquared() (two diagonal sums) that lets the
+/// neighbour searches skip exact W2; compare the latter with BM_W2Distance at the same n.
+/// state.range(1) = 0: the bound per candidate; 1: prepare() per query.
+void BM_W2LowerBound(benchmark::State &state)
+{
+    const auto n = static_cast<unsigned>(state.range(0));
+    const bool prepare = state.range(1) != 0;
+    const BeliefPairs pairs(n, 11 + n);
+    belief::WassersteinQuery query;
+    query.prepare(pairs.mu1(0), pairs.P1(0), n);
+    std::size_t i = 0;
+    for (auto _ : state)
+    {
+        const std::size_t k = i++ & kMask;
+        if (prepare)
+        {
+            query.prepare(pairs.mu1(k), pairs.P1(k), n);
+            benchmark::ClobberMemory();
+        }
+        else
+        {
+            double b = query.lowerBoundSquared(pairs.mu2(k), pairs.P2(k));
+            benchmark::DoNotOptimize(b);
+        }
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK(BM_W2LowerBound)->ArgNames({"n", "prepare"})->Args({3, 0})->Args({6, 0})->Args({3, 1})->Args({6, 1});
+
 /// BeliefStateSpace::distance: Sigma + Lambda of both states, then W2 (what GNAT calls).
 void BM_BeliefSpaceDistance(benchmark::State &state)
 {

@@ -300,7 +300,7 @@ private:
     /// Scans the cells within \a r of the query's key for an item within distance \a best (in/out,
     /// which also bounds the search) among the items whose key distance is in (lo, r]; true if one
     /// was found (the nearest of them, into \a out). The candidates are evaluated in increasing key
-    /// distance, up to the first whose key distance exceeds the best distance found: few exact
+    /// distance (popped from a heap), up to the first whose key distance exceeds the best distance found: few exact
     /// distances even where keys bound loosely (for n > 2; for n = 2, in cell order).
     bool scanNearest(Probe &probe, double lo, double r, double &best, T &out) const
     {
@@ -339,11 +339,15 @@ private:
                      if (k2 > lo2 && k2 <= reach2)
                          candidates.emplace_back(k2, static_cast<Handle>(e[0]));
                  });
-        std::sort(candidates.begin(), candidates.end());
-        for (const auto &[k2, h] : candidates)
+        // A min-heap by key distance: the search pops far fewer candidates than it collects.
+        const auto farther = [](const std::pair<double, Handle> &a, const std::pair<double, Handle> &b)
+        { return a.first > b.first; };
+        std::make_heap(candidates.begin(), candidates.end(), farther);
+        while (!candidates.empty() && candidates.front().first <= best * best)
         {
-            if (k2 > best * best)
-                break;
+            const Handle h = candidates.front().second;
+            std::pop_heap(candidates.begin(), candidates.end(), farther);
+            candidates.pop_back();
             consider(h);
         }
         return found;
