@@ -91,10 +91,12 @@ public:
     bool exceeds(const double *mu2, const double *P2, double bound) const;
 
 private:
+    // Not zeroed on construction (a search makes one per query and may never prepare it); n_ = 0
+    // until prepare() makes every bound read nothing.
     unsigned n_{0};
-    double mu_[kMaxStateDim]{};
+    double mu_[kMaxStateDim];
     double trace_{0.0};
-    double factor_[2][kMaxStateDim * kMaxStateDim]{}; // Cholesky factor, V D^1/2 (column-major)
+    double factor_[2][kMaxStateDim * kMaxStateDim]; // Cholesky factor, V D^1/2 (column-major)
 };
 
 /// \brief Euclidean distance of the means (covariances ignored: a pseudometric).
