@@ -87,6 +87,8 @@ BeliefSST::BeliefSST(const ompl::control::SpaceInformationPtr &si)
     Planner::declareParam<bool>("path_risk", this, &BeliefSST::setPathRisk, &BeliefSST::getPathRisk, "0,1");
     Planner::declareParam<double>("certain_selection", this, &BeliefSST::setCertainSelection,
                                   &BeliefSST::getCertainSelection, "0.:.05:1.");
+    Planner::declareParam<bool>("certain_point", this, &BeliefSST::setCertainPoint, &BeliefSST::getCertainPoint, "0,1");
+    Planner::declareParam<bool>("certain_goal", this, &BeliefSST::setCertainGoal, &BeliefSST::getCertainGoal, "0,1");
     Planner::declareParam<bool>("sigma_dominance", this, &BeliefSST::setSigmaDominance, &BeliefSST::getSigmaDominance,
                                 "0,1");
     for (const auto &[name, query] : progressProperties())
@@ -169,13 +171,15 @@ unsigned long long BeliefSST::distanceEvaluations() const
     return (nn_ ? nn_->distanceEvaluations() : 0) + (witnesses_ ? witnesses_->distanceEvaluations() : 0);
 }
 
-BeliefSST::Motion *BeliefSST::selectNode(const ompl::base::State *sample)
+BeliefSST::Motion *BeliefSST::selectNode(ompl::base::State *sample, bool certain)
 {
     // Best-near selection: the cheapest active node within delta_BN, else the nearest one. nn_
     // holds the active nodes only.
     ActiveRef best;
-    if (certainSelection_ > 0.0 && rng_.uniform01() < certainSelection_)
+    if (certain || (certainSelection_ > 0.0 && rng_.uniform01() < certainSelection_))
     {
+        if (certainPoint_)
+            makePointBelief(sample);
         if (nn_->bestWithin(
                 sample, selectionRadius_,
                 [](const ActiveRef &a, const ActiveRef &b) { return a.totalTrace < b.totalTrace; }, best))
@@ -186,6 +190,16 @@ BeliefSST::Motion *BeliefSST::selectNode(const ompl::base::State *sample)
                  best))
         return best.motion;
     return nn_->nearest(sample, best) ? best.motion : nullptr;
+}
+
+void BeliefSST::makePointBelief(ompl::base::State *sample) const
+{
+    // With Sigma = Lambda = 0 the metric's distance to a node of total covariance P is
+    // W2^2 = |mu - mu_s|^2 + tr P: near and certain at once.
+    const unsigned n = si_->getStateSpace()->as<belief::BeliefStateSpace>()->stateDim();
+    auto *s = sample->as<belief::BeliefStateSpace::StateType>();
+    std::fill(s->sigma(n), s->sigma(n) + n * n, 0.0);
+    std::fill(s->lambda(n), s->lambda(n) + n * n, 0.0);
 }
 
 double BeliefSST::sigmaTrace(const ompl::base::State *state) const
@@ -360,12 +374,13 @@ ompl::base::PlannerStatus BeliefSST::solve(const ompl::base::PlannerTerminationC
     while (!ptc)
     {
         ++iterations_;
-        if (goalS != nullptr && rng_.uniform01() < goalBias_ && goalS->canSample())
+        const bool goalSample = goalS != nullptr && rng_.uniform01() < goalBias_ && goalS->canSample();
+        if (goalSample)
             goalS->sampleGoal(sample.state);
         else
             sampler_->sampleUniform(sample.state);
 
-        Motion *selected = selectNode(sample.state);
+        Motion *selected = selectNode(sample.state, goalSample && certainGoal_);
         if (selected == nullptr)
             break;
 

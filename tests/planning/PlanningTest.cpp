@@ -51,7 +51,8 @@ void expectPlanSatisfiesChanceConstraints(const BeliefProblem &problem, const Pl
             parts.push_back(p.inflated(scene.robotRadius));
     // The planner's sum_of_bounds (culled in worlds of 16 parts or more, as makeChecker() decides),
     // built anew from the parts.
-    const auto freshChecker = risk::makeChecker("sum_of_bounds", std::make_shared<geometry::ObstacleSet>(parts, d), delta);
+    const auto freshChecker =
+        risk::makeChecker("sum_of_bounds", std::make_shared<geometry::ObstacleSet>(parts, d), delta);
     const risk::ChanceChecker &fresh = *freshChecker;
 
     std::vector<double> x(n + 2 * n * n);
@@ -160,6 +161,14 @@ INSTANTIATE_TEST_SUITE_P(MeshWorlds, SolvesEnvironment,
                                            PlanRun{"uav3d_mesh_single", "sst", 5000},
                                            PlanRun{"uav3d_trap", "sst", 3000}, PlanRun{"uav3d_city", "sst", 4000}),
                          [](const auto &info) { return info.param.scene + "_" + info.param.planner; });
+
+// Localize-then-pass: the window can be passed only after a GPS fix deep enough for the 3-sigma
+// measurement margin. Seeds 2 and 4 need about 6 000 and 7 000 iterations with the certain
+// selection's point target (certain_point, the default); without it neither solves in 45 000.
+INSTANTIATE_TEST_SUITE_P(LocalizeThenPass, SolvesEnvironment,
+                         ::testing::Values(PlanRun{"uav3d_window", "sst", 10000, 2},
+                                           PlanRun{"uav3d_window", "sst", 10000, 4}),
+                         [](const auto &info) { return info.param.scene + "_seed" + std::to_string(info.param.seed); });
 
 TEST(BeliefSSTTest, PruningKeepsTreeSmallerThanRRT)
 {

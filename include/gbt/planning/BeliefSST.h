@@ -3,6 +3,7 @@
 #pragma once
 
 #include "gbt/planning/PlannerStatistics.h"
+#include "gbt/problem/PlannerSettings.h"
 
 #include <ompl/base/OptimizationObjective.h>
 #include <ompl/base/Planner.h>
@@ -96,10 +97,30 @@ public:
 
     /// \brief Probability in [0, 1] that an iteration selects, among the active nodes within the
     /// selection radius, the one with the smallest tr(Sigma + Lambda) instead of the cheapest one
-    /// (the nearest node if none is within the radius, as always). Default 0.5.
+    /// (the nearest node if none is within the radius, as always). Default
+    /// problem::PlannerSettings::certainSelection (0.5).
     void setCertainSelection(double p) { certainSelection_ = p; }
     /// \brief Probability of the certain (least uncertain) selection.
     double getCertainSelection() const { return certainSelection_; }
+
+    /// \brief Point target for the certain selection: if true, that selection measures distances
+    /// to the sample's mean as a point belief (Sigma = Lambda = 0), so that with P = Sigma + Lambda
+    /// of a node the W2 distance is sqrt(|mu - mu_s|^2 + tr P): it picks the least uncertain node
+    /// among those with |mu - mu_s|^2 + tr P <= delta_BN^2, else the node minimizing
+    /// |mu - mu_s|^2 + tr P. A sampled covariance larger than the localized nodes' then no longer
+    /// steers the selection to uncertain nodes. If false, the sample's own covariance is used.
+    /// Default problem::PlannerSettings::certainPoint (true).
+    void setCertainPoint(bool on) { certainPoint_ = on; }
+    /// \brief True if the certain selection targets the sample's mean as a point belief.
+    bool getCertainPoint() const { return certainPoint_; }
+
+    /// \brief Certain selection for goal samples: if true, an iteration that samples the goal
+    /// always uses the certain selection (the goal's chance constraint needs a certain belief);
+    /// if false, goal samples choose between the selections like any other sample. Default
+    /// problem::PlannerSettings::certainGoal.
+    void setCertainGoal(bool on) { certainGoal_ = on; }
+    /// \brief True if goal samples always use the certain selection.
+    bool getCertainGoal() const { return certainGoal_; }
 
     /// \brief What reuseTree() kept of the tree.
     struct TreeReuseReport
@@ -140,7 +161,8 @@ private:
     struct Witness;
     struct ActiveRef; // an active node in nn_, with what the selection compares (no pointer chasing)
 
-    Motion *selectNode(const ompl::base::State *sample);
+    Motion *selectNode(ompl::base::State *sample, bool certain); // may overwrite the sample's covariance
+    void makePointBelief(ompl::base::State *sample) const;
     Witness *findWitness(Motion *node);
     double sigmaTrace(const ompl::base::State *state) const;
     bool dominates(const Motion *a, const Motion *b) const;
@@ -166,7 +188,9 @@ private:
     double pruningRadius_{1.0};
     bool pathRisk_{false};
     bool sigmaDominance_{false};
-    double certainSelection_{0.5};
+    double certainSelection_{problem::PlannerSettings{}.certainSelection};
+    bool certainPoint_{problem::PlannerSettings{}.certainPoint};
+    bool certainGoal_{problem::PlannerSettings{}.certainGoal};
 
     Motion *bestGoal_{nullptr};
     Motion *bestApprox_{nullptr};

@@ -34,6 +34,15 @@ struct PlannerSettings
     double selectionRadius{5.0};
     /// \brief SST pruning radius (belief metric units).
     double pruningRadius{1.0};
+    /// \brief Belief-SST's certain selection probability in [0, 1] (OMPL parameter
+    /// certain_selection, no scene key; planning::BeliefSST::setCertainSelection()).
+    double certainSelection{0.5};
+    /// \brief Belief-SST's certain selection targets the sample's mean as a point belief (OMPL
+    /// parameter certain_point, no scene key; planning::BeliefSST::setCertainPoint()).
+    bool certainPoint{true};
+    /// \brief Belief-SST's goal samples always use the certain selection (OMPL parameter
+    /// certain_goal, no scene key; planning::BeliefSST::setCertainGoal()).
+    bool certainGoal{false};
 };
 
 /// \brief A planner of the catalogue: what the scene parser and the help texts know of it (its
