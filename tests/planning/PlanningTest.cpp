@@ -162,6 +162,14 @@ INSTANTIATE_TEST_SUITE_P(MeshWorlds, SolvesEnvironment,
                                            PlanRun{"uav3d_trap", "sst", 3000}, PlanRun{"uav3d_city", "sst", 4000}),
                          [](const auto &info) { return info.param.scene + "_" + info.param.planner; });
 
+// Localize-then-pass: the window can be passed only after a GPS fix deep enough for the 3-sigma
+// measurement margin. Seeds 2 and 4 need about 6 000 and 7 000 iterations with the certain
+// selection's point target (certain_point, the default); without it neither solves in 45 000.
+INSTANTIATE_TEST_SUITE_P(LocalizeThenPass, SolvesEnvironment,
+                         ::testing::Values(PlanRun{"uav3d_window", "sst", 10000, 2},
+                                           PlanRun{"uav3d_window", "sst", 10000, 4}),
+                         [](const auto &info) { return info.param.scene + "_seed" + std::to_string(info.param.seed); });
+
 TEST(BeliefSSTTest, PruningKeepsTreeSmallerThanRRT)
 {
     // The same number of iterations on the narrow passage, with a goal that cannot be reached
