@@ -94,11 +94,21 @@ void WassersteinQuery::prepare(const double *mu, const double *P, unsigned n)
 double WassersteinQuery::lowerBoundSquared(const double *mu2, const double *P2) const
 {
     double d2 = 0.0, trace2 = 0.0;
+    meanAndTrace(mu2, P2, d2, trace2);
+    return lowerBoundSquared(P2, d2, trace2);
+}
+
+void WassersteinQuery::meanAndTrace(const double *mu2, const double *P2, double &d2, double &trace2) const
+{
     for (unsigned i = 0; i < n_; ++i)
     {
         d2 += (mu_[i] - mu2[i]) * (mu_[i] - mu2[i]);
         trace2 += P2[i * (n_ + 1)];
     }
+}
+
+double WassersteinQuery::lowerBoundSquared(const double *P2, double d2, double trace2) const
+{
     // The cross term tr((P1^1/2 P2 P1^1/2)^1/2) is at most each of: sqrt(tr P1 tr P2) (the key's
     // bound, BeliefMetric::key) and the diagonal sums of both factors.
     double cross = std::sqrt(std::max(0.0, trace_ * trace2));
@@ -110,15 +120,11 @@ double WassersteinQuery::lowerBoundSquared(const double *mu2, const double *P2) 
 bool WassersteinQuery::exceeds(const double *mu2, const double *P2, double bound) const
 {
     double d2 = 0.0, trace2 = 0.0;
-    for (unsigned i = 0; i < n_; ++i)
-    {
-        d2 += (mu_[i] - mu2[i]) * (mu_[i] - mu2[i]);
-        trace2 += P2[i * (n_ + 1)];
-    }
+    meanAndTrace(mu2, P2, d2, trace2);
     // Round-off of the exact path (square roots of near-zero eigenvalues, about sqrt(eps |P1| |P2|)
     // each) and of the factors (F F^T = P1 up to eps |P1|): a generous margin costs no pruning.
     const double margin = 1e-6 * std::sqrt(std::max(0.0, trace_ * trace2)) + 1e-9 * (d2 + trace_ + trace2);
-    return lowerBoundSquared(mu2, P2) - margin > bound * bound;
+    return lowerBoundSquared(P2, d2, trace2) - margin > bound * bound;
 }
 
 double WassersteinMetric::traceSqrtProductGeneral(const double *P1, const double *P2, unsigned n)

@@ -281,4 +281,34 @@ TEST(BeliefNeighborsTest, EmptyIndexAndBadCellSize)
     space->freeState(q);
     EXPECT_THROW(BeliefNeighbors<Node *>(space.get(), 0.0), std::invalid_argument);
 }
+
+TEST(BeliefNeighborsTest, QueryWithNaNFindsNothingAndReturns)
+{
+    // A query whose distances do not compare: nearest() ends after the whole grid and reports no
+    // item (it used to report one without setting it, and the one-scan search looped forever).
+    std::mt19937 gen(11);
+    for (const Case &c : kCases)
+    {
+        auto space = makeSpace(c.n, c.d, c.metric);
+        BeliefNeighbors<Node *> index(space.get(), 1.0);
+        std::vector<Node> nodes(50);
+        for (Node &v : nodes)
+        {
+            v.state = space->allocState();
+            randomBelief(gen, c.n, v.state);
+            v.handle = index.add(&v, v.state);
+        }
+        ob::State *q = space->allocState();
+        randomBelief(gen, c.n, q);
+        q->as<StateType>()->mean()[0] = std::numeric_limits<double>::quiet_NaN();
+        Node *got = nullptr;
+        double dist = 0.0;
+        EXPECT_FALSE(index.nearest(q, got)) << c.n << " " << c.metric;
+        EXPECT_EQ(got, nullptr);
+        EXPECT_FALSE(index.nearestWithin(q, 5.0, got, dist)) << c.n << " " << c.metric;
+        space->freeState(q);
+        for (Node &v : nodes)
+            space->freeState(v.state);
+    }
+}
 } // namespace

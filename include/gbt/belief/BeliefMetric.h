@@ -91,6 +91,11 @@ public:
     bool exceeds(const double *mu2, const double *P2, double bound) const;
 
 private:
+    // Adds |mu1 - mu2|^2 to d2 and tr P2 to trace2.
+    void meanAndTrace(const double *mu2, const double *P2, double &d2, double &trace2) const;
+    // The bound from P2 with |mu1 - mu2|^2 = d2 and tr P2 = trace2 already summed.
+    double lowerBoundSquared(const double *P2, double d2, double trace2) const;
+
     // Not zeroed on construction (a search makes one per query and may never prepare it); n_ = 0
     // until prepare() makes every bound read nothing.
     unsigned n_{0};

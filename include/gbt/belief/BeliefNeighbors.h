@@ -170,7 +170,8 @@ public:
         return found;
     }
 
-    /// \brief The item nearest to \a query; false if empty. The radius doubles (from one cell
+    /// \brief The item nearest to \a query; false if empty, or if no distance to \a query compares
+    /// (a query with NaN entries). The radius doubles (from one cell
     /// side) until some key lies within it; then the candidates are evaluated in increasing key
     /// distance, and if the nearest one found is farther than the radius, one more scan takes the
     /// keys between the radius and that distance: no item is evaluated twice.
@@ -189,6 +190,8 @@ public:
             found = scanNearest(probe, lo, r, best, out) || found;
             if (found && best <= r)
                 return true;
+            if (r == std::numeric_limits<double>::infinity())
+                return false; // every item scanned, none at a comparable distance (a NaN query or distance)
             lo = r;
             if (found)
                 r = best;
