@@ -690,12 +690,14 @@ std::vector<ompl::base::State *> sceneLikeBeliefs(const belief::BeliefStateSpace
 /// (2, 3, 6) over 20 000 tree-like beliefs (Sigma eigenvalues 0.01..1, Lambda 0.001..0.5) of
 /// sceneLikeSpace(n): query state.range(1) = 0: bestWithin(5) by cost (the selection) falling back
 /// to nearest() as the planner does, with sample-like queries (Sigma eigenvalues 0.1..5, Lambda 0);
-/// 1: nearestWithin(1) (the witness search, index with cells of 1) with tree-like queries.
-/// distances_per_query: exact metric evaluations per query.
+/// 1: nearestWithin(1) (the witness search, index with cells of 1) with tree-like queries; 2: as 0
+/// with large samples (Sigma eigenvalues 1..300, as lambda_max auto draws them in the UAV scenes,
+/// whose selection ball is mostly empty: the nearest() fallback).
+/// distances_per_query: exact metric evaluations per query; keys_per_query: keys compared.
 void BM_BeliefNeighbors(benchmark::State &state)
 {
     const auto n = static_cast<unsigned>(state.range(0));
-    const bool witness = state.range(1) == 1;
+    const bool witness = state.range(1) == 1, large = state.range(1) == 2;
     auto space = sceneLikeSpace(n);
     const auto nodes = sceneLikeBeliefs(*space, 20000, 0.01, 1.0, 0.5, 81);
     std::vector<double> cost(nodes.size());
@@ -706,8 +708,9 @@ void BM_BeliefNeighbors(benchmark::State &state)
     for (std::size_t k = 0; k < nodes.size(); ++k)
         index.add(k, nodes[k]);
     const auto queries = witness ? sceneLikeBeliefs(*space, kInputs, 0.01, 1.0, 0.5, 83)
-                                 : sceneLikeBeliefs(*space, kInputs, 0.1, 5.0, 0.0, 83);
+                                 : sceneLikeBeliefs(*space, kInputs, large ? 1.0 : 0.1, large ? 300.0 : 5.0, 0.0, 83);
     const auto evaluations0 = index.distanceEvaluations();
+    const auto keys0 = index.keysScanned();
     std::size_t i = 0;
     for (auto _ : state)
     {
@@ -724,6 +727,8 @@ void BM_BeliefNeighbors(benchmark::State &state)
     state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
     state.counters["distances_per_query"] = static_cast<double>(index.distanceEvaluations() - evaluations0) /
                                             static_cast<double>(std::max<std::int64_t>(1, state.iterations()));
+    state.counters["keys_per_query"] = static_cast<double>(index.keysScanned() - keys0) /
+                                       static_cast<double>(std::max<std::int64_t>(1, state.iterations()));
     for (auto *s : nodes)
         space->freeState(s);
     for (auto *s : queries)
@@ -736,5 +741,7 @@ BENCHMARK(BM_BeliefNeighbors)
     ->Args({6, 0})
     ->Args({2, 1})
     ->Args({3, 1})
-    ->Args({6, 1});
+    ->Args({6, 1})
+    ->Args({3, 2})
+    ->Args({6, 2});
 } // namespace

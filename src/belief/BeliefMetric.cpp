@@ -119,12 +119,26 @@ double WassersteinQuery::lowerBoundSquared(const double *P2, double d2, double t
 
 bool WassersteinQuery::exceeds(const double *mu2, const double *P2, double bound) const
 {
+    return certainLowerBoundSquared(mu2, P2, bound * bound) > bound * bound;
+}
+
+double WassersteinQuery::certainLowerBoundSquared(const double *mu2, const double *P2, double bound2) const
+{
     double d2 = 0.0, trace2 = 0.0;
     meanAndTrace(mu2, P2, d2, trace2);
     // Round-off of the exact path (square roots of near-zero eigenvalues, about sqrt(eps |P1| |P2|)
     // each) and of the factors (F F^T = P1 up to eps |P1|): a generous margin costs no pruning.
     const double margin = 1e-6 * std::sqrt(std::max(0.0, trace_ * trace2)) + 1e-9 * (d2 + trace_ + trace2);
-    return lowerBoundSquared(P2, d2, trace2) - margin > bound * bound;
+    const double base = d2 + trace_ + trace2 - margin;
+    // Upper bounds on the cross term, the cheapest first: the trace bound, the spectral factor
+    // (exact for an isotropic P2), the Cholesky factor.
+    double cross = std::sqrt(std::max(0.0, trace_ * trace2));
+    if (base - 2.0 * cross > bound2)
+        return base - 2.0 * cross;
+    cross = std::min(cross, diagonalRootSum(factor_[1], P2, n_));
+    if (base - 2.0 * cross > bound2)
+        return base - 2.0 * cross;
+    return base - 2.0 * std::min(cross, diagonalRootSum(factor_[0], P2, n_));
 }
 
 double WassersteinMetric::traceSqrtProductGeneral(const double *P1, const double *P2, unsigned n)

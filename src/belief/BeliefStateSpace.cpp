@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <memory>
+#include <new>
 #include <ompl/base/ProjectionEvaluator.h>
 #include <stdexcept>
 
@@ -114,6 +116,16 @@ bool BeliefStateSpace::distanceExceeds(const DistanceQuery &query, const ompl::b
     return query.w2.exceeds(state->as<StateType>()->mean(), P, bound);
 }
 
+double BeliefStateSpace::distanceLowerBoundSquared(const DistanceQuery &query, const ompl::base::State *state,
+                                                   double bound2) const
+{
+    if (!query.bounded)
+        return 0.0;
+    double P[kMaxStateDim * kMaxStateDim];
+    totalCovariance(state, P);
+    return query.w2.certainLowerBoundSquared(state->as<StateType>()->mean(), P, bound2);
+}
+
 double BeliefStateSpace::getMaximumExtent() const
 {
     // W2^2 <= |mu1 - mu2|^2 + tr P1 + tr P2; samples have tr P <= sum(lambda_max).
@@ -223,8 +235,12 @@ ompl::base::StateSamplerPtr BeliefStateSpace::allocDefaultStateSampler() const
 
 ompl::base::State *BeliefStateSpace::allocState() const
 {
-    auto *s = new StateType();
-    s->values = new double[valueCount(n_)]();
+    // One block: the state object, then its values (one allocation and one cache line fewer).
+    static_assert(sizeof(StateType) % alignof(double) == 0, "the values follow the state object aligned");
+    void *block = ::operator new(sizeof(StateType) + valueCount(n_) * sizeof(double));
+    auto *s = new (block) StateType();
+    s->values = static_cast<double *>(static_cast<void *>(static_cast<char *>(block) + sizeof(StateType)));
+    std::uninitialized_fill_n(s->values, valueCount(n_), 0.0);
     for (unsigned i = 0; i < n_; ++i)
         s->sigma(n_)[i * (n_ + 1)] = 1.0;
     return s;
@@ -233,8 +249,8 @@ ompl::base::State *BeliefStateSpace::allocState() const
 void BeliefStateSpace::freeState(ompl::base::State *state) const
 {
     auto *s = state->as<StateType>();
-    delete[] s->values;
-    delete s;
+    s->~StateType();
+    ::operator delete(static_cast<void *>(s));
 }
 
 double *BeliefStateSpace::getValueAddressAtIndex(ompl::base::State *state, unsigned int index) const

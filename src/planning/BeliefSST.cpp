@@ -20,17 +20,18 @@ struct BeliefSST::Motion
 {
     ompl::base::State *state{nullptr};
     ompl::control::Control *control{nullptr};
-    unsigned steps{0};
     Motion *parent{nullptr};
-    unsigned numChildren{0};
     double cost{0.0};
-    double risk{0.0};       // sum of the per-step collision bounds from the root (path-wise risk only)
-    double sigmaTrace{0.0}; // tr Sigma of the state (estimation error; witness dominance only)
-    double totalTrace{0.0}; // tr (Sigma + Lambda) of the state (certain selection only)
-    bool inactive{false};
+    double risk{0.0};             // sum of the per-step collision bounds from the root (path-wise risk only)
+    double sigmaTrace{0.0};       // tr Sigma of the state (estimation error; witness dominance only)
+    double totalTrace{0.0};       // tr (Sigma + Lambda) of the state (certain selection only)
     std::size_t index{0};         // position in allMotions_
-    std::uint32_t handle{0};      // in nn_ while active
     Witness *sharedWith{nullptr}; // the witness whose position is this node's state (see Witness)
+    // The 4-byte fields last: no padding between the 8-byte ones (88 bytes a node, not 104).
+    unsigned steps{0};
+    unsigned numChildren{0};
+    std::uint32_t handle{0}; // in nn_ while active
+    bool inactive{false};
 };
 
 struct BeliefSST::ActiveRef
@@ -117,8 +118,11 @@ void BeliefSST::setup()
         nn_ = std::make_unique<belief::BeliefNeighbors<ActiveRef>>(space,
                                                                    selectionRadius_ > 0.0 ? selectionRadius_ : 1.0);
     if (!witnesses_ || witnesses_->size() == 0)
-        witnesses_ =
-            std::make_unique<belief::BeliefNeighbors<Witness *>>(space, pruningRadius_ > 0.0 ? pruningRadius_ : 1.0);
+        // Cells of four pruning radii: in 6D nearly every node has its own witness, and cells of
+        // one radius held about one witness each, whose table, box and block cost more memory
+        // than the witness (a query of radius delta_s still reads at most 2 cells per axis).
+        witnesses_ = std::make_unique<belief::BeliefNeighbors<Witness *>>(
+            space, pruningRadius_ > 0.0 ? 4.0 * pruningRadius_ : 1.0);
     if (pdef_ && pdef_->hasOptimizationObjective())
         opt_ = pdef_->getOptimizationObjective();
     else

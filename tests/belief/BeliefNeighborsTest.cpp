@@ -110,6 +110,36 @@ TEST(BeliefNeighborsTest, KeyDistanceBoundsTheMetricFromBelow)
     }
 }
 
+/// \brief What a linear scan over the nodes that are in finds for query \a q and radius \a r:
+/// the nearest within r, the nearest, and the cheapest within r (nullptr if none).
+struct LinearScan
+{
+    Node *nearestIn{nullptr}, *nearestAll{nullptr}, *cheapest{nullptr};
+    double dIn{0.0}, dAll{std::numeric_limits<double>::infinity()};
+
+    LinearScan(const BeliefStateSpace &space, std::vector<Node> &nodes, const ob::State *q, double r) : dIn(r)
+    {
+        for (Node &v : nodes)
+        {
+            if (!v.in)
+                continue;
+            const double d = space.distance(q, v.state);
+            if (d <= dIn)
+            {
+                dIn = d;
+                nearestIn = &v;
+            }
+            if (d < dAll)
+            {
+                dAll = d;
+                nearestAll = &v;
+            }
+            if (d <= r && (cheapest == nullptr || v.cost < cheapest->cost))
+                cheapest = &v;
+        }
+    }
+};
+
 TEST(BeliefNeighborsTest, QueriesEqualALinearScan)
 {
     std::mt19937 gen(6);
@@ -150,26 +180,9 @@ TEST(BeliefNeighborsTest, QueriesEqualALinearScan)
             {
                 randomBelief(gen, c.n, q);
                 const double r = std::pow(10.0, -1.0 + 2.5 * unit(gen));
-                Node *nearestIn = nullptr, *nearestAll = nullptr, *cheapest = nullptr;
-                double dIn = r, dAll = std::numeric_limits<double>::infinity();
-                for (Node &v : nodes)
-                {
-                    if (!v.in)
-                        continue;
-                    const double d = space->distance(q, v.state);
-                    if (d <= dIn)
-                    {
-                        dIn = d;
-                        nearestIn = &v;
-                    }
-                    if (d < dAll)
-                    {
-                        dAll = d;
-                        nearestAll = &v;
-                    }
-                    if (d <= r && (cheapest == nullptr || v.cost < cheapest->cost))
-                        cheapest = &v;
-                }
+                const LinearScan scan(*space, nodes, q, r);
+                Node *const nearestIn = scan.nearestIn, *const cheapest = scan.cheapest;
+                const double dIn = scan.dIn, dAll = scan.dAll;
                 const std::string where = std::to_string(c.n) + c.metric + " cell " + std::to_string(cell) + " trial " +
                                           std::to_string(trial);
                 Node *got = nullptr;
@@ -266,6 +279,175 @@ TEST(BeliefNeighborsTest, NearestEvaluatesNoItemTwice)
         for (Node &v : nodes)
             space->freeState(v.state);
     }
+}
+
+/// \brief A space like the planner scenes': workspace [0, 100]^2 x [0, 30] (2D: the first two
+/// axes), then velocities in [-5, 5].
+std::shared_ptr<BeliefStateSpace> makeSceneSpace(unsigned n)
+{
+    const unsigned d = std::min(n, 3u);
+    auto space = std::make_shared<BeliefStateSpace>(n, d, makeMetric("wasserstein"));
+    ob::RealVectorBounds bounds(n);
+    for (unsigned i = 0; i < n; ++i)
+    {
+        bounds.low[i] = i < d ? 0.0 : -5.0;
+        bounds.high[i] = i < d ? (i < 2 ? 100.0 : 30.0) : 5.0;
+    }
+    space->setBounds(bounds);
+    return space;
+}
+
+/// \brief A belief with mean uniform in \a space's bounds and Sigma with eigenvalues log-uniform
+/// in [lo, hi] (Lambda zero), or zero covariance if hi = 0 (a point belief).
+void sceneBelief(std::mt19937 &gen, const BeliefStateSpace &space, double lo, double hi, ob::State *s)
+{
+    const unsigned n = space.stateDim();
+    auto *b = s->as<StateType>();
+    for (unsigned i = 0; i < n; ++i)
+        b->mean()[i] = std::uniform_real_distribution<double>(space.getBounds().low[i], space.getBounds().high[i])(gen);
+    Eigen::Map<Eigen::MatrixXd>(b->lambda(n), n, n).setZero();
+    if (hi > 0.0)
+        Eigen::Map<Eigen::MatrixXd>(b->sigma(n), n, n) = gbt::test::randomSpd(gen, n, lo, hi);
+    else
+        Eigen::Map<Eigen::MatrixXd>(b->sigma(n), n, n).setZero();
+}
+
+TEST(BeliefNeighborsTest, PlannerLikeQueriesEqualALinearScan)
+{
+    // As in belief-SST: a tree of small covariances (larger where there is no fix: z < 5) and
+    // samples with large randomly rotated covariances, small ones and point beliefs; many
+    // removals (the cells' and the index's key boxes shrink) and re-insertions. Every answer
+    // equals a linear scan, and the large samples' nearest searches read only a part of the
+    // keys: the boxes of sqrt(tr P) prune whole cells.
+    std::mt19937 gen(12);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (unsigned n : {2u, 3u, 6u})
+    {
+        auto space = makeSceneSpace(n);
+        BeliefNeighbors<Node *> index(space.get(), 5.0), witnesses(space.get(), 1.0);
+        std::vector<Node> nodes(700);
+        for (Node &v : nodes)
+        {
+            v.state = space->allocState();
+            sceneBelief(gen, *space, 0.01, 0.3, v.state);
+            if (n > 2 && v.state->as<StateType>()->mean()[2] < 5.0)
+                Eigen::Map<Eigen::MatrixXd>(v.state->as<StateType>()->lambda(n), n, n) =
+                    gbt::test::randomSpd(gen, n, 0.5, 20.0);
+            v.cost = unit(gen);
+            v.handle = index.add(&v, v.state);
+            witnesses.add(&v, v.state);
+            v.in = true;
+        }
+        for (Node &v : nodes)
+            if (unit(gen) < 0.6)
+            {
+                index.remove(v.handle);
+                v.in = false;
+            }
+        for (Node &v : nodes)
+            if (!v.in && unit(gen) < 0.2)
+            {
+                v.handle = index.add(&v, v.state);
+                v.in = true;
+            }
+        const std::size_t in = std::count_if(nodes.begin(), nodes.end(), [](const Node &v) { return v.in; });
+        ASSERT_EQ(index.size(), in);
+        ob::State *q = space->allocState();
+        unsigned long long largeScanned = 0, largeQueries = 0;
+        for (int trial = 0; trial < 90; ++trial)
+        {
+            const int kind = trial % 3; // large sample, small sample, point belief
+            sceneBelief(gen, *space, kind == 0 ? 1.0 : 0.1, kind == 0 ? 100.0 : (kind == 1 ? 0.1 : 0.0), q);
+            const LinearScan scan(*space, nodes, q, 5.0);
+            Node *const nearestIn = scan.nearestIn, *const cheapest = scan.cheapest;
+            const double dIn = scan.dIn, dAll = scan.dAll;
+            // The witness index holds every node.
+            Node *witness = nullptr;
+            double dWitness = 1.0;
+            for (Node &v : nodes)
+            {
+                const double d = space->distance(q, v.state);
+                if (d <= dWitness)
+                {
+                    dWitness = d;
+                    witness = &v;
+                }
+            }
+            const std::string where = std::to_string(n) + "D trial " + std::to_string(trial);
+            Node *got = nullptr;
+            double dist = 0.0;
+            EXPECT_EQ(index.nearestWithin(q, 5.0, got, dist), nearestIn != nullptr) << where;
+            if (nearestIn != nullptr)
+            {
+                EXPECT_EQ(dist, dIn) << where;
+            }
+            got = nullptr;
+            EXPECT_EQ(witnesses.nearestWithin(q, 1.0, got, dist), witness != nullptr) << where;
+            if (witness != nullptr)
+            {
+                EXPECT_EQ(dist, dWitness) << where;
+            }
+            got = nullptr;
+            EXPECT_EQ(index.bestWithin(
+                          q, 5.0, [](const Node *a, const Node *b) { return a->cost < b->cost; }, got),
+                      cheapest != nullptr)
+                << where;
+            if (cheapest != nullptr)
+            {
+                EXPECT_EQ(got, cheapest) << where;
+            }
+            got = nullptr;
+            const unsigned long long scanned0 = index.keysScanned();
+            ASSERT_TRUE(index.nearest(q, got)) << where;
+            EXPECT_EQ(space->distance(q, got->state), dAll) << where;
+            if (kind == 0)
+            {
+                largeScanned += index.keysScanned() - scanned0;
+                ++largeQueries;
+            }
+        }
+        // A linear scan reads every key; the planner's old index read nearly all of them here.
+        EXPECT_LT(static_cast<double>(largeScanned) / static_cast<double>(largeQueries), 0.25 * static_cast<double>(in))
+            << n << "D";
+        space->freeState(q);
+        for (Node &v : nodes)
+            space->freeState(v.state);
+    }
+}
+
+TEST(BeliefNeighborsTest, RemovingTheOutermostKeysShrinksTheBoxesExactly)
+{
+    // Items removed in decreasing sqrt(tr P), one by one: each removal takes the key that spans a
+    // box; every later query still equals a linear scan.
+    std::mt19937 gen(13);
+    auto space = makeSceneSpace(6);
+    BeliefNeighbors<Node *> index(space.get(), 5.0);
+    std::vector<Node> nodes(120);
+    for (std::size_t i = 0; i < nodes.size(); ++i)
+    {
+        Node &v = nodes[i];
+        v.state = space->allocState();
+        sceneBelief(gen, *space, 0.01, 0.1 + static_cast<double>(i), v.state);
+        v.handle = index.add(&v, v.state);
+        v.in = true;
+    }
+    ob::State *q = space->allocState();
+    for (std::size_t i = nodes.size(); i-- > 1;)
+    {
+        index.remove(nodes[i].handle);
+        nodes[i].in = false;
+        sceneBelief(gen, *space, 0.01, i % 2 == 0 ? 0.1 : 50.0, q);
+        double dAll = std::numeric_limits<double>::infinity();
+        for (const Node &v : nodes)
+            if (v.in)
+                dAll = std::min(dAll, space->distance(q, v.state));
+        Node *got = nullptr;
+        ASSERT_TRUE(index.nearest(q, got)) << i;
+        EXPECT_EQ(space->distance(q, got->state), dAll) << i;
+    }
+    space->freeState(q);
+    for (Node &v : nodes)
+        space->freeState(v.state);
 }
 
 TEST(BeliefNeighborsTest, EmptyIndexAndBadCellSize)

@@ -89,6 +89,11 @@ public:
     /// \brief True if W2(query, N(mu2, P2)) > bound for certain (round-off included); false means
     /// nothing (W2 may or may not exceed it).
     bool exceeds(const double *mu2, const double *P2, double bound) const;
+    /// \brief A certain lower bound on W2^2 between the query and N(mu2, P2): lowerBoundSquared()
+    /// with the round-off margin of exceeds() taken off, so W2^2 >= it. Computed only as far as
+    /// needed to exceed \a bound2 (the cheapest bounds first): a value above bound2 may be below
+    /// the full bound. exceeds(mu2, P2, b) is certainLowerBoundSquared(mu2, P2, b^2) > b^2.
+    double certainLowerBoundSquared(const double *mu2, const double *P2, double bound2) const;
 
 private:
     // Adds |mu1 - mu2|^2 to d2 and tr P2 to trace2.

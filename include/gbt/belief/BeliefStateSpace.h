@@ -106,6 +106,10 @@ public:
     /// \brief True only if distance(query, state) > bound for certain, decided without distance():
     /// a search skips such a state. False says nothing.
     bool distanceExceeds(const DistanceQuery &query, const ompl::base::State *state, double bound) const;
+    /// \brief A certain lower bound on distance(query, state)^2 (WassersteinQuery::
+    /// certainLowerBoundSquared; 0 without bounds), computed only as far as needed to exceed
+    /// \a bound2.
+    double distanceLowerBoundSquared(const DistanceQuery &query, const ompl::base::State *state, double bound2) const;
 
     /// \brief n: the dimension of the mean (the covariances are not counted as free dimensions).
     unsigned int getDimension() const override { return n_; }
