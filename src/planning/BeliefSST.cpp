@@ -3,14 +3,17 @@
 #include "gbt/belief/BeliefNeighbors.h"
 #include "gbt/belief/BeliefStateSpace.h"
 #include "gbt/planning/EdgePropagator.h"
+#include "gbt/planning/LinearSteering.h"
 #include "gbt/planning/PathLengthObjective.h"
 #include "gbt/risk/BeliefValidityChecker.h"
+#include "gbt/risk/ChanceGoal.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/control/PlannerData.h>
+#include <ompl/control/spaces/RealVectorControlSpace.h>
 #include <ompl/tools/config/SelfConfig.h>
 #include <ompl/util/Exception.h>
 
@@ -27,7 +30,9 @@ struct BeliefSST::Motion
     double risk{0.0};       // sum of the per-step collision bounds from the root (path-wise risk only)
     double sigmaTrace{0.0}; // tr Sigma of the state (estimation error; witness dominance only)
     double totalTrace{0.0}; // tr (Sigma + Lambda) of the state (certain selection only)
+    double toGo{0.0};       // admissible bound on the cost to go (branch and bound only)
     bool inactive{false};
+    bool bounded{false};          // out of nn_ by branch and bound, still a witness representative
     std::size_t index{0};         // position in allMotions_
     std::uint32_t handle{0};      // in nn_ while active
     Witness *sharedWith{nullptr}; // the witness whose position is this node's state (see Witness)
@@ -81,6 +86,16 @@ BeliefSST::BeliefSST(const ompl::control::SpaceInformationPtr &si)
     Planner::declareParam<bool>("certain_goal", this, &BeliefSST::setCertainGoal, &BeliefSST::getCertainGoal, "0,1");
     Planner::declareParam<bool>("sigma_dominance", this, &BeliefSST::setSigmaDominance, &BeliefSST::getSigmaDominance,
                                 "0,1");
+    Planner::declareParam<bool>("branch_bound", this, &BeliefSST::setBranchAndBound, &BeliefSST::getBranchAndBound,
+                                "0,1");
+    Planner::declareParam<double>("improvement_bias", this, &BeliefSST::setImprovementBias,
+                                  &BeliefSST::getImprovementBias, "0.:.05:1.");
+    Planner::declareParam<double>("shortcut_bias", this, &BeliefSST::setShortcutBias, &BeliefSST::getShortcutBias,
+                                  "0.:.01:1.");
+    Planner::declareParam<double>("radius_decay", this, &BeliefSST::setRadiusDecay, &BeliefSST::getRadiusDecay,
+                                  "0.05:.05:1.");
+    Planner::declareParam<unsigned>("radius_stage", this, &BeliefSST::setRadiusStageIterations,
+                                    &BeliefSST::getRadiusStageIterations, "1:1000:10000000");
     for (const auto &[name, query] : progressProperties())
         addPlannerProgressProperty(name, query);
 }
@@ -127,6 +142,18 @@ void BeliefSST::setup()
         if (pdef_)
             pdef_->setOptimizationObjective(opt_);
     }
+    // The distance of the mean to a chance goal bounds the remaining mean path length from below.
+    boundGoal_ = dynamic_cast<const PathLengthObjective *>(opt_.get()) != nullptr && pdef_
+                     ? dynamic_cast<const risk::ChanceGoal *>(pdef_->getGoal().get())
+                     : nullptr;
+    try
+    {
+        steering_ = std::make_unique<LinearSteering>(*siC_, getName());
+    }
+    catch (const ompl::Exception &)
+    {
+        steering_.reset(); // no shortcuts on this system
+    }
 }
 
 void BeliefSST::clear()
@@ -144,6 +171,7 @@ void BeliefSST::clear()
     bestGoal_ = nullptr;
     resetStatistics();
     treeSize_ = 0;
+    startMeans_.clear();
 }
 
 std::size_t BeliefSST::activeSize() const
@@ -171,13 +199,12 @@ BeliefSST::Motion *BeliefSST::selectNode(ompl::base::State *sample, bool certain
         if (certainPoint_)
             makePointBelief(sample);
         if (nn_->bestWithin(
-                sample, selectionRadius_,
-                [](const ActiveRef &a, const ActiveRef &b) { return a.totalTrace < b.totalTrace; }, best))
+                sample, deltaBN_, [](const ActiveRef &a, const ActiveRef &b) { return a.totalTrace < b.totalTrace; },
+                best))
             return best.motion;
     }
     else if (nn_->bestWithin(
-                 sample, selectionRadius_, [](const ActiveRef &a, const ActiveRef &b) { return a.cost < b.cost; },
-                 best))
+                 sample, deltaBN_, [](const ActiveRef &a, const ActiveRef &b) { return a.cost < b.cost; }, best))
         return best.motion;
     return nn_->nearest(sample, best) ? best.motion : nullptr;
 }
@@ -216,6 +243,7 @@ void BeliefSST::addActive(Motion *m)
     for (unsigned i = 0; i < n; ++i)
         m->totalTrace += L[i * (n + 1)];
     m->inactive = false;
+    m->bounded = false;
     m->handle = nn_->add(ActiveRef{m, m->cost, m->totalTrace}, m->state);
     ++activeCount_;
 }
@@ -223,6 +251,8 @@ void BeliefSST::addActive(Motion *m)
 void BeliefSST::deactivate(Motion *m)
 {
     m->inactive = true;
+    if (m->bounded)
+        return; // already out of nn_
     nn_->remove(m->handle);
     --activeCount_;
 }
@@ -260,7 +290,7 @@ BeliefSST::Witness *BeliefSST::findWitness(Motion *node)
     // The nearest witness matters only if it is within delta_s; otherwise a new witness is made.
     Witness *closest = nullptr;
     double dist = 0.0;
-    if (witnesses_->nearestWithin(node->state, pruningRadius_, closest, dist))
+    if (witnesses_->nearestWithin(node->state, deltaS_, closest, dist))
         return closest;
     auto *w = new Witness();
     w->state = node->state;
@@ -268,6 +298,211 @@ BeliefSST::Witness *BeliefSST::findWitness(Motion *node)
     node->sharedWith = w;
     witnesses_->add(w, w->state);
     return w;
+}
+
+double BeliefSST::costToGo(const ompl::base::State *state) const
+{
+    // A satisfied chance goal needs the mean inside the goal polytope, so the remaining mean path
+    // is at least the mean's distance to it (a lower bound through the faces' planes).
+    return boundGoal_ != nullptr ? boundGoal_->distanceGoal(state) : 0.0;
+}
+
+bool BeliefSST::hopeless(const Motion *m) const
+{
+    return branchAndBound_ && boundGoal_ != nullptr && bestGoal_ != nullptr && m->cost + m->toGo >= bestCost_;
+}
+
+void BeliefSST::boundTree()
+{
+    // After a better solution: the active nodes that cannot lie on a cheaper one leave the
+    // selection; they stay in the tree and keep representing their witnesses.
+    if (!branchAndBound_ || boundGoal_ == nullptr)
+        return;
+    for (Motion *m : allMotions_)
+        if (!m->inactive && !m->bounded && hopeless(m))
+        {
+            nn_->remove(m->handle);
+            m->bounded = true;
+            --activeCount_;
+        }
+}
+
+double BeliefSST::lowerBound(const ompl::base::State *state) const
+{
+    // Cost of any path from a start through the mean of \a state to the goal, from below.
+    const double *mean = state->as<belief::BeliefStateSpace::StateType>()->mean();
+    double toCome = std::numeric_limits<double>::infinity();
+    for (const auto &s : startMeans_)
+        toCome = std::min(toCome, meanStepLength(mean, s.data(), static_cast<unsigned>(s.size())));
+    return toCome + costToGo(state);
+}
+
+void BeliefSST::sampleIteration(ompl::base::State *sample)
+{
+    if (bestGoal_ != nullptr && improvementBias_ > 0.0 && rng_.uniform01() < improvementBias_ &&
+        sampleNearBestPath(sample))
+        return;
+    if (bestGoal_ != nullptr && branchAndBound_ && boundGoal_ != nullptr)
+        informedUniform(sample);
+    else
+        sampler_->sampleUniform(sample);
+}
+
+void BeliefSST::informedUniform(ompl::base::State *sample)
+{
+    // Rejection sampling of the informed set; the last draw is kept if every one was rejected.
+    constexpr int kTries = 32;
+    for (int i = 0; i < kTries; ++i)
+    {
+        sampler_->sampleUniform(sample);
+        if (lowerBound(sample) < bestCost_)
+            return;
+    }
+}
+
+bool BeliefSST::sampleNearBestPath(ompl::base::State *sample)
+{
+    std::vector<const Motion *> chain;
+    for (const Motion *m = bestGoal_; m != nullptr; m = m->parent)
+        chain.push_back(m);
+    const Motion *at = chain[rng_.uniformInt(0, static_cast<int>(chain.size()) - 1)];
+    si_->copyState(sample, at->state);
+    const auto *space = si_->getStateSpace()->as<belief::BeliefStateSpace>();
+    double *mean = sample->as<belief::BeliefStateSpace::StateType>()->mean();
+    for (unsigned i = 0; i < space->workspaceDim(); ++i)
+        mean[i] += rng_.gaussian(0.0, 0.5 * deltaBN_);
+    si_->enforceBounds(sample);
+    return true;
+}
+
+void BeliefSST::startRadii()
+{
+    deltaBN_ = selectionRadius_;
+    deltaS_ = pruningRadius_;
+    stage_ = 0;
+    nextStage_ = radiusStage_;
+}
+
+void BeliefSST::advanceRadii()
+{
+    // SST*: stage j lasts K_j = (1 + ln j) xi^-(n + w + 1) j K_0 iterations, and the radii shrink
+    // by xi between stages.
+    if (radiusDecay_ >= 1.0 || static_cast<double>(iterations_) < nextStage_)
+        return;
+    ++stage_;
+    deltaBN_ *= radiusDecay_;
+    deltaS_ *= radiusDecay_;
+    const double n = si_->getStateSpace()->as<belief::BeliefStateSpace>()->stateDim();
+    const double w = siC_->getControlSpace()->getDimension();
+    nextStage_ +=
+        (1.0 + std::log(static_cast<double>(stage_))) * std::pow(radiusDecay_, -(n + w + 1.0) * stage_) * radiusStage_;
+    OMPL_DEBUG("%s: SST* stage %u after %llu iterations: delta_BN %.4g, delta_s %.4g", getName().c_str(), stage_,
+               iterations_, deltaBN_, deltaS_);
+}
+
+void BeliefSST::pruneDominated(Witness *w, Motion *m)
+{
+    // m becomes a representative of w and replaces the ones it dominates.
+    std::vector<Motion *> pruned;
+    auto kept = std::partition(w->reps.begin(), w->reps.end(), [&](const Motion *r) { return !dominates(m, r); });
+    pruned.assign(kept, w->reps.end());
+    w->reps.erase(kept, w->reps.end());
+    w->reps.push_back(m);
+    for (Motion *old : pruned)
+    {
+        deactivate(old);
+        removeInactiveLeaves(old);
+    }
+}
+
+void BeliefSST::admit(Motion *m)
+{
+    // A node of a shortcut joins the tree under the witness rule; a dominated one stays an
+    // inactive inner node of the new branch.
+    m->index = allMotions_.size();
+    allMotions_.push_back(m);
+    ++treeSize_;
+    ++m->parent->numChildren;
+    m->sigmaTrace = sigmaTrace(m->state);
+    m->toGo = costToGo(m->state);
+    Witness *w = findWitness(m);
+    if (std::any_of(w->reps.begin(), w->reps.end(), [&](const Motion *r) { return dominates(r, m); }))
+    {
+        m->inactive = true;
+        return;
+    }
+    addActive(m);
+    pruneDominated(w, m);
+}
+
+bool BeliefSST::tryShortcut(EdgePropagator &edges, ompl::base::State *scratch, Clock::time_point t0)
+{
+    if (bestGoal_ == nullptr || !steering_ || !(shortcutBias_ > 0.0) || rng_.uniform01() >= shortcutBias_)
+        return false;
+    std::vector<Motion *> chain;
+    for (Motion *m = bestGoal_; m != nullptr; m = m->parent)
+        chain.push_back(m);
+    std::reverse(chain.begin(), chain.end());
+    if (chain.size() < 3)
+        return true;
+    const int last = static_cast<int>(chain.size()) - 1;
+    const int a = rng_.uniformInt(0, last - 2);
+    const int b = rng_.uniformInt(a + 2, last);
+    const auto mean = [](const Motion *m) { return m->state->as<belief::BeliefStateSpace::StateType>()->mean(); };
+    constexpr unsigned kMaxSteps = 400; // as RRBT's longest edge
+    std::vector<SteeredControl> steered;
+    double length = 0.0;
+    if (!steering_->steer(mean(chain[a]), mean(chain[b]), kMaxSteps, steered, length) ||
+        chain[a]->cost + length >= chain[b]->cost)
+        return true;
+
+    // The new branch: the steered controls from a, then the old branch's controls after b, every
+    // step checked; given up as soon as it can no longer beat the best path.
+    std::vector<Motion *> fresh;
+    Motion *parent = chain[a];
+    auto extend = [&](const ompl::control::Control *c, unsigned steps)
+    {
+        const EdgeResult r = edges.propagate(parent->state, c, steps, parent->risk, scratch);
+        if (!r.complete || parent->cost + r.cost + costToGo(scratch) >= bestCost_)
+            return false;
+        auto *m = new Motion();
+        m->state = si_->cloneState(scratch);
+        m->control = siC_->cloneControl(c);
+        m->steps = steps;
+        m->parent = parent;
+        m->cost = parent->cost + r.cost;
+        m->risk = r.risk;
+        fresh.push_back(m);
+        parent = m;
+        return true;
+    };
+    ompl::control::Control *control = siC_->allocControl();
+    double *u = control->as<ompl::control::RealVectorControlSpace::ControlType>()->values;
+    bool ok = true;
+    for (std::size_t k = 0; ok && k < steered.size(); ++k)
+    {
+        std::copy(steered[k].u.data(), steered[k].u.data() + steered[k].u.size(), u);
+        ok = extend(control, steered[k].steps);
+    }
+    siC_->freeControl(control);
+    for (int k = b + 1; ok && k <= last; ++k)
+        ok = extend(chain[k]->control, chain[k]->steps);
+    ok = ok && !fresh.empty() && pdef_->getGoal()->isSatisfied(fresh.back()->state);
+    if (!ok)
+    {
+        for (Motion *m : fresh)
+            freeMotion(m);
+        return true;
+    }
+    for (Motion *m : fresh)
+        admit(m);
+    bestGoal_ = fresh.back();
+    bestCost_ = bestGoal_->cost;
+    const double t = secondsSince(t0);
+    costHistory_.emplace_back(t, bestCost_);
+    boundTree();
+    OMPL_DEBUG("%s: shortcut to cost %.3f after %.3f s", getName().c_str(), bestCost_, t);
+    return true;
 }
 
 void BeliefSST::removeInactiveLeaves(Motion *node, std::vector<Motion *> *removed)
@@ -303,6 +538,10 @@ ompl::base::PlannerStatus BeliefSST::solve(const ompl::base::PlannerTerminationC
     if (pathRisk_ && riskChecker == nullptr)
         throw ompl::Exception(getName(), "path_risk needs a risk::BeliefValidityChecker");
     const double budget = riskChecker != nullptr ? riskChecker->checker()->delta() : 0.0;
+    if (!(radiusDecay_ > 0.0 && radiusDecay_ <= 1.0))
+        throw ompl::Exception(getName(), "radius_decay must lie in (0, 1]");
+    if (allMotions_.empty())
+        startRadii();
 
     while (const ompl::base::State *st = pis_.nextStart())
     {
@@ -325,6 +564,9 @@ ompl::base::PlannerStatus BeliefSST::solve(const ompl::base::PlannerTerminationC
         ++treeSize_;
         addActive(m);
         m->sigmaTrace = sigmaTrace(m->state);
+        m->toGo = costToGo(m->state);
+        const double *mean = m->state->as<belief::BeliefStateSpace::StateType>()->mean();
+        startMeans_.emplace_back(mean, mean + si_->getStateSpace()->as<belief::BeliefStateSpace>()->workspaceDim());
         findWitness(m)->reps.push_back(m);
     }
     if (nn_->size() == 0)
@@ -360,11 +602,18 @@ ompl::base::PlannerStatus BeliefSST::solve(const ompl::base::PlannerTerminationC
     while (!ptc)
     {
         ++iterations_;
+        advanceRadii();
+        if (const Motion *best = bestGoal_; tryShortcut(edges, cur, t0))
+        {
+            if (bestGoal_ != best)
+                solution.reset(pathTo(bestGoal_));
+            continue;
+        }
         const bool goalSample = goalS != nullptr && rng_.uniform01() < goalBias_ && goalS->canSample();
         if (goalSample)
             goalS->sampleGoal(sample.state);
         else
-            sampler_->sampleUniform(sample.state);
+            sampleIteration(sample.state);
 
         Motion *selected = selectNode(sample.state, goalSample && certainGoal_);
         if (selected == nullptr)
@@ -385,8 +634,10 @@ ompl::base::PlannerStatus BeliefSST::solve(const ompl::base::PlannerTerminationC
         candidate->state = si_->cloneState(cur);
         candidate->cost = cost;
         candidate->sigmaTrace = sigmaTrace(candidate->state);
-        Witness *w = findWitness(candidate);
-        if (std::any_of(w->reps.begin(), w->reps.end(), [&](const Motion *r) { return dominates(r, candidate); }))
+        candidate->toGo = costToGo(candidate->state);
+        Witness *w = hopeless(candidate) ? nullptr : findWitness(candidate);
+        if (w == nullptr ||
+            std::any_of(w->reps.begin(), w->reps.end(), [&](const Motion *r) { return dominates(r, candidate); }))
         {
             si_->freeState(candidate->state);
             delete candidate;
@@ -403,17 +654,7 @@ ompl::base::PlannerStatus BeliefSST::solve(const ompl::base::PlannerTerminationC
         ++selected->numChildren;
         addActive(candidate);
 
-        std::vector<Motion *> pruned;
-        auto kept =
-            std::partition(w->reps.begin(), w->reps.end(), [&](const Motion *r) { return !dominates(candidate, r); });
-        pruned.assign(kept, w->reps.end());
-        w->reps.erase(kept, w->reps.end());
-        w->reps.push_back(candidate);
-        for (Motion *old : pruned)
-        {
-            deactivate(old);
-            removeInactiveLeaves(old);
-        }
+        pruneDominated(w, candidate);
 
         double dist = 0.0;
         if (goal->isSatisfied(candidate->state, &dist) && cost < bestCost_)
@@ -425,6 +666,7 @@ ompl::base::PlannerStatus BeliefSST::solve(const ompl::base::PlannerTerminationC
                 timeToFirst_ = t;
             costHistory_.emplace_back(t, cost);
             solution.reset(pathTo(candidate));
+            boundTree();
             OMPL_DEBUG("%s: solution of cost %.3f after %.3f s", getName().c_str(), cost, t);
         }
     }
@@ -582,6 +824,8 @@ BeliefSST::TreeReuseReport BeliefSST::reuseTree(const ompl::base::State *current
         m->numChildren = 0;
         Witness *w = findWitness(m);
         m->sigmaTrace = sigmaTrace(m->state);
+        m->toGo = costToGo(m->state);
+        m->bounded = false;
         m->inactive = std::any_of(w->reps.begin(), w->reps.end(), [&](const Motion *r) { return dominates(r, m); });
         if (!m->inactive)
             w->reps.push_back(m);
@@ -610,6 +854,10 @@ BeliefSST::TreeReuseReport BeliefSST::reuseTree(const ompl::base::State *current
         if (!m->inactive)
             addActive(m);
 
+    const double *mean = current->as<belief::BeliefStateSpace::StateType>()->mean();
+    startMeans_.assign(
+        1, std::vector<double>(mean, mean + si_->getStateSpace()->as<belief::BeliefStateSpace>()->workspaceDim()));
+    boundTree();
     pdef_->clearSolutionPaths();
     pdef_->clearStartStates();
     pdef_->addStartState(current);
@@ -632,15 +880,18 @@ void BeliefSST::getPlannerData(ompl::base::PlannerData &data) const
 {
     Planner::getPlannerData(data);
     const double stepSize = siC_->getPropagationStepSize();
+    // Tag 1: a node the selection may pick (active, not removed by branch and bound); 0 otherwise.
+    auto vertex = [](const Motion *m)
+    { return ompl::base::PlannerDataVertex(m->state, !m->inactive && !m->bounded ? 1 : 0); };
     for (const Motion *m : allMotions_)
     {
         if (m->parent == nullptr)
-            data.addStartVertex(ompl::base::PlannerDataVertex(m->state));
+            data.addStartVertex(vertex(m));
         else if (auto *cd = dynamic_cast<ompl::control::PlannerData *>(&data))
-            cd->addEdge(ompl::base::PlannerDataVertex(m->parent->state), ompl::base::PlannerDataVertex(m->state),
+            cd->addEdge(vertex(m->parent), vertex(m),
                         ompl::control::PlannerDataEdgeControl(m->control, m->steps * stepSize));
         else
-            data.addEdge(ompl::base::PlannerDataVertex(m->parent->state), ompl::base::PlannerDataVertex(m->state));
+            data.addEdge(vertex(m->parent), vertex(m));
     }
 }
 } // namespace gbt::planning

@@ -4,6 +4,7 @@
 #include "gbt/geometry/CollisionWorld.h"
 #include "gbt/model/BeliefPropagator.h"
 #include "gbt/planning/EdgePropagator.h"
+#include "gbt/planning/LinearSteering.h"
 #include "gbt/planning/PathLengthObjective.h"
 
 #include <Eigen/Cholesky>
@@ -103,14 +104,7 @@ void RRBT::setup()
     d_ = space->workspaceDim();
     m_ = sys.controlDim();
     stateSize_ = belief::BeliefStateSpace::valueCount(n_); // the belief and its miss accounting
-    A_.assign(sys.A.data(), sys.A.data() + sys.A.size());
-    B_.assign(sys.B.data(), sys.B.data() + sys.B.size());
-    const auto &cb = cspace->getBounds();
-    uLow_ = cb.low;
-    uHigh_ = cb.high;
-    for (unsigned j = 0; j < m_; ++j)
-        if (!(uLow_[j] <= 0.0 && uHigh_[j] >= 0.0))
-            throw ompl::Exception(getName(), "control bounds must contain 0");
+    steering_ = std::make_unique<LinearSteering>(*siC_, getName());
     dt_ = siC_->getPropagationStepSize();
     minSteps_ = std::max(1u, siC_->getMinControlDuration());
     maxSteps_ = std::max(minSteps_, siC_->getMaxControlDuration());
@@ -173,137 +167,7 @@ bool RRBT::dominates(const double *sigmaA, const double *lambdaA, double costA, 
 
 bool RRBT::steer(const double *from, const double *to, Edge &edge) const
 {
-    const Eigen::Index n = n_, m = m_;
-    const Eigen::Map<const Eigen::MatrixXd> A(A_.data(), n, n), B(B_.data(), n, m);
-    const Eigen::Map<const Eigen::VectorXd> xa(from, n), xb(to, n);
-    const auto &bounds = si_->getStateSpace()->as<belief::BeliefStateSpace>()->getBounds();
-
-    // Lower bound on the horizon from the speed limits of the position axes: the control bounds
-    // for a first-order system (n = d), the velocity bounds for a second-order one.
-    double tmin = 0.0;
-    for (unsigned i = 0; i < d_; ++i)
-    {
-        double vmax = 0.0;
-        if (n_ == d_)
-            for (unsigned j = 0; j < m_; ++j)
-                vmax += std::abs(B(i, j)) * std::max(-uLow_[j], uHigh_[j]) / dt_;
-        else if (n_ >= 2 * d_)
-            vmax = std::max(-bounds.low[d_ + i], bounds.high[d_ + i]);
-        if (vmax > 0.0)
-            tmin = std::max(tmin, std::abs(to[i] - from[i]) / vmax);
-    }
-    const unsigned kMin = (n_ + m_ - 1) / m_;
-    const unsigned N = std::max(kMin * minSteps_, static_cast<unsigned>(std::max(1.0, std::ceil(tmin / dt_ - 1e-9))));
-
-    Eigen::MatrixXd G(n, 0), P(n, n), PA(n, n), PB(n, m), W(n, n);
-    Eigen::VectorXd x(n), xNext(n);
-    std::vector<unsigned> seg;
-    std::vector<EdgeControl> controls;
-    // The minimum-energy controls of horizon N; false if they break the control bounds or do not
-    // reach the target.
-    auto solveHorizon = [&](unsigned N)
-    {
-        const unsigned K = std::max(kMin, (N + maxSteps_ - 1) / maxSteps_);
-        if (K * minSteps_ > N)
-            return false;
-        seg.assign(K, N / K);
-        for (unsigned k = 0; k < N % K; ++k)
-            ++seg[k];
-        // G_k = sum over the steps j of segment k of A^(N-1-j) B; P ends as A^N.
-        G.setZero(n, K * m);
-        P.setIdentity();
-        unsigned k = K - 1, left = seg[k];
-        for (unsigned j = N; j-- > 0;)
-        {
-            if (left == 0)
-                left = seg[--k];
-            PB.noalias() = P * B;
-            G.middleCols(k * m, m) += PB;
-            PA.noalias() = P * A;
-            P.swap(PA);
-            --left;
-        }
-        const Eigen::VectorXd r = xb - P * xa;
-        // Minimum energy sum_k s_k |u_k|^2 subject to sum_k G_k u_k = r: u_k = G_k^T y / s_k with
-        // (sum_k G_k G_k^T / s_k) y = r.
-        W.setZero();
-        for (unsigned q = 0; q < K; ++q)
-            W.noalias() += G.middleCols(q * m, m) * G.middleCols(q * m, m).transpose() / seg[q];
-        const Eigen::VectorXd y = W.ldlt().solve(r);
-        if (!((W * y - r).norm() <= 1e-9 * (1.0 + r.norm())))
-            return false;
-        controls.resize(K);
-        for (unsigned q = 0; q < K; ++q)
-        {
-            controls[q].u = G.middleCols(q * m, m).transpose() * y / seg[q];
-            controls[q].steps = seg[q];
-            for (unsigned j = 0; j < m_; ++j)
-            {
-                double &u = controls[q].u[j];
-                const double slack = 1e-9 * (1.0 + std::max(-uLow_[j], uHigh_[j]));
-                if (u < uLow_[j] - slack || u > uHigh_[j] + slack)
-                    return false;
-                u = std::clamp(u, uLow_[j], uHigh_[j]);
-            }
-        }
-        // Every step's mean within the bounds (a velocity bound of a second-order system is met
-        // by a longer horizon).
-        x = xa;
-        for (std::size_t q = 0; q < controls.size(); ++q)
-            for (unsigned s = 0; s < controls[q].steps; ++s)
-            {
-                xNext.noalias() = A * x;
-                xNext.noalias() += B * controls[q].u;
-                for (unsigned i = 0; i < n_; ++i)
-                    if (xNext[i] < bounds.low[i] || xNext[i] > bounds.high[i])
-                        return false;
-                x.swap(xNext);
-            }
-        return true;
-    };
-    // Smallest feasible horizon: doubling from the lower bound, then bisection.
-    unsigned lo = 0, hi = N;
-    while (hi <= maxEdgeSteps_ && !solveHorizon(hi))
-    {
-        lo = hi;
-        hi *= 2;
-    }
-    if (hi > maxEdgeSteps_)
-    {
-        if (lo >= maxEdgeSteps_ || !solveHorizon(maxEdgeSteps_))
-            return false;
-        hi = maxEdgeSteps_;
-    }
-    if (lo > 0)
-    {
-        while (hi - lo > 1)
-        {
-            const unsigned mid = lo + (hi - lo) / 2;
-            (solveHorizon(mid) ? hi : lo) = mid;
-        }
-        solveHorizon(hi);
-    }
-    // The smallest feasible horizon decides: a mean path that meets an obstacle part makes the edge
-    // fail (steering is local; for the single integrator every horizon gives the same line). The
-    // parts are the propagator's segment obstacles, fetched on every call (a world update replaces
-    // them): a belief's mean follows the nominal mean, and a mean step that meets a part ends every
-    // propagation along the edge (BeliefPropagator::propagate), so no belief can follow such an edge.
-    const std::shared_ptr<const geometry::CollisionWorld> world = propagator_->segmentObstacles();
-    double length = 0.0;
-    x = xa;
-    for (const EdgeControl &c : controls)
-        for (unsigned s = 0; s < c.steps; ++s)
-        {
-            xNext.noalias() = A * x;
-            xNext.noalias() += B * c.u;
-            length += meanStepLength(x.data(), xNext.data(), d_);
-            if (world && world->segmentHits(x.data(), xNext.data()))
-                return false;
-            x.swap(xNext);
-        }
-    edge.controls = std::move(controls);
-    edge.length = length;
-    return true;
+    return steering_->steer(from, to, maxEdgeSteps_, edge.controls, edge.length);
 }
 
 bool RRBT::propagateAlong(const double *state, std::uint32_t e, std::vector<double> &result, double &length) const

@@ -6,12 +6,15 @@
 #include "gbt/io/SceneProblem.h"
 #include "gbt/planning/BeliefProblem.h"
 #include "gbt/planning/BeliefSST.h"
+#include "gbt/planning/EdgePropagator.h"
 #include "gbt/risk/Checkers.h"
 #include "support/Ompl.h"
 #include "support/TempDir.h"
 
 #include <filesystem>
 #include <gtest/gtest.h>
+#include <ompl/base/goals/GoalRegion.h>
+#include <ompl/control/PlannerData.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
@@ -229,6 +232,134 @@ TEST(BeliefSSTTest, CostImprovesMonotonically)
     }
     EXPECT_NEAR(plan.costHistory.back().second, plan.cost, 1e-9 * plan.cost);
     EXPECT_NEAR(plan.costHistory.front().first, plan.timeToFirstSolution, 1e-12);
+}
+
+TEST(BeliefSSTTest, SstStarShrinksRadiiOnSchedule)
+{
+    // SST*'s schedule with xi = 0.5 and K_0 = 100 in 2D (n = 2 state and w = 2 control
+    // dimensions): the radii halve after iteration 100, stage 1 lasts
+    // (1 + ln 1) 0.5^-(2 + 2 + 1) 100 = 3200 iterations (until 3300), stage 2
+    // (1 + ln 2) 0.5^-10 100, about 173 000.
+    io::Scene scene = loadQuiet("env3_block");
+    const std::pair<unsigned long long, double> expected[] = {{99, 1.0}, {1000, 0.5}, {3299, 0.5}, {4000, 0.25}};
+    for (const auto &[iterations, factor] : expected)
+    {
+        reseedOmpl(7);
+        BeliefProblem problem(io::problemDescription(scene));
+        auto *sst = dynamic_cast<BeliefSST *>(problem.planner().get());
+        ASSERT_NE(sst, nullptr);
+        sst->setRadiusDecay(0.5);
+        sst->setRadiusStageIterations(100);
+        const Plan plan = problem.solve(600.0, {}, iterations);
+        ASSERT_EQ(plan.iterations, iterations);
+        EXPECT_DOUBLE_EQ(sst->currentRadii().first, scene.planner.selectionRadius * factor) << iterations;
+        EXPECT_DOUBLE_EQ(sst->currentRadii().second, scene.planner.pruningRadius * factor) << iterations;
+        EXPECT_DOUBLE_EQ(sst->getSelectionRadius(), scene.planner.selectionRadius);
+    }
+}
+
+TEST(BeliefSSTTest, BranchAndBoundLeavesOnlyPromisingNodesSelectable)
+{
+    // After planning, every node the selection may still pick (vertex tag 1) must be able to lie
+    // on a cheaper solution: its cost (re-propagated edge by edge from the start) plus the
+    // distance of its mean to the goal is below the best cost. Without branch and bound, nodes
+    // beyond the bound stay selectable (the test then fails).
+    io::Scene scene = loadQuiet("env3_block");
+    reseedOmpl(11);
+    BeliefProblem problem(io::problemDescription(scene));
+    auto *sst = dynamic_cast<BeliefSST *>(problem.planner().get());
+    ASSERT_NE(sst, nullptr);
+    ASSERT_TRUE(sst->getBranchAndBound());
+    const Plan plan = problem.solve(600.0, {}, 20000);
+    ASSERT_TRUE(plan.exact);
+    expectPlanSatisfiesChanceConstraints(problem, scene, plan);
+
+    const auto si = std::dynamic_pointer_cast<ompl::control::SpaceInformation>(sst->getSpaceInformation());
+    const auto pdef = sst->getProblemDefinition();
+    const auto *goal = dynamic_cast<const ompl::base::GoalRegion *>(pdef->getGoal().get());
+    ASSERT_NE(goal, nullptr);
+    ompl::control::PlannerData data(si);
+    sst->getPlannerData(data);
+    ASSERT_EQ(data.numStartVertices(), 1u);
+    EdgePropagator edges(si, pdef->getOptimizationObjective());
+    ompl::base::State *to = si->allocState();
+    std::vector<double> cost(data.numVertices(), -1.0);
+    std::vector<unsigned> queue{data.getStartIndex(0)};
+    cost[queue[0]] = 0.0;
+    std::size_t selectable = 0, promising = 0;
+    for (std::size_t q = 0; q < queue.size(); ++q)
+    {
+        const unsigned v = queue[q];
+        const ompl::base::State *state = data.getVertex(v).getState();
+        if (data.getVertex(v).getTag() == 1)
+        {
+            ++selectable;
+            promising += cost[v] + goal->distanceGoal(state) < sst->bestCost() ? 1 : 0;
+        }
+        std::vector<unsigned> out;
+        data.getEdges(v, out);
+        for (unsigned w : out)
+        {
+            const auto &e = static_cast<const ompl::control::PlannerDataEdgeControl &>(data.getEdge(v, w));
+            const auto steps = static_cast<unsigned>(std::lround(e.getDuration() / si->getPropagationStepSize()));
+            const EdgeResult r = edges.propagate(state, e.getControl(), steps, 0.0, to);
+            ASSERT_TRUE(r.complete);
+            cost[w] = cost[v] + r.cost;
+            queue.push_back(w);
+        }
+    }
+    si->freeState(to);
+    EXPECT_EQ(queue.size(), data.numVertices());
+    EXPECT_GT(selectable, 0u);
+    EXPECT_EQ(promising, selectable) << selectable - promising << " selectable nodes cannot improve on "
+                                     << sst->bestCost();
+    EXPECT_EQ(selectable, sst->activeSize());
+}
+
+TEST(BeliefSSTTest, ImprovementOptionsKeepPlansSound)
+{
+    // Sampling near the best path, informed sampling and SST*'s shrinking radii only choose
+    // which node to extend, and shortcuts pass the checks of every extension: the plan still
+    // re-checks step by step and the cost only falls.
+    io::Scene scene = loadQuiet("env3_block");
+    reseedOmpl(5);
+    BeliefProblem problem(io::problemDescription(scene));
+    auto *sst = dynamic_cast<BeliefSST *>(problem.planner().get());
+    ASSERT_NE(sst, nullptr);
+    sst->setImprovementBias(0.5);
+    sst->setShortcutBias(0.05);
+    sst->setRadiusDecay(0.8);
+    sst->setRadiusStageIterations(2000);
+    const Plan plan = problem.solve(600.0, {}, 30000);
+    ASSERT_TRUE(plan.exact);
+    expectPlanSatisfiesChanceConstraints(problem, scene, plan);
+    ASSERT_GT(plan.costHistory.size(), 1u);
+    for (std::size_t i = 1; i < plan.costHistory.size(); ++i)
+        EXPECT_LT(plan.costHistory[i].second, plan.costHistory[i - 1].second);
+    EXPECT_NEAR(plan.costHistory.back().second, plan.cost, 1e-9 * plan.cost);
+    EXPECT_LT(sst->currentRadii().first, scene.planner.selectionRadius);
+}
+
+TEST(BeliefSSTTest, ShortcutsStraightenTheBestPath)
+{
+    // In the open environment (no obstacles, no measurements) the shortcut from the start to the
+    // best path's last node is valid once a solution exists: the straight line at full speed has
+    // fewer steps than any detour, so its covariances are smaller and its last belief still
+    // satisfies the goal. With half the iterations after the first solution trying shortcuts
+    // (about 50 node pairs for a path of 10 nodes), the best path ends up a straight line: its
+    // length equals the distance between its end means. Random controls alone never give one.
+    io::Scene scene = loadQuiet("env1_open");
+    reseedOmpl(3);
+    BeliefProblem problem(io::problemDescription(scene));
+    auto *sst = dynamic_cast<BeliefSST *>(problem.planner().get());
+    ASSERT_NE(sst, nullptr);
+    sst->setShortcutBias(0.5);
+    const Plan plan = problem.solve(600.0, {}, 8000);
+    ASSERT_TRUE(plan.exact);
+    expectPlanSatisfiesChanceConstraints(problem, scene, plan);
+    const unsigned d = scene.workspaceDim();
+    const double chord = (plan.states.back().mean.head(d) - plan.states.front().mean.head(d)).norm();
+    EXPECT_NEAR(plan.cost, chord, 1e-6 * chord) << "the best path is not straight";
 }
 
 TEST(BeliefProblemTest, OtherOmplControlPlannersRun)

@@ -20,8 +20,16 @@ namespace gbt::belief
 template <typename T> class BeliefNeighbors;
 }
 
+namespace gbt::risk
+{
+class ChanceGoal;
+}
+
 namespace gbt::planning
 {
+class EdgePropagator;
+class LinearSteering;
+
 /// \brief Stable Sparse RRT (Li, Littlefield and Bekris, "Asymptotically optimal sampling-based
 /// kinodynamic planning", IJRR 35(5), 2016) lifted to belief space as belief-SST (Ho, Sunberg and
 /// Lahijanian, "Gaussian Belief Trees for Chance Constrained Asymptotically Optimal Motion
@@ -53,7 +61,9 @@ public:
     /// radii set so far) and the objective.
     /// \throws ompl::Exception if the state space is not a belief::BeliefStateSpace.
     void setup() override;
-    /// \brief Vertices and edges of the active and inactive tree (edges carry the controls).
+    /// \brief Vertices and edges of the active and inactive tree (edges carry the controls); a
+    /// vertex's tag is 1 if the selection may pick it (active and not removed by branch and
+    /// bound), 0 otherwise.
     void getPlannerData(ompl::base::PlannerData &data) const override;
 
     /// \brief Probability of sampling inside the goal, in [0, 1]; default 0.05.
@@ -122,6 +132,57 @@ public:
     /// \brief True if goal samples always use the certain selection.
     bool getCertainGoal() const { return certainGoal_; }
 
+    /// \brief Branch and bound after the first solution: a new node whose cost plus an admissible
+    /// bound on its cost to go (the distance of its mean to the goal, risk::ChanceGoal) is no
+    /// lower than the best solution's cost is dropped, and each better solution removes such nodes
+    /// from the selection (they stay in the tree and keep their witnesses). Needs the
+    /// PathLengthObjective and a risk::ChanceGoal (otherwise it is inactive); it only removes
+    /// nodes that cannot lie on a cheaper solution, so the best cost is never worse for it.
+    /// Default problem::PlannerSettings::branchAndBound (true).
+    void setBranchAndBound(bool on) { branchAndBound_ = on; }
+    /// \brief True under branch and bound.
+    bool getBranchAndBound() const { return branchAndBound_; }
+
+    /// \brief Probability in [0, 1] that an iteration after the first solution samples near the
+    /// best path instead of uniformly: a copy of a uniformly chosen node of the best branch whose
+    /// workspace mean is moved by a Gaussian of standard deviation delta_BN / 2 per axis (the
+    /// covariances stay the node's, so the W2 selection compares means). Under branch and bound
+    /// the uniform samples are informed: up to 32 draws are rejected whose mean cannot
+    /// lie on a cheaper path (distance from the start's mean plus the bound on the cost to go at
+    /// least the best cost). Default problem::PlannerSettings::improvementBias.
+    void setImprovementBias(double p) { improvementBias_ = p; }
+    /// \brief Probability of sampling near the best path after the first solution.
+    double getImprovementBias() const { return improvementBias_; }
+
+    /// \brief Probability in [0, 1] that an iteration after the first solution tries to shortcut
+    /// the best path instead of sampling: two nodes a and b of the best branch with at least one
+    /// node between them are chosen uniformly, the nominal mean is steered from a to the mean of b
+    /// (LinearSteering), and the branch after b is re-propagated with its stored controls from
+    /// there. The new branch is kept only if every step passes the checks of every extension
+    /// (EdgePropagator: the chance constraint at every step), its last belief satisfies the goal
+    /// and it is cheaper than the best path; its nodes enter the tree through the witness rule (a
+    /// node that a representative dominates stays as an inactive inner node). Needs a system that
+    /// LinearSteering accepts (otherwise inactive). Default problem::PlannerSettings::shortcutBias.
+    void setShortcutBias(double p) { shortcutBias_ = p; }
+    /// \brief Probability of a shortcut attempt per iteration after the first solution.
+    double getShortcutBias() const { return shortcutBias_; }
+
+    /// \brief SST*'s radius schedule (Li, Littlefield, Bekris 2016, Alg. 6) with shrink factor
+    /// xi in (0, 1]: after stage j (K_j iterations) both radii are multiplied by xi, with
+    /// K_0 = getRadiusStageIterations() and K_j = (1 + ln j) xi^-(n + w + 1) j K_0 (n the state
+    /// dimension, w the control dimension), which makes the planner asymptotically optimal.
+    /// 1 keeps the radii fixed (SST, asymptotically near-optimal). Default
+    /// problem::PlannerSettings::radiusDecay.
+    void setRadiusDecay(double xi) { radiusDecay_ = xi; }
+    /// \brief SST*'s shrink factor xi.
+    double getRadiusDecay() const { return radiusDecay_; }
+    /// \brief Iterations K_0 of SST*'s first stage (radiusDecay < 1 only); default 10000.
+    void setRadiusStageIterations(unsigned k) { radiusStage_ = k; }
+    /// \brief Iterations of SST*'s first stage.
+    unsigned getRadiusStageIterations() const { return radiusStage_; }
+    /// \brief The selection and pruning radii in use now (they shrink under SST*'s schedule).
+    std::pair<double, double> currentRadii() const { return {deltaBN_, deltaS_}; }
+
     /// \brief What reuseTree() kept of the tree.
     struct TreeReuseReport
     {
@@ -172,6 +233,18 @@ private:
     void freeMotion(Motion *m);
     void freeWitnesses();
     ompl::control::PathControl *pathTo(const Motion *node) const;
+    double costToGo(const ompl::base::State *state) const;
+    bool hopeless(const Motion *m) const;
+    void boundTree();
+    void sampleIteration(ompl::base::State *sample);
+    bool sampleNearBestPath(ompl::base::State *sample);
+    void informedUniform(ompl::base::State *sample);
+    double lowerBound(const ompl::base::State *state) const;
+    void startRadii();
+    void advanceRadii();
+    bool tryShortcut(EdgePropagator &edges, ompl::base::State *scratch, std::chrono::steady_clock::time_point t0);
+    void admit(Motion *m);
+    void pruneDominated(Witness *w, Motion *m);
 
     const ompl::control::SpaceInformation *siC_;
     std::unique_ptr<belief::BeliefNeighbors<ActiveRef>> nn_;        // the active nodes
@@ -191,6 +264,19 @@ private:
     double certainSelection_{problem::PlannerSettings{}.certainSelection};
     bool certainPoint_{problem::PlannerSettings{}.certainPoint};
     bool certainGoal_{problem::PlannerSettings{}.certainGoal};
+    bool branchAndBound_{problem::PlannerSettings{}.branchAndBound};
+    double improvementBias_{problem::PlannerSettings{}.improvementBias};
+    double radiusDecay_{problem::PlannerSettings{}.radiusDecay};
+    double shortcutBias_{problem::PlannerSettings{}.shortcutBias};
+    std::unique_ptr<LinearSteering> steering_; // shortcuts (null if the system has no linear steering)
+    unsigned radiusStage_{10000};
+    // Radii in use (SST*'s schedule shrinks them), the schedule's stage and next stage start.
+    double deltaBN_{5.0};
+    double deltaS_{1.0};
+    unsigned stage_{0};
+    double nextStage_{0.0};
+    const risk::ChanceGoal *boundGoal_{nullptr};  // set if branch and bound applies (objective and goal allow it)
+    std::vector<std::vector<double>> startMeans_; // workspace means of the starts (informed sampling)
 
     Motion *bestGoal_{nullptr};
     std::size_t treeSize_{0};

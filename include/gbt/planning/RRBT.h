@@ -3,6 +3,7 @@
 /// gbt belief problem: the baseline of the paper's Table I.
 #pragma once
 
+#include "gbt/planning/LinearSteering.h"
 #include "gbt/planning/PlannerStatistics.h"
 
 #include <Eigen/Core>
@@ -67,13 +68,7 @@ class RRBT : public ompl::base::Planner, public PlannerStatistics
 {
 public:
     /// \brief One control of an edge: nominal control u (m) applied for a number of steps.
-    struct EdgeControl
-    {
-        /// \brief Nominal control u (control space frame, m values).
-        Eigen::VectorXd u;
-        /// \brief Number of propagation steps (of dt) it is applied for.
-        unsigned steps{0};
-    };
+    using EdgeControl = SteeredControl;
 
     /// \brief A directed RRG edge: the nominal trajectory from vertex \a from to vertex \a to.
     struct Edge
@@ -237,8 +232,7 @@ private:
     const ompl::control::SpaceInformation *siC_;
     const model::BeliefPropagator *propagator_{nullptr};
     unsigned n_{0}, m_{0}, d_{0}, stateSize_{0};
-    std::vector<double> A_, B_; // nominal dynamics, column-major (n x n, n x m)
-    std::vector<double> uLow_, uHigh_;
+    std::unique_ptr<LinearSteering> steering_; // the edges' nominal controls (steer())
     double dt_{0.1};
     unsigned minSteps_{1}, maxSteps_{1};
 

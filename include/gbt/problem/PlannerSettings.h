@@ -43,6 +43,19 @@ struct PlannerSettings
     /// \brief Belief-SST's goal samples always use the certain selection (OMPL parameter
     /// certain_goal, no scene key; planning::BeliefSST::setCertainGoal()).
     bool certainGoal{false};
+    /// \brief Belief-SST's branch and bound after the first solution (OMPL parameter
+    /// branch_bound, no scene key; planning::BeliefSST::setBranchAndBound()).
+    bool branchAndBound{true};
+    /// \brief Belief-SST's probability of sampling near the best path after the first solution
+    /// (OMPL parameter improvement_bias, no scene key; planning::BeliefSST::setImprovementBias()).
+    double improvementBias{0.0};
+    /// \brief Belief-SST's probability of a shortcut attempt on the best path per iteration after
+    /// the first solution (OMPL parameter shortcut_bias, no scene key;
+    /// planning::BeliefSST::setShortcutBias()).
+    double shortcutBias{0.02};
+    /// \brief Belief-SST's SST* radius shrink factor, 1 for fixed radii (OMPL parameter
+    /// radius_decay, no scene key; planning::BeliefSST::setRadiusDecay()).
+    double radiusDecay{1.0};
 };
 
 /// \brief A planner of the catalogue: what the scene parser and the help texts know of it (its
