@@ -1,6 +1,6 @@
 # Belief-SST's solution cost over time against RRBT, on the narrow passage and the two 3D single
 # integrator scenes: belief-SST as before this study (SST's pruning alone), with branch and bound,
-# with shortcuts of the best path (the default), and with sampling near the best path added,
+# with shortcuts of the best path, and with sampling near the best path too (the default),
 # 10 runs of 10 s per cell (3 scenes x 5 configurations x 10 runs x 10 s = 25 CPU minutes):
 #   build/gbt bench examples/bench/converge.yaml --out-dir bench-converge --threads 1
 name: converge
@@ -18,19 +18,15 @@ configs:
     planner: sst
     metric: wasserstein
     p_bias: 0.2
-    params: {branch_bound: 0, shortcut_bias: 0}
+    params: {branch_bound: 0, shortcut_bias: 0, improvement_bias: 0}
   - label: "B-SST (W2, 0.2 p_bias), branch_bound only"
     planner: sst
     metric: wasserstein
     p_bias: 0.2
-    params: {branch_bound: 1, shortcut_bias: 0}
-  - label: "B-SST (W2, 0.2 p_bias)"
+    params: {shortcut_bias: 0, improvement_bias: 0}
+  - label: "B-SST (W2, 0.2 p_bias), improvement_bias 0"
     planner: sst
     metric: wasserstein
     p_bias: 0.2
-    params: {branch_bound: 1, shortcut_bias: 0.02}
-  - label: "B-SST (W2, 0.2 p_bias), improvement_bias 0.3"
-    planner: sst
-    metric: wasserstein
-    p_bias: 0.2
-    params: {branch_bound: 1, shortcut_bias: 0.02, improvement_bias: 0.3}
+    params: {improvement_bias: 0}
+  - {label: "B-SST (W2, 0.2 p_bias)", planner: sst, metric: wasserstein, p_bias: 0.2}

@@ -48,7 +48,7 @@ struct PlannerSettings
     bool branchAndBound{true};
     /// \brief Belief-SST's probability of sampling near the best path after the first solution
     /// (OMPL parameter improvement_bias, no scene key; planning::BeliefSST::setImprovementBias()).
-    double improvementBias{0.0};
+    double improvementBias{0.3};
     /// \brief Belief-SST's probability of a shortcut attempt on the best path per iteration after
     /// the first solution (OMPL parameter shortcut_bias, no scene key;
     /// planning::BeliefSST::setShortcutBias()).
