@@ -31,7 +31,7 @@ struct BeliefSST::Motion
     double toGo{0.0};             // admissible bound on the cost to go (branch and bound only)
     std::size_t index{0};         // position in allMotions_
     Witness *sharedWith{nullptr}; // the witness whose position is this node's state (see Witness)
-    // The 4-byte fields last: no padding between the 8-byte ones (88 bytes a node, not 104).
+    // The 4-byte fields last: no padding between the 8-byte ones.
     unsigned steps{0};
     unsigned numChildren{0};
     std::uint32_t handle{0}; // in nn_ while active
