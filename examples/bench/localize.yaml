@@ -6,8 +6,8 @@
 # "B-SST (W2, 0.2 p_bias)" is belief-SST with its defaults; the other B-SST rows switch one option
 # off: certain_point (the certain selection targets the sample's mean as a point belief),
 # certain_selection (no certain selection at all: the paper's best-near selection), or switch
-# sigma_dominance on (witnesses keep the Pareto front in cost and tr Sigma) or certain_goal on
-# (goal samples always use the certain selection).
+# sigma_dominance on (witnesses keep the Pareto front in cost and tr Sigma) or certain_goal off
+# (goal samples choose between the selections like any other sample).
 name: localize
 time: 10
 runs: 10
@@ -34,8 +34,8 @@ configs:
     metric: wasserstein
     p_bias: 0.2
     params: {sigma_dominance: 1}
-  - label: "B-SST (W2, 0.2 p_bias), certain_goal on"
+  - label: "B-SST (W2, 0.2 p_bias), certain_goal off"
     planner: sst
     metric: wasserstein
     p_bias: 0.2
-    params: {certain_goal: 1}
+    params: {certain_goal: 0}

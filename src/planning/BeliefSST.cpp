@@ -79,6 +79,7 @@ BeliefSST::BeliefSST(const ompl::control::SpaceInformationPtr &si)
                                   &BeliefSST::getCertainSelection, "0.:.05:1.");
     Planner::declareParam<bool>("certain_point", this, &BeliefSST::setCertainPoint, &BeliefSST::getCertainPoint, "0,1");
     Planner::declareParam<bool>("certain_goal", this, &BeliefSST::setCertainGoal, &BeliefSST::getCertainGoal, "0,1");
+    Planner::declareParam<bool>("goal_stop", this, &BeliefSST::setGoalStop, &BeliefSST::getGoalStop, "0,1");
     Planner::declareParam<bool>("sigma_dominance", this, &BeliefSST::setSigmaDominance, &BeliefSST::getSigmaDominance,
                                 "0,1");
     for (const auto &[name, query] : progressProperties())
@@ -293,6 +294,18 @@ void BeliefSST::removeInactiveLeaves(Motion *node, std::vector<Motion *> *remove
     }
 }
 
+EdgeResult BeliefSST::extend(EdgePropagator &edges, ompl::control::ControlSampler &controls, const Motion &from,
+                             ompl::control::Control *control, ompl::base::State *to)
+{
+    // Monte-Carlo propagation: a random control for a random number of steps, the chance
+    // constraint checked after every step (the valid prefix is returned); with goal_stop the
+    // extension also ends at the first step that satisfies the goal.
+    controls.sample(control);
+    const unsigned steps = rng_.uniformInt(siC_->getMinControlDuration(), siC_->getMaxControlDuration());
+    return goalStop_ ? edges.propagateToGoal(from.state, control, steps, from.risk, *pdef_->getGoal(), to)
+                     : edges.propagate(from.state, control, steps, from.risk, to);
+}
+
 ompl::base::PlannerStatus BeliefSST::solve(const ompl::base::PlannerTerminationCondition &ptc)
 {
     checkValidity();
@@ -338,7 +351,6 @@ ompl::base::PlannerStatus BeliefSST::solve(const ompl::base::PlannerTerminationC
     OMPL_INFORM("%s: Starting planning with %u states already in datastructure", getName().c_str(), nn_->size());
 
     const unsigned minSteps = siC_->getMinControlDuration();
-    const unsigned maxSteps = siC_->getMaxControlDuration();
     EdgePropagator edges(si_, opt_, pathRisk_);
 
     Motion sample;
@@ -370,11 +382,8 @@ ompl::base::PlannerStatus BeliefSST::solve(const ompl::base::PlannerTerminationC
         if (selected == nullptr)
             break;
 
-        // Monte-Carlo propagation: a random control for a random number of steps, the chance
-        // constraint checked after every step; the valid prefix is kept if long enough.
-        csampler->sample(control);
-        const unsigned steps = rng_.uniformInt(minSteps, maxSteps);
-        const EdgeResult edge = edges.propagate(selected->state, control, steps, selected->risk, cur);
+        // The valid prefix of a random extension is kept if long enough.
+        const EdgeResult edge = extend(edges, *csampler, *selected, control, cur);
         const unsigned done = edge.steps;
         const double risk = edge.risk;
         if (done < minSteps || done == 0)

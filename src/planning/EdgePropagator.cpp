@@ -44,9 +44,9 @@ double EdgePropagator::riskBudget() const
     return riskChecker_ != nullptr ? riskChecker_->checker()->delta() : 0.0;
 }
 
-template <bool Replay, typename Observe>
+template <bool Replay, typename Observe, typename Stop>
 EdgeResult EdgePropagator::run(const ompl::base::State *from, const ompl::control::Control *control, unsigned steps,
-                               double risk, ompl::base::State *to, Observe &&observe)
+                               double risk, ompl::base::State *to, Observe &&observe, Stop &&stop)
 {
     using BeliefState = belief::BeliefStateSpace::StateType;
     const double *u = control->as<ompl::control::RealVectorControlSpace::ControlType>()->values;
@@ -85,6 +85,12 @@ EdgeResult EdgePropagator::run(const ompl::base::State *from, const ompl::contro
         ++result.steps;
         observe(step);
         std::swap(cur_, next_);
+        if (step.valid && stop(cur_))
+        {
+            result.reachedGoal = true;
+            result.complete = result.steps == steps;
+            break;
+        }
     }
     result.cost = cost.value();
     const double *out = cur_->as<BeliefState>()->values;
@@ -95,18 +101,30 @@ EdgeResult EdgePropagator::run(const ompl::base::State *from, const ompl::contro
 EdgeResult EdgePropagator::propagate(const ompl::base::State *from, const ompl::control::Control *control,
                                      unsigned steps, double risk, ompl::base::State *to)
 {
-    return run<false>(from, control, steps, risk, to, [](const EdgeStep &) {});
+    return run<false>(
+        from, control, steps, risk, to, [](const EdgeStep &) {}, [](const ompl::base::State *) { return false; });
+}
+
+EdgeResult EdgePropagator::propagateToGoal(const ompl::base::State *from, const ompl::control::Control *control,
+                                           unsigned steps, double risk, const ompl::base::Goal &goal,
+                                           ompl::base::State *to)
+{
+    return run<false>(
+        from, control, steps, risk, to, [](const EdgeStep &) {},
+        [&goal](const ompl::base::State *state) { return goal.isSatisfied(state); });
 }
 
 EdgeResult EdgePropagator::replay(const ompl::base::State *from, const ompl::control::Control *control, unsigned steps,
                                   double risk, ompl::base::State *to,
                                   const std::function<void(const EdgeStep &)> &observe)
 {
-    return run<true>(from, control, steps, risk, to,
-                     [&](const EdgeStep &step)
-                     {
-                         if (observe)
-                             observe(step);
-                     });
+    return run<true>(
+        from, control, steps, risk, to,
+        [&](const EdgeStep &step)
+        {
+            if (observe)
+                observe(step);
+        },
+        [](const ompl::base::State *) { return false; });
 }
 } // namespace gbt::planning

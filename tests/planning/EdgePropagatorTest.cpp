@@ -60,6 +60,42 @@ TEST(EdgePropagatorTest, CostIsTheMeanPathLengthThroughTheObjective)
     EXPECT_EQ(fallback.propagate(f.start, f.control, 4, 0.0, f.to).cost, r.cost);
 }
 
+/// Satisfied by a belief whose mean x is at most \a x.
+class LeftOf : public ompl::base::Goal
+{
+public:
+    LeftOf(const ompl::base::SpaceInformationPtr &si, double x) : ompl::base::Goal(si), x_(x) {}
+    bool isSatisfied(const ompl::base::State *st) const override { return st->as<BeliefState>()->mean()[0] <= x_; }
+
+private:
+    double x_;
+};
+
+TEST(EdgePropagatorTest, PropagateToGoalStopsAtTheFirstStepInTheGoal)
+{
+    Fixture f;
+    f.setControl(-10.0, 5.0); // x: 8 -> 7 -> 6 -> 5 -> 4
+    EdgePropagator edges = f.edges();
+    const LeftOf goal(f.problem.spaceInformation(), 5.5);
+    const EdgeResult r = edges.propagateToGoal(f.start, f.control, 4, 0.0, goal, f.to);
+    EXPECT_EQ(r.steps, 3u);
+    EXPECT_TRUE(r.reachedGoal);
+    EXPECT_FALSE(r.complete) << "not every requested step was done";
+    EXPECT_NEAR(f.to->as<BeliefState>()->mean()[0], 5.0, 1e-12);
+    const double step[2] = {1.0, 0.5}, zero[2] = {0.0, 0.0};
+    EXPECT_NEAR(r.cost, 3.0 * meanStepLength(zero, step, 2), 1e-12);
+    // The same edge without the goal runs to its end; a goal never met changes nothing.
+    const EdgeResult full = edges.propagate(f.start, f.control, 4, 0.0, f.to);
+    EXPECT_EQ(full.steps, 4u);
+    EXPECT_FALSE(full.reachedGoal);
+    const EdgeResult missed =
+        edges.propagateToGoal(f.start, f.control, 4, 0.0, LeftOf(f.problem.spaceInformation(), -1.0), f.to);
+    EXPECT_EQ(missed.steps, 4u);
+    EXPECT_TRUE(missed.complete);
+    EXPECT_FALSE(missed.reachedGoal);
+    EXPECT_EQ(missed.cost, full.cost);
+}
+
 TEST(EdgePropagatorTest, ReplayReportsEveryStepAndTheBlockedOne)
 {
     Fixture f;

@@ -170,6 +170,15 @@ INSTANTIATE_TEST_SUITE_P(LocalizeThenPass, SolvesEnvironment,
                                            PlanRun{"uav3d_window", "sst", 10000, 4}),
                          [](const auto &info) { return info.param.scene + "_seed" + std::to_string(info.param.seed); });
 
+// Goal reaching without measurements: the linearized unicycle's goal constraint holds only for a
+// mean near the goal's centre reached early (sigma grows with time). Seeds 1 and 3 need about
+// 6 600 and 5 700 iterations with the certain selection for goal samples (certain_goal, the
+// default); without it they need about 31 000 and 16 000.
+INSTANTIATE_TEST_SUITE_P(GoalReaching, SolvesEnvironment,
+                         ::testing::Values(PlanRun{"unicycle_env1", "sst", 8000, 1},
+                                           PlanRun{"unicycle_env1", "sst", 8000, 3}),
+                         [](const auto &info) { return info.param.scene + "_seed" + std::to_string(info.param.seed); });
+
 TEST(BeliefSSTTest, PruningKeepsTreeSmallerThanRRT)
 {
     // The same number of iterations on the narrow passage, with a goal that cannot be reached

@@ -22,6 +22,9 @@ template <typename T> class BeliefNeighbors;
 
 namespace gbt::planning
 {
+class EdgePropagator;
+struct EdgeResult;
+
 /// \brief Stable Sparse RRT (Li, Littlefield and Bekris, "Asymptotically optimal sampling-based
 /// kinodynamic planning", IJRR 35(5), 2016) lifted to belief space as belief-SST (Ho, Sunberg and
 /// Lahijanian, "Gaussian Belief Trees for Chance Constrained Asymptotically Optimal Motion
@@ -122,6 +125,15 @@ public:
     /// \brief True if goal samples always use the certain selection.
     bool getCertainGoal() const { return certainGoal_; }
 
+    /// \brief Goal check at every step of an extension: if true, an extension stops at the first
+    /// step whose belief satisfies the goal (the node is made there), so an edge that passes
+    /// through the goal region with a belief that meets the goal's chance constraint counts, not
+    /// only one that ends there. Every step is still propagated and checked as before. Default
+    /// problem::PlannerSettings::goalStop.
+    void setGoalStop(bool on) { goalStop_ = on; }
+    /// \brief True if extensions stop at the first step that satisfies the goal.
+    bool getGoalStop() const { return goalStop_; }
+
     /// \brief What reuseTree() kept of the tree.
     struct TreeReuseReport
     {
@@ -161,6 +173,8 @@ private:
     struct Witness;
     struct ActiveRef; // an active node in nn_, with what the selection compares (no pointer chasing)
 
+    EdgeResult extend(EdgePropagator &edges, ompl::control::ControlSampler &controls, const Motion &from,
+                      ompl::control::Control *control, ompl::base::State *to);
     Motion *selectNode(ompl::base::State *sample, bool certain); // may overwrite the sample's covariance
     void makePointBelief(ompl::base::State *sample) const;
     Witness *findWitness(Motion *node);
@@ -191,6 +205,7 @@ private:
     double certainSelection_{problem::PlannerSettings{}.certainSelection};
     bool certainPoint_{problem::PlannerSettings{}.certainPoint};
     bool certainGoal_{problem::PlannerSettings{}.certainGoal};
+    bool goalStop_{problem::PlannerSettings{}.goalStop};
 
     Motion *bestGoal_{nullptr};
     std::size_t treeSize_{0};

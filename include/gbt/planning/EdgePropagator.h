@@ -5,6 +5,7 @@
 #include "gbt/model/BeliefPropagator.h"
 
 #include <functional>
+#include <ompl/base/Goal.h>
 #include <ompl/base/OptimizationObjective.h>
 #include <ompl/control/SpaceInformation.h>
 #include <vector>
@@ -49,6 +50,9 @@ struct EdgeResult
     double risk{0.0};
     /// \brief True if every requested step was done and valid.
     bool complete{true};
+    /// \brief True if propagateToGoal() stopped early because the last step's belief satisfies
+    /// the goal.
+    bool reachedGoal{false};
 };
 
 /// \brief Propagates a belief along a constant control one step of dt at a time and checks every
@@ -77,6 +81,11 @@ public:
     /// \a risk is the path-wise risk of \a from (used with path risk only).
     EdgeResult propagate(const ompl::base::State *from, const ompl::control::Control *control, unsigned steps,
                          double risk, ompl::base::State *to);
+    /// \brief As propagate(), and also stops after the first valid step whose belief satisfies
+    /// \a goal (EdgeResult::reachedGoal; \a to receives that belief): an edge that passes through
+    /// the goal ends there instead of leaving it again.
+    EdgeResult propagateToGoal(const ompl::base::State *from, const ompl::control::Control *control, unsigned steps,
+                               double risk, const ompl::base::Goal &goal, ompl::base::State *to);
     /// \brief Applies all \a steps steps of \a control from \a from without stopping (plan
     /// re-checking) and reports each step to \a observe; \a to receives the last belief (may alias
     /// \a from). The risk is accumulated in any case.
@@ -89,9 +98,9 @@ public:
     const model::BeliefPropagator &propagator() const { return *propagator_; }
 
 private:
-    template <bool Replay, typename Observe>
+    template <bool Replay, typename Observe, typename Stop>
     EdgeResult run(const ompl::base::State *from, const ompl::control::Control *control, unsigned steps, double risk,
-                   ompl::base::State *to, Observe &&observe);
+                   ompl::base::State *to, Observe &&observe, Stop &&stop);
 
     const ompl::control::SpaceInformation *si_;
     const model::BeliefPropagator *propagator_;

@@ -42,7 +42,10 @@ struct PlannerSettings
     bool certainPoint{true};
     /// \brief Belief-SST's goal samples always use the certain selection (OMPL parameter
     /// certain_goal, no scene key; planning::BeliefSST::setCertainGoal()).
-    bool certainGoal{false};
+    bool certainGoal{true};
+    /// \brief Belief-SST's extensions stop at the first step that satisfies the goal (OMPL
+    /// parameter goal_stop, no scene key; planning::BeliefSST::setGoalStop()).
+    bool goalStop{true};
 };
 
 /// \brief A planner of the catalogue: what the scene parser and the help texts know of it (its
