@@ -164,10 +164,11 @@ INSTANTIATE_TEST_SUITE_P(MeshWorlds, SolvesEnvironment,
 
 // Localize-then-pass: the window can be passed only after a GPS fix deep enough for the 3-sigma
 // measurement margin. Seeds 2 and 4 need about 6 000 and 7 000 iterations with the certain
-// selection's point target (certain_point, the default); without it neither solves in 45 000.
+// selection's point target (certain_point, the default; 6 000 and 16 000 since certain_goal and
+// goal_stop are on by default); without it neither solves in 45 000.
 INSTANTIATE_TEST_SUITE_P(LocalizeThenPass, SolvesEnvironment,
                          ::testing::Values(PlanRun{"uav3d_window", "sst", 10000, 2},
-                                           PlanRun{"uav3d_window", "sst", 10000, 4}),
+                                           PlanRun{"uav3d_window", "sst", 20000, 4}),
                          [](const auto &info) { return info.param.scene + "_seed" + std::to_string(info.param.seed); });
 
 // Goal reaching without measurements: the linearized unicycle's goal constraint holds only for a
