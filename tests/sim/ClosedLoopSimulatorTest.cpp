@@ -68,9 +68,11 @@ TEST_P(ExecutesSafely, PerStepCollisionAndGoalMissWithinDelta)
     EXPECT_GE(r.pathwise.hits, r.steps[r.worstStep].collision.hits);
 }
 
+// uav3d_building (seed 1) solves after about 8 000 iterations with belief-SST's certain_goal on
+// (its default), after about 1 000 without it.
 INSTANTIATE_TEST_SUITE_P(ExampleScenes, ExecutesSafely,
                          ::testing::Values(SimCase{"env1_open", 30000}, SimCase{"env2_narrow_passage", 60000},
-                                           SimCase{"env3_block", 30000}, SimCase{"uav3d_building", 6000},
+                                           SimCase{"env3_block", 30000}, SimCase{"uav3d_building", 9000},
                                            SimCase{"uav3d_trap", 3000}, SimCase{"uav3d_city", 4000}),
                          [](const auto &info) { return info.param.scene; });
 
