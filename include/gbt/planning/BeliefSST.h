@@ -29,6 +29,7 @@ namespace gbt::planning
 {
 class EdgePropagator;
 class LinearSteering;
+struct EdgeResult;
 
 /// \brief Stable Sparse RRT (Li, Littlefield and Bekris, "Asymptotically optimal sampling-based
 /// kinodynamic planning", IJRR 35(5), 2016) lifted to belief space as belief-SST (Ho, Sunberg and
@@ -182,6 +183,14 @@ public:
     unsigned getRadiusStageIterations() const { return radiusStage_; }
     /// \brief The selection and pruning radii in use now (they shrink under SST*'s schedule).
     std::pair<double, double> currentRadii() const { return {deltaBN_, deltaS_}; }
+    /// \brief Goal check at every step of an extension: if true, an extension stops at the first
+    /// step whose belief satisfies the goal (the node is made there), so an edge that passes
+    /// through the goal region with a belief that meets the goal's chance constraint counts, not
+    /// only one that ends there. Every step is still propagated and checked as before. Default
+    /// problem::PlannerSettings::goalStop.
+    void setGoalStop(bool on) { goalStop_ = on; }
+    /// \brief True if extensions stop at the first step that satisfies the goal.
+    bool getGoalStop() const { return goalStop_; }
 
     /// \brief What reuseTree() kept of the tree.
     struct TreeReuseReport
@@ -222,6 +231,8 @@ private:
     struct Witness;
     struct ActiveRef; // an active node in nn_, with what the selection compares (no pointer chasing)
 
+    EdgeResult extend(EdgePropagator &edges, ompl::control::ControlSampler &controls, const Motion &from,
+                      ompl::control::Control *control, ompl::base::State *to);
     Motion *selectNode(ompl::base::State *sample, bool certain); // may overwrite the sample's covariance
     void makePointBelief(ompl::base::State *sample) const;
     Witness *findWitness(Motion *node);
@@ -277,6 +288,7 @@ private:
     double nextStage_{0.0};
     const risk::ChanceGoal *boundGoal_{nullptr};  // set if branch and bound applies (objective and goal allow it)
     std::vector<std::vector<double>> startMeans_; // workspace means of the starts (informed sampling)
+    bool goalStop_{problem::PlannerSettings{}.goalStop};
 
     Motion *bestGoal_{nullptr};
     std::size_t treeSize_{0};
