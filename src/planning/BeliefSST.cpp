@@ -344,9 +344,11 @@ double BeliefSST::lowerBound(const ompl::base::State *state) const
 
 void BeliefSST::sampleIteration(ompl::base::State *sample)
 {
-    if (bestGoal_ != nullptr && improvementBias_ > 0.0 && rng_.uniform01() < improvementBias_ &&
-        sampleNearBestPath(sample))
+    if (bestGoal_ != nullptr && improvementBias_ > 0.0 && rng_.uniform01() < improvementBias_)
+    {
+        sampleNearBestPath(sample);
         return;
+    }
     if (bestGoal_ != nullptr && branchAndBound_ && boundGoal_ != nullptr)
         informedUniform(sample);
     else
@@ -365,11 +367,19 @@ void BeliefSST::informedUniform(ompl::base::State *sample)
     }
 }
 
-bool BeliefSST::sampleNearBestPath(ompl::base::State *sample)
+const std::vector<BeliefSST::Motion *> &BeliefSST::bestBranch()
 {
-    std::vector<const Motion *> chain;
-    for (const Motion *m = bestGoal_; m != nullptr; m = m->parent)
-        chain.push_back(m);
+    // The nodes of the best path, start first (no allocation once the buffer has grown).
+    branch_.clear();
+    for (Motion *m = bestGoal_; m != nullptr; m = m->parent)
+        branch_.push_back(m);
+    std::reverse(branch_.begin(), branch_.end());
+    return branch_;
+}
+
+void BeliefSST::sampleNearBestPath(ompl::base::State *sample)
+{
+    const std::vector<Motion *> &chain = bestBranch();
     const Motion *at = chain[rng_.uniformInt(0, static_cast<int>(chain.size()) - 1)];
     si_->copyState(sample, at->state);
     const auto *space = si_->getStateSpace()->as<belief::BeliefStateSpace>();
@@ -377,7 +387,6 @@ bool BeliefSST::sampleNearBestPath(ompl::base::State *sample)
     for (unsigned i = 0; i < space->workspaceDim(); ++i)
         mean[i] += rng_.gaussian(0.0, 0.5 * deltaBN_);
     si_->enforceBounds(sample);
-    return true;
 }
 
 void BeliefSST::startRadii()
@@ -444,10 +453,7 @@ bool BeliefSST::tryShortcut(EdgePropagator &edges, ompl::base::State *scratch, C
 {
     if (bestGoal_ == nullptr || !steering_ || !(shortcutBias_ > 0.0) || rng_.uniform01() >= shortcutBias_)
         return false;
-    std::vector<Motion *> chain;
-    for (Motion *m = bestGoal_; m != nullptr; m = m->parent)
-        chain.push_back(m);
-    std::reverse(chain.begin(), chain.end());
+    const std::vector<Motion *> &chain = bestBranch();
     if (chain.size() < 3)
         return true;
     const int last = static_cast<int>(chain.size()) - 1;

@@ -248,7 +248,8 @@ private:
     bool hopeless(const Motion *m) const;
     void boundTree();
     void sampleIteration(ompl::base::State *sample);
-    bool sampleNearBestPath(ompl::base::State *sample);
+    const std::vector<Motion *> &bestBranch();
+    void sampleNearBestPath(ompl::base::State *sample);
     void informedUniform(ompl::base::State *sample);
     double lowerBound(const ompl::base::State *state) const;
     void startRadii();
@@ -288,6 +289,7 @@ private:
     double nextStage_{0.0};
     const risk::ChanceGoal *boundGoal_{nullptr};  // set if branch and bound applies (objective and goal allow it)
     std::vector<std::vector<double>> startMeans_; // workspace means of the starts (informed sampling)
+    std::vector<Motion *> branch_;                // bestBranch()'s buffer, reused across iterations
     bool goalStop_{problem::PlannerSettings{}.goalStop};
 
     Motion *bestGoal_{nullptr};
