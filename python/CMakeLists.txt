@@ -78,6 +78,9 @@ if(GBT_BUILD_TESTS)
   set(gbt_examples_test ${PROJECT_SOURCE_DIR}/tests/python/test_examples.py)
   add_test(NAME PythonModule COMMAND ${gbt_pytest} --ignore=${gbt_examples_test} ${PROJECT_SOURCE_DIR}/tests/python)
   add_test(NAME PythonExamples COMMAND ${gbt_pytest} ${gbt_examples_test})
+  # Without matplotlib the module-level skip leaves pytest nothing to run, and pytest exits 5
+  # ("no tests collected"): ctest reports that as skipped, not failed.
+  set_tests_properties(PythonExamples PROPERTIES SKIP_RETURN_CODE 5)
   set_tests_properties(PythonModule PythonExamples PROPERTIES TIMEOUT 300
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GBT_SOURCE_DIR=${PROJECT_SOURCE_DIR};GBT_CLI=$<TARGET_FILE:gbt_cli>;GBT_CACHE_DIR=${PROJECT_BINARY_DIR}/tests/decomposition-cache")
   # The installed package: `cmake --install` into a staging prefix, then import it from there.

@@ -11,7 +11,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format clang-tidy
-  pybind11-dev python3-dev python3-numpy python3-pytest python3-yaml
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-yaml python3-matplotlib
   clang-14 libfuzzer-14-dev libclang-rt-14-dev
 )
 
