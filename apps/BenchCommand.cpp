@@ -28,6 +28,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 #include <optional>
 #include <sstream>
@@ -89,7 +90,14 @@ bench::RunResult runOne(const bench::Study &study, const bench::RunSpec &spec, c
         scene.planner.samplingBias = *cfg.pBias;
     scene.planner.seed = spec.seed;
     scene.planner.time = study.time;
+    // The harness may have drawn seeds before forking this run (checking the configurations'
+    // params builds a planner), so OMPL would log "random number generation already started".
+    // Harmless here: setSeed() reseeds the generator anyway, and every RNG of this run is created
+    // after it, which is what makes the run depend on its seed only. Silence that one message.
+    const ompl::msg::LogLevel level = ompl::msg::getLogLevel();
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
     ompl::RNG::setSeed(spec.seed);
+    ompl::msg::setLogLevel(level);
 
     const auto problem = makeProblem(scene);
     applyPlannerParams(*problem->planner(), cfg.params, paramsKey);
