@@ -17,6 +17,7 @@ option(GBT_BUILD_PYTHON "Build the Python module gbt (skipped with a message if 
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GbtDependencies)
+include(GbtPrecompiledHeaders)
 find_package(Threads REQUIRED)
 
 # --- CGAL lives in its own internal static library (docs/dependencies.md): CGAL::CGAL adds
@@ -49,6 +50,7 @@ target_link_libraries(gbt
   PUBLIC gbt::ompl Eigen3::Eigen Threads::Threads
   PRIVATE gbt_cgal yaml-cpp nlohmann_json::nlohmann_json assimp::assimp fcl)
 target_compile_options(gbt PRIVATE -Wall -Wextra -Wpedantic)
+gbt_precompile_headers(gbt)
 
 file(GLOB GBT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/apps/bench/*.cpp)
 add_executable(gbt_cli ${GBT_CLI_SOURCES})
@@ -56,6 +58,7 @@ set_target_properties(gbt_cli PROPERTIES OUTPUT_NAME gbt)
 target_include_directories(gbt_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/apps)
 target_link_libraries(gbt_cli PRIVATE gbt CLI11::CLI11 yaml-cpp)
 target_compile_options(gbt_cli PRIVATE -Wall -Wextra)
+gbt_precompile_headers(gbt_cli)
 
 # --- `gbt --version`: version, git revision and dependency versions (generated/GbtBuildInfo.h).
 include(GbtBuildInfo)

@@ -16,6 +16,7 @@ add_executable(gbt_bench
   rrbt.cpp)
 target_link_libraries(gbt_bench PRIVATE gbt benchmark::benchmark)
 target_compile_options(gbt_bench PRIVATE -Wall -Wextra)
+gbt_precompile_headers(gbt_bench <random> <benchmark/benchmark.h>)
 target_compile_definitions(gbt_bench PRIVATE GBT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The full-size meshes of the corpus (scripts/generate_corpus.py: the twisted 10 080-face solid,

@@ -40,6 +40,8 @@ pybind11_add_module(gbt_python MODULE ${GBT_PYTHON_SOURCES})
 target_include_directories(gbt_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(gbt_python PRIVATE gbt)
 target_compile_options(gbt_python PRIVATE -Wall -Wextra)
+gbt_precompile_headers(gbt_python <pybind11/pybind11.h> <pybind11/eigen.h> <pybind11/stl.h> <pybind11/stl_bind.h>
+  <pybind11/numpy.h>)
 set_target_properties(gbt_python PROPERTIES OUTPUT_NAME _gbt LIBRARY_OUTPUT_DIRECTORY ${GBT_PYTHON_PACKAGE_DIR})
 target_compile_definitions(gbt_python PRIVATE GBT_VERSION_STRING="${PROJECT_VERSION}")
 
@@ -86,4 +88,7 @@ if(GBT_BUILD_TESTS)
       -DSITEDIR=${GBT_INSTALL_PYTHONDIR} -DPYTHON=${Python3_EXECUTABLE} -DBUILD_TYPE=$<CONFIG>
       -P ${PROJECT_SOURCE_DIR}/tests/python/InstallTest.cmake)
   set_tests_properties(PythonInstalled PROPERTIES TIMEOUT 300)
+  # Their seconds in a Release run, so that ctest -j starts them early (cmake/GbtTestCosts.cmake).
+  set_tests_properties(PythonExamples PROPERTIES COST 10.5)
+  set_tests_properties(PythonModule PROPERTIES COST 5.6)
 endif()

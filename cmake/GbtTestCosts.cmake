@@ -1,0 +1,32 @@
+# Read by ctest (tests/CMakeLists.txt) after the tests gtest_discover_tests found: the COST of the
+# longest tests, their seconds in one Release run of the suite (ctest -j2 on a loaded machine), so
+# that ctest -j starts them first. Only the order matters: a stale or missing entry changes when a
+# test starts, never whether it runs. The non-gtest tests carry theirs next to their add_test.
+# The sanitizer suite (scripts/sanitize.sh) runs most of them too, several times longer each.
+set_tests_properties([=[Culling.BoundIsSoundAgainstMonteCarlo]=] PROPERTIES COST 19.3)
+set_tests_properties([=[CorpusTest.TwistedSolidCoreCoveredNotchFree]=] PROPERTIES COST 5.7)
+set_tests_properties([=[RRBTDominance.PruningNeverRemovesTheCheapestBeliefAtAVertex]=] PROPERTIES COST 4.0)
+set_tests_properties([=[ReplannerTest.ColdReplanAndWorldEditing]=] PROPERTIES COST 3.5)
+set_tests_properties([=[ClosedLoopSimulatorTest.FinalCovarianceMatchesSigmaPlusLambda]=] PROPERTIES COST 3.1)
+set_tests_properties([=[BeliefNeighborsTest.QueriesEqualALinearScan]=] PROPERTIES COST 3.0)
+set_tests_properties([=[RRBTPlanning.SolvesTheDoubleIntegratorUavSceneWithEveryStepSafe]=] PROPERTIES COST 3.0)
+set_tests_properties([=[MeasurementModelTest.MissBoundIsSoundAgainstMonteCarlo]=] PROPERTIES COST 2.5)
+set_tests_properties([=[BenchCommandTest.ShardsMergeToTheUnshardedRunSet]=] PROPERTIES COST 2.4)
+set_tests_properties([=[LinearizedUnicycleTest.PlannedPathMapsBackAndRolloutTracksIt]=] PROPERTIES COST 2.2)
+set_tests_properties([=[ReplannerTest.WarmReplanReturnsAValidPlanFromTheCurrentBelief]=] PROPERTIES COST 2.0)
+set_tests_properties([=[DecomposeCommandTest.RepairsAndBudgetsAreReportedPerComponent]=] PROPERTIES COST 1.8)
+set_tests_properties([=[ClosedLoopSimulatorTest.SmallMarginIsChargedForItsMisses]=] PROPERTIES COST 1.7)
+set_tests_properties([=[CliStrictTest.BadValuesAndUnwritableOutputsExitTwoBeforePlanning]=] PROPERTIES COST 1.6)
+set_tests_properties([=[DecomposeCommandTest.ReportsComputesCachesAndWritesParts]=] PROPERTIES COST 1.6)
+set_tests_properties([=[PathRiskTest.PathWisePlansBoundTheAnyStepRisk]=] PROPERTIES COST 1.4)
+set_tests_properties([=[CliTest.PlansSceneAndWritesPlanAndPicture]=] PROPERTIES COST 1.4)
+set_tests_properties([=[BeliefSSTTest.PruningKeepsTreeSmallerThanRRT]=] PROPERTIES COST 1.3)
+set_tests_properties([=[CheckCommand.TwoDimensionalSceneWithPlanStates]=] PROPERTIES COST 1.3)
+set_tests_properties([=[Culling.ShellBeliefsInInflatedMeshWorldsAreSound]=] PROPERTIES COST 1.2)
+set_tests_properties([=[CovarianceSamplerTest.HaarIn2dHasUniformAngleAndHalfReflections]=] PROPERTIES COST 1.2)
+set_tests_properties([=[CliStrictTest.PlanOfAnotherSceneFileIsRefusedUnlessForced]=] PROPERTIES COST 1.2)
+set_tests_properties([=[ConvexDecompositionTest.LargeNonConvexSolidGetsASoundCover]=] PROPERTIES COST 1.2)
+set_tests_properties([=[DecomposeCommandTest.BrokenMeshesExitWithTwo]=] PROPERTIES COST 1.2)
+set_tests_properties([=[BenchCommandTest.TwoRunStudyWritesCsvTableAndOmplLogThatParseBack]=] PROPERTIES COST 1.1)
+set_tests_properties([=[PathRiskCullingTest.LongPathWisePlanInAWorldOfTwentyParts]=] PROPERTIES COST 1.1)
+set_tests_properties([=[BenchCommandTest.BadStudyExitsWithTwoNamingTheKey]=] PROPERTIES COST 1.1)
