@@ -694,12 +694,12 @@ std::vector<ompl::base::State *> sceneLikeBeliefs(const belief::BeliefStateSpace
 /// with large samples (Sigma eigenvalues 1..300, as lambda_max auto draws them in the UAV scenes,
 /// whose selection ball is mostly empty: the nearest() fallback).
 /// distances_per_query: exact metric evaluations per query; keys_per_query: keys compared.
-void BM_BeliefNeighbors(benchmark::State &state)
+void runBeliefNeighbors(benchmark::State &state, std::size_t count)
 {
     const auto n = static_cast<unsigned>(state.range(0));
     const bool witness = state.range(1) == 1, large = state.range(1) == 2;
     auto space = sceneLikeSpace(n);
-    const auto nodes = sceneLikeBeliefs(*space, 20000, 0.01, 1.0, 0.5, 81);
+    const auto nodes = sceneLikeBeliefs(*space, count, 0.01, 1.0, 0.5, 81);
     std::vector<double> cost(nodes.size());
     std::mt19937_64 rng(82);
     for (auto &c : cost)
@@ -734,6 +734,11 @@ void BM_BeliefNeighbors(benchmark::State &state)
     for (auto *s : queries)
         space->freeState(s);
 }
+
+void BM_BeliefNeighbors(benchmark::State &state)
+{
+    runBeliefNeighbors(state, 20000);
+}
 BENCHMARK(BM_BeliefNeighbors)
     ->ArgNames({"n", "witness"})
     ->Args({2, 0})
@@ -744,4 +749,12 @@ BENCHMARK(BM_BeliefNeighbors)
     ->Args({6, 1})
     ->Args({3, 2})
     ->Args({6, 2});
+
+/// BM_BeliefNeighbors over 100 000 beliefs: the tree sizes of 10 s 6D runs, where the cells hold
+/// five times the items.
+void BM_BeliefNeighbors100k(benchmark::State &state)
+{
+    runBeliefNeighbors(state, 100000);
+}
+BENCHMARK(BM_BeliefNeighbors100k)->ArgNames({"n", "witness"})->Args({6, 0})->Args({6, 1})->Args({6, 2});
 } // namespace

@@ -67,6 +67,22 @@ double diagonalRootSum(const double *F, const double *P, unsigned n)
     }
     return s;
 }
+
+/// The factors of WassersteinQuery::prepare() for n x n P: the Cholesky factor (or the spectral
+/// one if P is not positive definite) and V D^1/2. Matrix is a fixed-size type for the dimensions
+/// the planners use (no per-query dynamic-size loops), SmallMatrix otherwise.
+template <class Matrix> void prepareFactors(const double *P, unsigned n, double *cholesky, double *spectral)
+{
+    const Matrix A = Eigen::Map<const Matrix>(P, n, n);
+    const Eigen::SelfAdjointEigenSolver<Matrix> eigen(A);
+    Eigen::Map<Matrix> S(spectral, n, n), C(cholesky, n, n);
+    S = eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+    const Eigen::LLT<Matrix> llt(A);
+    if (llt.info() == Eigen::Success)
+        C = llt.matrixL();
+    else
+        C = S; // P not positive definite: the spectral factor twice
+}
 } // namespace
 
 void WassersteinQuery::prepare(const double *mu, const double *P, unsigned n)
@@ -80,15 +96,13 @@ void WassersteinQuery::prepare(const double *mu, const double *P, unsigned n)
         mu_[i] = mu[i];
         trace_ += P[i * (n + 1)];
     }
-    const Eigen::Map<const SmallMatrix> A(P, n, n);
-    const Eigen::SelfAdjointEigenSolver<SmallMatrix> eigen(A);
-    Eigen::Map<SmallMatrix> spectral(factor_[1], n, n), cholesky(factor_[0], n, n);
-    spectral = eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
-    const Eigen::LLT<SmallMatrix> llt(A);
-    if (llt.info() == Eigen::Success)
-        cholesky = llt.matrixL();
-    else
-        cholesky = spectral; // P not positive definite: the spectral factor twice
+    if (n == 3)
+        return prepareFactors<Eigen::Matrix3d>(P, n, factor_[0], factor_[1]);
+    if (n == 4)
+        return prepareFactors<Eigen::Matrix4d>(P, n, factor_[0], factor_[1]);
+    if (n == 6)
+        return prepareFactors<Eigen::Matrix<double, 6, 6>>(P, n, factor_[0], factor_[1]);
+    prepareFactors<SmallMatrix>(P, n, factor_[0], factor_[1]);
 }
 
 double WassersteinQuery::lowerBoundSquared(const double *mu2, const double *P2) const

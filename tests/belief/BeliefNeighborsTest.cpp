@@ -64,8 +64,8 @@ struct Case
     unsigned n, d;
     const char *metric;
 };
-const Case kCases[] = {{2, 2, "wasserstein"}, {3, 3, "wasserstein"}, {6, 3, "wasserstein"},
-                       {4, 2, "wasserstein"}, {3, 3, "euclidean"},   {6, 3, "euclidean"}};
+const Case kCases[] = {{2, 2, "wasserstein"}, {3, 3, "wasserstein"}, {6, 3, "wasserstein"}, {4, 2, "wasserstein"},
+                       {3, 1, "wasserstein"}, {6, 2, "wasserstein"}, {3, 3, "euclidean"},   {6, 3, "euclidean"}};
 
 TEST(BeliefNeighborsTest, KeyDistanceBoundsTheMetricFromBelow)
 {
