@@ -54,6 +54,13 @@ double below(double b, double am, double var)
     return var > 0.0 ? risk::normalCdf((b - am) / std::sqrt(var)) : (am <= b ? 1.0 : 0.0);
 }
 
+/// P(a^T x > b) for the scalar a^T x ~ N(am, var), taken in the tail itself (not 1 - P(a^T x <= b),
+/// which rounds a tail below 1.1e-16 to 0): 0 or 1 for a degenerate direction.
+double above(double b, double am, double var)
+{
+    return var > 0.0 ? risk::normalCdf((am - b) / std::sqrt(var)) : (am > b ? 1.0 : 0.0);
+}
+
 /// Union bound on P(x outside the polytope) for x ~ N(x, P): sum over the faces of P(a^T x > b).
 double outsideTail(const geometry::ConvexPolytope &c, const double *x, const double *P, unsigned d)
 {
@@ -68,7 +75,7 @@ double outsideTail(const geometry::ConvexPolytope &c, const double *x, const dou
             for (unsigned q = 0; q < d; ++q)
                 var += ar * P[r + q * d] * c.normals()(f, q);
         }
-        sum += 1.0 - below(c.offsets()[f], am, var);
+        sum += above(c.offsets()[f], am, var);
     }
     return sum;
 }

@@ -126,6 +126,20 @@ TEST(MeasurementModelTest, MissBoundOfABoxIsItsFaceTails)
     EXPECT_THROW(model.missBound(1, mean.data(), P.data(), 2), std::out_of_range);
 }
 
+TEST(MeasurementModelTest, MissBoundKeepsTailsBelowDoubleRounding)
+{
+    // One face 9 sigma away (tail 1.1e-19, below the rounding of 1 - Phi), the others 50 sigma or
+    // more: the bound is that tail, not 0.
+    const MeasurementModel model({region(Region::box(Eigen::Vector2d(0, 0), Eigen::Vector2d(100, 100)), 0.1, 2)}, 3.0);
+    const Eigen::Vector2d mean(9.0, 50.0);
+    const MatrixXd P = MatrixXd::Identity(2, 2);
+    const double tail = risk::normalCdf(-9.0);
+    ASSERT_GT(tail, 0.0);
+    const double bound = model.missBound(0, mean.data(), P.data(), 2);
+    EXPECT_GE(bound, tail);
+    EXPECT_LE(bound, 1.000001 * tail);
+}
+
 namespace
 {
 struct PropagatorFixture
