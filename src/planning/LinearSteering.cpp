@@ -66,10 +66,33 @@ bool LinearSteering::steer(const double *from, const double *to, unsigned maxEdg
     const unsigned kMin = (n_ + m_ - 1) / m_;
     const unsigned N = std::max(kMin * minSteps_, static_cast<unsigned>(std::max(1.0, std::ceil(tmin / dt_ - 1e-9))));
 
-    Eigen::MatrixXd G(n, 0), P(n, n), PA(n, n), PB(n, m), W(n, n);
+    Eigen::MatrixXd G(n, 0), W(n, n);
     Eigen::VectorXd x(n), xNext(n);
     std::vector<unsigned> seg;
     std::vector<SteeredControl> controls;
+    // The powers A^t (n x n) and A^t B (n x m), t = 0, 1, ..., as far as a horizon has needed them:
+    // computed once per call instead of once per horizon tried (the doubling and the bisection try
+    // several), by the same products in the same order, so every horizon's G and A^N are the ones a
+    // horizon's own loop would compute.
+    thread_local std::vector<double> powers, powersB;
+    unsigned computed = 0; // A^t B known for t < computed, A^t for t <= computed
+    powers.resize(static_cast<std::size_t>(n * n));
+    Eigen::Map<Eigen::MatrixXd>(powers.data(), n, n).setIdentity();
+    const auto power = [&](unsigned t) { return Eigen::Map<const Eigen::MatrixXd>(powers.data() + t * n * n, n, n); };
+    const auto powerB = [&](unsigned t) { return Eigen::Map<const Eigen::MatrixXd>(powersB.data() + t * n * m, n, m); };
+    const auto computePowers = [&](unsigned N)
+    {
+        if (N <= computed)
+            return;
+        powers.resize(static_cast<std::size_t>((N + 1) * n * n));
+        powersB.resize(static_cast<std::size_t>(N * n * m));
+        for (; computed < N; ++computed)
+        {
+            const Eigen::Map<const Eigen::MatrixXd> P(powers.data() + computed * n * n, n, n);
+            Eigen::Map<Eigen::MatrixXd>(powersB.data() + computed * n * m, n, m).noalias() = P * B;
+            Eigen::Map<Eigen::MatrixXd>(powers.data() + (computed + 1) * n * n, n, n).noalias() = P * A;
+        }
+    };
     // The minimum-energy controls of horizon N; false if they break the control bounds or do not
     // reach the target.
     auto solveHorizon = [&](unsigned N)
@@ -80,21 +103,18 @@ bool LinearSteering::steer(const double *from, const double *to, unsigned maxEdg
         seg.assign(K, N / K);
         for (unsigned k = 0; k < N % K; ++k)
             ++seg[k];
-        // G_k = sum over the steps j of segment k of A^(N-1-j) B; P ends as A^N.
+        // G_k = sum over the steps j of segment k of A^(N-1-j) B, summed from j = N - 1 down.
+        computePowers(N);
         G.setZero(n, K * m);
-        P.setIdentity();
         unsigned k = K - 1, left = seg[k];
-        for (unsigned j = N; j-- > 0;)
+        for (unsigned t = 0; t < N; ++t) // t = N - 1 - j
         {
             if (left == 0)
                 left = seg[--k];
-            PB.noalias() = P * B;
-            G.middleCols(k * m, m) += PB;
-            PA.noalias() = P * A;
-            P.swap(PA);
+            G.middleCols(k * m, m) += powerB(t);
             --left;
         }
-        const Eigen::VectorXd r = xb - P * xa;
+        const Eigen::VectorXd r = xb - power(N) * xa;
         // Minimum energy sum_k s_k |u_k|^2 subject to sum_k G_k u_k = r: u_k = G_k^T y / s_k with
         // (sum_k G_k G_k^T / s_k) y = r.
         W.setZero();
