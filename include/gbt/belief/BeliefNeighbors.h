@@ -88,7 +88,7 @@ public:
     /// radius the queries mostly use is a good choice.
     BeliefNeighbors(const BeliefStateSpace *space, double cellSize)
       : space_(space), layout_(space, cellSize), kd_(space->keyDim()), g_(layout_.gridDim()), box_(2 * (kd_ - g_)),
-        stride_(kKeyAt + kd_), cells_(layout_.cells())
+        stride_(kKeyAt + kd_), cells_(layout_.cells()), occupied_((layout_.cells() + 63) / 64, 0)
     {
         resetBounds();
     }
@@ -115,6 +115,7 @@ public:
         auto &cell = cells_[it.cell];
         if (cell.empty())
         {
+            occupied_[it.cell >> 6] |= std::uint64_t(1) << (it.cell & 63);
             cell.reserve(box_ + stride_);
             cell.resize(box_);
             for (unsigned i = g_; i < kd_; ++i)
@@ -163,7 +164,10 @@ public:
         }
         cell.resize(cell.size() - stride_);
         if (lastSlot == 0)
+        {
             cell.clear();
+            occupied_[it.cell >> 6] &= ~(std::uint64_t(1) << (it.cell & 63));
+        }
         else if (onBox)
             refit(cell);
         it.cell = kFree;
@@ -179,6 +183,7 @@ public:
     {
         for (auto &c : cells_)
             c.clear();
+        std::fill(occupied_.begin(), occupied_.end(), 0);
         items_.clear();
         free_.clear();
         size_ = 0;
@@ -333,7 +338,7 @@ public:
     std::size_t memoryBytes() const
     {
         std::size_t b = cells_.capacity() * sizeof(cells_[0]) + items_.capacity() * sizeof(Item) +
-                        free_.capacity() * sizeof(Handle);
+                        free_.capacity() * sizeof(Handle) + occupied_.capacity() * sizeof(std::uint64_t);
         for (const auto &c : cells_)
             b += c.capacity() * sizeof(double);
         return b;
@@ -561,14 +566,26 @@ private:
                 const double g1 = g2 + (g_ > 1 ? layout_.gapSquared(1, c[1], q[1]) : 0.0);
                 if (g1 + rest2 > slack2)
                     continue;
-                for (c[0] = lo[0]; c[0] <= hi[0]; ++c[0])
+                c[0] = 0;
+                const std::size_t row = layout_.index(c); // the cells along axis 0 are consecutive
+                // Only the occupied cells of the row, found from their bits: most cells of a wide
+                // search are empty, and 64 of their bits share a word where their vectors do not.
+                for (std::size_t at = row + lo[0], end = row + hi[0]; at <= end; ++at)
                 {
+                    const std::uint64_t word = occupied_[at >> 6] >> (at & 63);
+                    if (word == 0)
+                    {
+                        at |= 63; // the rest of this word is empty
+                        continue;
+                    }
+                    at += static_cast<std::size_t>(__builtin_ctzll(word));
+                    if (at > end)
+                        break;
+                    c[0] = static_cast<unsigned>(at - row);
                     const double g0 = g1 + (g_ > 0 ? layout_.gapSquared(0, c[0], q[0]) : 0.0);
                     if (g0 + rest2 > slack2)
                         continue;
-                    const auto &cell = cells_[layout_.index(c)];
-                    if (cell.empty())
-                        continue;
+                    const auto &cell = cells_[at];
                     // The cell's own box in the unsplit axes (within the index's).
                     double own2 = g0;
                     for (unsigned i = g_; i < kd_; ++i)
@@ -632,6 +649,7 @@ private:
     // than the sort: not for n = 2 (W2 in closed form, measured in BM_BeliefSST_Scene).
     bool sortCandidates_{space_->stateDim() > 2};
     std::vector<std::vector<double>> cells_; // per cell: empty, or its box then its entries
+    std::vector<std::uint64_t> occupied_;    // bit i: cells_[i] is not empty
     std::vector<Item> items_;
     std::vector<Handle> free_;
     std::size_t size_{0};
