@@ -10,7 +10,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <limits>
+#include <new>
 #include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/control/PlannerData.h>
 #include <ompl/control/spaces/RealVectorControlSpace.h>
@@ -22,7 +24,7 @@ namespace gbt::planning
 struct BeliefSST::Motion
 {
     ompl::base::State *state{nullptr};
-    ompl::control::Control *control{nullptr};
+    ompl::control::Control *control{nullptr}; // in the Motion's own block (see newMotion)
     Motion *parent{nullptr};
     double cost{0.0};
     double risk{0.0};             // sum of the per-step collision bounds from the root (path-wise risk only)
@@ -52,9 +54,51 @@ struct BeliefSST::Witness
     // (stateOwner; nodes' states never change while witnesses exist), owned by the witness after.
     ompl::base::State *state{nullptr};
     Motion *stateOwner{nullptr};
-    // The representatives: one node (the cheapest) under cost-only pruning; under Sigma dominance
-    // the nodes no other representative dominates in (cost, tr Sigma).
-    std::vector<Motion *> reps;
+    // The representatives, first `rep`, then `others`: one node (the cheapest) under cost-only
+    // pruning, so `others` stays unallocated; under Sigma dominance the nodes no other
+    // representative dominates in (cost, tr Sigma).
+    Motion *rep{nullptr};
+    std::unique_ptr<std::vector<Motion *>> others;
+
+    template <class Predicate> bool anyRep(Predicate p) const
+    {
+        return (rep != nullptr && p(rep)) || (others && std::any_of(others->begin(), others->end(), p));
+    }
+    // Appends the representatives, in order, to out.
+    void listReps(std::vector<Motion *> &out) const
+    {
+        if (rep != nullptr)
+            out.push_back(rep);
+        if (others)
+            out.insert(out.end(), others->begin(), others->end());
+    }
+    // Makes reps (in order) the representatives.
+    void setReps(const std::vector<Motion *> &reps)
+    {
+        rep = reps.empty() ? nullptr : reps.front();
+        if (reps.size() <= 1)
+            others.reset();
+        else if (others)
+            others->assign(reps.begin() + 1, reps.end());
+        else
+            others = std::make_unique<std::vector<Motion *>>(reps.begin() + 1, reps.end());
+    }
+    void addRep(Motion *m)
+    {
+        if (rep == nullptr)
+            rep = m;
+        else if (others)
+            others->push_back(m);
+        else
+            others = std::make_unique<std::vector<Motion *>>(1, m);
+    }
+};
+
+/// The witnesses, in blocks: a witness is never freed on its own (only all at once), so it needs
+/// neither its own heap block nor the allocator's header.
+struct BeliefSST::WitnessStore
+{
+    std::deque<Witness> witnesses;
 };
 
 namespace
@@ -68,7 +112,7 @@ double secondsSince(Clock::time_point t0)
 } // namespace
 
 BeliefSST::BeliefSST(const ompl::control::SpaceInformationPtr &si)
-  : ompl::base::Planner(si, "BeliefSST"), siC_(si.get())
+  : ompl::base::Planner(si, "BeliefSST"), siC_(si.get()), witnessStore_(std::make_unique<WitnessStore>())
 {
     specs_.approximateSolutions = true;
     specs_.optimizingPaths = true;
@@ -139,6 +183,11 @@ void BeliefSST::setup()
         // than the witness (a query of radius delta_s still reads at most 2 cells per axis).
         witnesses_ = std::make_unique<belief::BeliefNeighbors<Witness *>>(
             space, pruningRadius_ > 0.0 ? 4.0 * pruningRadius_ : 1.0);
+    if (allMotions_.empty())
+    {
+        const auto *cspace = dynamic_cast<const ompl::control::RealVectorControlSpace *>(siC_->getControlSpace().get());
+        inlineControlDim_ = cspace != nullptr ? cspace->getDimension() : 0;
+    }
     if (pdef_ && pdef_->hasOptimizationObjective())
         opt_ = pdef_->getOptimizationObjective();
     else
@@ -266,17 +315,44 @@ void BeliefSST::freeWitnesses()
 {
     if (!witnesses_)
         return;
-    std::vector<Witness *> ws;
-    witnesses_->list(ws);
-    for (Witness *w : ws)
+    for (Witness &w : witnessStore_->witnesses)
     {
-        if (w->stateOwner != nullptr)
-            w->stateOwner->sharedWith = nullptr;
+        if (w.stateOwner != nullptr)
+            w.stateOwner->sharedWith = nullptr;
         else
-            si_->freeState(w->state);
-        delete w;
+            si_->freeState(w.state);
     }
+    witnessStore_->witnesses.clear();
     witnesses_->clear();
+}
+
+BeliefSST::Motion *BeliefSST::newMotion(const ompl::control::Control *control) const
+{
+    // One block: the Motion, then its control (a RealVectorControlSpace's ControlType and values),
+    // one allocation and allocator header instead of three.
+    using ControlType = ompl::control::RealVectorControlSpace::ControlType;
+    static_assert(sizeof(Motion) % alignof(ControlType) == 0, "the control follows the Motion aligned");
+    static_assert(sizeof(ControlType) % alignof(double) == 0, "the values follow the control aligned");
+    Motion *m = nullptr;
+    if (inlineControlDim_ > 0)
+    {
+        char *block = static_cast<char *>(
+            ::operator new(sizeof(Motion) + sizeof(ControlType) + inlineControlDim_ * sizeof(double)));
+        m = new (block) Motion();
+        auto *c = new (block + sizeof(Motion)) ControlType();
+        c->values = reinterpret_cast<double *>(block + sizeof(Motion) + sizeof(ControlType));
+        m->control = c;
+    }
+    else
+    {
+        m = new Motion();
+        m->control = siC_->allocControl();
+    }
+    if (control != nullptr)
+        siC_->copyControl(m->control, control);
+    else
+        siC_->nullControl(m->control);
+    return m;
 }
 
 void BeliefSST::freeMotion(Motion *m)
@@ -285,9 +361,18 @@ void BeliefSST::freeMotion(Motion *m)
         m->sharedWith->stateOwner = nullptr; // the witness keeps the state
     else
         si_->freeState(m->state);
-    if (m->control != nullptr)
+    if (inlineControlDim_ > 0)
+    {
+        using ControlType = ompl::control::RealVectorControlSpace::ControlType;
+        static_cast<ControlType *>(m->control)->~ControlType();
+        m->~Motion();
+        ::operator delete(static_cast<void *>(m));
+    }
+    else
+    {
         siC_->freeControl(m->control);
-    delete m;
+        delete m;
+    }
 }
 
 BeliefSST::Witness *BeliefSST::findWitness(Motion *node)
@@ -297,7 +382,7 @@ BeliefSST::Witness *BeliefSST::findWitness(Motion *node)
     double dist = 0.0;
     if (witnesses_->nearestWithin(node->state, deltaS_, closest, dist))
         return closest;
-    auto *w = new Witness();
+    Witness *w = &witnessStore_->witnesses.emplace_back();
     w->state = node->state;
     w->stateOwner = node;
     node->sharedWith = w;
@@ -417,12 +502,14 @@ void BeliefSST::advanceRadii()
 void BeliefSST::pruneDominated(Witness *w, Motion *m)
 {
     // m becomes a representative of w and replaces the ones it dominates.
-    std::vector<Motion *> pruned;
-    auto kept = std::partition(w->reps.begin(), w->reps.end(), [&](const Motion *r) { return !dominates(m, r); });
-    pruned.assign(kept, w->reps.end());
-    w->reps.erase(kept, w->reps.end());
-    w->reps.push_back(m);
-    for (Motion *old : pruned)
+    reps_.clear();
+    w->listReps(reps_);
+    auto kept = std::partition(reps_.begin(), reps_.end(), [&](const Motion *r) { return !dominates(m, r); });
+    pruned_.assign(kept, reps_.end());
+    reps_.erase(kept, reps_.end());
+    reps_.push_back(m);
+    w->setReps(reps_);
+    for (Motion *old : pruned_)
     {
         deactivate(old);
         removeInactiveLeaves(old);
@@ -440,7 +527,7 @@ void BeliefSST::admit(Motion *m)
     m->sigmaTrace = sigmaTrace(m->state);
     m->toGo = costToGo(m->state);
     Witness *w = findWitness(m);
-    if (std::any_of(w->reps.begin(), w->reps.end(), [&](const Motion *r) { return dominates(r, m); }))
+    if (w->anyRep([&](const Motion *r) { return dominates(r, m); }))
     {
         m->inactive = true;
         return;
@@ -476,9 +563,8 @@ bool BeliefSST::tryShortcut(EdgePropagator &edges, ompl::base::State *scratch, C
         const EdgeResult r = edges.propagate(parent->state, c, steps, parent->risk, scratch);
         if (!r.complete || parent->cost + r.cost + costToGo(scratch) >= bestCost_)
             return false;
-        auto *m = new Motion();
+        Motion *m = newMotion(c);
         m->state = si_->cloneState(scratch);
-        m->control = siC_->cloneControl(c);
         m->steps = steps;
         m->parent = parent;
         m->cost = parent->cost + r.cost;
@@ -568,10 +654,8 @@ ompl::base::PlannerStatus BeliefSST::solve(const ompl::base::PlannerTerminationC
 
     while (const ompl::base::State *st = pis_.nextStart())
     {
-        auto *m = new Motion();
+        Motion *m = newMotion(nullptr);
         m->state = si_->cloneState(st);
-        m->control = siC_->allocControl();
-        siC_->nullControl(m->control);
         m->index = allMotions_.size();
         if (pathRisk_)
         {
@@ -590,7 +674,7 @@ ompl::base::PlannerStatus BeliefSST::solve(const ompl::base::PlannerTerminationC
         m->toGo = costToGo(m->state);
         const double *mean = m->state->as<belief::BeliefStateSpace::StateType>()->mean();
         startMeans_.emplace_back(mean, mean + si_->getStateSpace()->as<belief::BeliefStateSpace>()->workspaceDim());
-        findWitness(m)->reps.push_back(m);
+        findWitness(m)->addRep(m);
     }
     if (nn_->size() == 0)
     {
@@ -649,21 +733,18 @@ ompl::base::PlannerStatus BeliefSST::solve(const ompl::base::PlannerTerminationC
             continue;
 
         const double cost = selected->cost + edge.cost;
-        auto *candidate = new Motion();
+        Motion *candidate = newMotion(control);
         candidate->state = si_->cloneState(cur);
         candidate->cost = cost;
         candidate->sigmaTrace = sigmaTrace(candidate->state);
         candidate->toGo = costToGo(candidate->state);
         Witness *w = hopeless(candidate) ? nullptr : findWitness(candidate);
-        if (w == nullptr ||
-            std::any_of(w->reps.begin(), w->reps.end(), [&](const Motion *r) { return dominates(r, candidate); }))
+        if (w == nullptr || w->anyRep([&](const Motion *r) { return dominates(r, candidate); }))
         {
-            si_->freeState(candidate->state);
-            delete candidate;
+            freeMotion(candidate);
             continue;
         }
 
-        candidate->control = siC_->cloneControl(control);
         candidate->steps = done;
         candidate->parent = selected;
         candidate->risk = risk;
@@ -782,10 +863,8 @@ BeliefSST::TreeReuseReport BeliefSST::reuseTree(const ompl::base::State *current
         if (m->parent != nullptr)
             children[m->parent->index].push_back(m);
 
-    auto *root = new Motion();
+    Motion *root = newMotion(nullptr);
     root->state = si_->cloneState(current);
-    root->control = siC_->allocControl();
-    siC_->nullControl(root->control);
     if (pathRisk_ && riskChecker != nullptr)
         root->risk = riskChecker->collisionBound(root->state);
     std::vector<Motion *> rootChildren;
@@ -845,9 +924,9 @@ BeliefSST::TreeReuseReport BeliefSST::reuseTree(const ompl::base::State *current
         m->sigmaTrace = sigmaTrace(m->state);
         m->toGo = costToGo(m->state);
         m->bounded = false;
-        m->inactive = std::any_of(w->reps.begin(), w->reps.end(), [&](const Motion *r) { return dominates(r, m); });
+        m->inactive = w->anyRep([&](const Motion *r) { return dominates(r, m); });
         if (!m->inactive)
-            w->reps.push_back(m);
+            w->addRep(m);
         if (bestGoal_ == nullptr && goal->isSatisfied(m->state))
         {
             bestGoal_ = m;

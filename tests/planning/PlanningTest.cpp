@@ -326,6 +326,64 @@ TEST(BeliefSSTTest, BranchAndBoundLeavesOnlyPromisingNodesSelectable)
     EXPECT_EQ(selectable, sst->activeSize());
 }
 
+TEST(BeliefSSTTest, TreeEdgesReproduceTheirNodes)
+{
+    // Every edge of the tree, re-propagated from its parent's belief with the control and step
+    // count the tree stores for it, gives its child's belief exactly (the same computation), and
+    // every node is reachable from the start. This checks the nodes' control storage and the
+    // tree's states after pruning freed nodes whose witnesses keep their beliefs, in 2D and 6D,
+    // with one representative per witness and with several (Sigma dominance).
+    const std::pair<const char *, unsigned long long> runs[] = {{"env2_narrow_passage", 6000},
+                                                                {"uav3d_double_integrator", 3000}};
+    for (const auto &[name, iterations] : runs)
+        for (const bool sigmaDominance : {false, true})
+        {
+            SCOPED_TRACE(std::string(name) + (sigmaDominance ? " with Sigma dominance" : ""));
+            const io::Scene scene = loadQuiet(name);
+            reseedOmpl(9);
+            BeliefProblem problem(io::problemDescription(scene));
+            auto *sst = dynamic_cast<BeliefSST *>(problem.planner().get());
+            ASSERT_NE(sst, nullptr);
+            sst->setSigmaDominance(sigmaDominance);
+            const Plan plan = problem.solve(600.0, {}, iterations);
+            ASSERT_EQ(plan.iterations, iterations);
+            ASSERT_LT(sst->activeSize(), sst->treeSize()) << "no node was pruned";
+
+            const auto si = std::dynamic_pointer_cast<ompl::control::SpaceInformation>(sst->getSpaceInformation());
+            ompl::control::PlannerData data(si);
+            sst->getPlannerData(data);
+            ASSERT_EQ(data.numStartVertices(), 1u);
+            EdgePropagator edges(si, sst->getProblemDefinition()->getOptimizationObjective());
+            ompl::base::State *to = si->allocState();
+            std::vector<unsigned> queue{data.getStartIndex(0)};
+            std::size_t selectable = 0, mismatched = 0;
+            for (std::size_t q = 0; q < queue.size(); ++q)
+            {
+                const unsigned v = queue[q];
+                const ompl::base::State *state = data.getVertex(v).getState();
+                selectable += data.getVertex(v).getTag() == 1 ? 1 : 0;
+                std::vector<unsigned> out;
+                data.getEdges(v, out);
+                for (unsigned w : out)
+                {
+                    const auto &e = static_cast<const ompl::control::PlannerDataEdgeControl &>(data.getEdge(v, w));
+                    const auto steps =
+                        static_cast<unsigned>(std::lround(e.getDuration() / si->getPropagationStepSize()));
+                    ASSERT_GE(steps, si->getMinControlDuration());
+                    ASSERT_LE(steps, si->getMaxControlDuration());
+                    edges.propagate(state, e.getControl(), steps, 0.0, to);
+                    mismatched += si->getStateSpace()->equalStates(to, data.getVertex(w).getState()) ? 0 : 1;
+                    queue.push_back(w);
+                }
+            }
+            si->freeState(to);
+            EXPECT_EQ(queue.size(), data.numVertices());
+            EXPECT_EQ(data.numVertices(), sst->treeSize());
+            EXPECT_EQ(mismatched, 0u) << "of " << data.numEdges() << " edges";
+            EXPECT_EQ(selectable, sst->activeSize());
+        }
+}
+
 TEST(BeliefSSTTest, ImprovementOptionsKeepPlansSound)
 {
     // Sampling near the best path, informed sampling and SST*'s shrinking radii only choose

@@ -230,6 +230,7 @@ private:
     struct Motion;
     struct Witness;
     struct ActiveRef; // an active node in nn_, with what the selection compares (no pointer chasing)
+    struct WitnessStore;
 
     EdgeResult extend(EdgePropagator &edges, ompl::control::ControlSampler &controls, const Motion &from,
                       ompl::control::Control *control, ompl::base::State *to);
@@ -241,6 +242,7 @@ private:
     void addActive(Motion *m);
     void deactivate(Motion *m);
     void removeInactiveLeaves(Motion *node, std::vector<Motion *> *removed = nullptr);
+    Motion *newMotion(const ompl::control::Control *control) const; // a copy of control (null: the null control)
     void freeMotion(Motion *m);
     void freeWitnesses();
     ompl::control::PathControl *pathTo(const Motion *node) const;
@@ -260,9 +262,11 @@ private:
 
     const ompl::control::SpaceInformation *siC_;
     std::unique_ptr<belief::BeliefNeighbors<ActiveRef>> nn_;        // the active nodes
-    std::unique_ptr<belief::BeliefNeighbors<Witness *>> witnesses_; // owned witnesses
-    std::vector<Motion *> allMotions_;                              // owned: the tree's nodes, active and inactive
-    std::size_t activeCount_{0};                                    // active nodes
+    std::unique_ptr<belief::BeliefNeighbors<Witness *>> witnesses_; // the witnesses (in witnessStore_)
+    std::unique_ptr<WitnessStore> witnessStore_;                    // owns the witnesses
+    unsigned inlineControlDim_{0}; // the RealVectorControlSpace's dimension (controls in the Motion's block); 0: none
+    std::vector<Motion *> allMotions_; // owned: the tree's nodes, active and inactive
+    std::size_t activeCount_{0};       // active nodes
     ompl::control::DirectedControlSamplerPtr controlSampler_;
     ompl::base::StateSamplerPtr sampler_;
     ompl::base::OptimizationObjectivePtr opt_;
@@ -290,6 +294,7 @@ private:
     const risk::ChanceGoal *boundGoal_{nullptr};  // set if branch and bound applies (objective and goal allow it)
     std::vector<std::vector<double>> startMeans_; // workspace means of the starts (informed sampling)
     std::vector<Motion *> branch_;                // bestBranch()'s buffer, reused across iterations
+    std::vector<Motion *> reps_, pruned_;         // pruneDominated()'s buffers
     bool goalStop_{problem::PlannerSettings{}.goalStop};
 
     Motion *bestGoal_{nullptr};
