@@ -330,9 +330,11 @@ Plan BeliefProblem::run(double seconds, const std::function<void(const std::stri
     // their removed ancestors that the planner data also shows).
     plan.treeSize = stats != nullptr ? stats->treeSize() : data.numVertices();
     const unsigned d = space_->workspaceDim();
+    plan.tree.reserve(data.numEdges());
+    std::vector<unsigned> out;
     for (unsigned v = 0; v < data.numVertices(); ++v)
     {
-        std::vector<unsigned> out;
+        out.clear();
         data.getEdges(v, out);
         const double *a = data.getVertex(v).getState()->as<belief::BeliefStateSpace::StateType>()->mean();
         for (unsigned w : out)

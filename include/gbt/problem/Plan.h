@@ -42,13 +42,17 @@ struct PlanControl
     unsigned steps{0};
 };
 
+/// \brief A workspace position (d = 2 or 3 entries), stored inline: a plan holds one pair per
+/// tree edge, and a heap block per position would cost more than the position.
+using WorkspacePoint = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
+
 /// \brief An edge of the planner's tree (for drawing): workspace means of parent and child.
 struct TreeEdge
 {
     /// \brief Parent mean position (d).
-    Eigen::VectorXd from;
+    WorkspacePoint from;
     /// \brief Child mean position (d).
-    Eigen::VectorXd to;
+    WorkspacePoint to;
 };
 
 /// \brief The result of a planning run.
