@@ -381,6 +381,15 @@ TEST(BeliefSSTTest, TreeEdgesReproduceTheirNodes)
             EXPECT_EQ(data.numVertices(), sst->treeSize());
             EXPECT_EQ(mismatched, 0u) << "of " << data.numEdges() << " edges";
             EXPECT_EQ(selectable, sst->activeSize());
+            // The plan draws the same tree: one edge per node but the start, in workspace positions.
+            ASSERT_EQ(plan.tree.size(), data.numEdges());
+            const auto d = static_cast<Eigen::Index>(scene.workspaceDim());
+            for (const TreeEdge &e : plan.tree)
+            {
+                ASSERT_EQ(e.from.size(), d);
+                ASSERT_EQ(e.to.size(), d);
+            }
+            EXPECT_EQ(plan.tree.size() + 1, sst->treeSize());
         }
 }
 
