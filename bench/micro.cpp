@@ -155,8 +155,8 @@ void BM_BeliefSpaceDistance(benchmark::State &state)
         s = space.allocState();
         auto *b = s->as<belief::BeliefStateSpace::StateType>();
         Eigen::Map<Eigen::VectorXd>(b->mean(), n) = bench::randomInBox(rng, lo, hi);
-        Eigen::Map<Eigen::MatrixXd>(b->sigma(n), n, n) = bench::randomSpd(rng, n, 0.01, 10.0);
-        Eigen::Map<Eigen::MatrixXd>(b->lambda(n), n, n) = bench::randomSpd(rng, n, 0.001, 1.0);
+        b->setSigma(n, bench::randomSpd(rng, n, 0.01, 10.0));
+        b->setLambda(n, bench::randomSpd(rng, n, 0.001, 1.0));
     }
     std::size_t i = 0;
     for (auto _ : state)
@@ -249,7 +249,7 @@ void runStep(benchmark::State &state, const PropagatorFixture &f, const Eigen::V
 {
     const auto &sys = f.propagator->system();
     const unsigned n = sys.stateDim(), m = sys.controlDim();
-    const std::size_t stride = n + 2 * n * n;
+    const std::size_t stride = belief::BeliefStateSpace::beliefValueCount(n);
     std::mt19937_64 rng(31 + n);
     std::vector<double> in(kInputs * stride), u(kInputs * m), out(stride);
     const Eigen::VectorXd uLo = Eigen::VectorXd::Constant(m, -uMax), uHi = Eigen::VectorXd::Constant(m, uMax);
@@ -257,8 +257,8 @@ void runStep(benchmark::State &state, const PropagatorFixture &f, const Eigen::V
     {
         double *b = in.data() + k * stride;
         Eigen::Map<Eigen::VectorXd>(b, n) = bench::randomInBox(rng, meanLo, meanHi);
-        Eigen::Map<Eigen::MatrixXd>(b + n, n, n) = bench::randomSpd(rng, n, 0.001, sigmaMax);
-        Eigen::Map<Eigen::MatrixXd>(b + n + n * n, n, n) = bench::randomSpd(rng, n, 0.0001, 0.1 * sigmaMax);
+        belief::BeliefStateSpace::setSigma(b, n, bench::randomSpd(rng, n, 0.001, sigmaMax));
+        belief::BeliefStateSpace::setLambda(b, n, bench::randomSpd(rng, n, 0.0001, 0.1 * sigmaMax));
         Eigen::Map<Eigen::VectorXd>(u.data() + k * m, m) = bench::randomInBox(rng, uLo, uHi);
     }
     // Check that the inputs are on the intended side of the measurement region.
@@ -430,8 +430,8 @@ std::vector<ompl::base::State *> sceneStates(const planning::BeliefProblem &prob
         s = si->allocState();
         auto *b = s->as<belief::BeliefStateSpace::StateType>();
         Eigen::Map<Eigen::Vector2d>(b->mean()) = bench::randomInBox(rng, lo, hi);
-        Eigen::Map<Eigen::Matrix2d>(b->sigma(2)) = bench::randomSpd(rng, 2, 0.03, 3.0);
-        Eigen::Map<Eigen::Matrix2d>(b->lambda(2)) = bench::randomSpd(rng, 2, 0.001, 1.0);
+        b->setSigma(2, bench::randomSpd(rng, 2, 0.03, 3.0));
+        b->setLambda(2, bench::randomSpd(rng, 2, 0.001, 1.0));
     }
     return states;
 }
@@ -555,8 +555,8 @@ std::vector<ompl::base::State *> sampledBeliefs(std::size_t count, std::uint64_t
         auto *b = s->as<belief::BeliefStateSpace::StateType>();
         Eigen::Map<Eigen::Vector2d>(b->mean()) =
             bench::randomInBox(rng, Eigen::Vector2d(0, 0), Eigen::Vector2d(100, 100));
-        Eigen::Map<Eigen::Matrix2d>(b->sigma(2)) = bench::randomSpd(rng, 2, 0.03, 3.0);
-        Eigen::Map<Eigen::Matrix2d>(b->lambda(2)) = bench::randomSpd(rng, 2, 0.001, 1.0);
+        b->setSigma(2, bench::randomSpd(rng, 2, 0.03, 3.0));
+        b->setLambda(2, bench::randomSpd(rng, 2, 0.001, 1.0));
     }
     return states;
 }
@@ -679,9 +679,8 @@ std::vector<ompl::base::State *> sceneLikeBeliefs(const belief::BeliefStateSpace
         s = space.allocState();
         auto *v = s->as<belief::BeliefStateSpace::StateType>();
         Eigen::Map<Eigen::VectorXd>(v->mean(), n) = bench::randomInBox(rng, lo, hi);
-        Eigen::Map<Eigen::MatrixXd>(v->sigma(n), n, n) = bench::randomSpd(rng, n, sLo, sHi);
-        Eigen::Map<Eigen::MatrixXd>(v->lambda(n), n, n) =
-            lHi > 0.0 ? bench::randomSpd(rng, n, 0.001, lHi) : Eigen::MatrixXd::Zero(n, n);
+        v->setSigma(n, bench::randomSpd(rng, n, sLo, sHi));
+        v->setLambda(n, lHi > 0.0 ? bench::randomSpd(rng, n, 0.001, lHi) : Eigen::MatrixXd::Zero(n, n));
     }
     return states;
 }

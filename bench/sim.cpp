@@ -17,9 +17,10 @@ planning::Plan straightPlan(unsigned steps)
     planning::BeliefProblem &problem = narrowPassageProblem();
     const io::Scene &scene = narrowPassageScene();
     const unsigned n = scene.system.stateDim();
-    std::vector<double> x(n + 2 * n * n, 0.0), next(x.size());
+    using Space = belief::BeliefStateSpace;
+    std::vector<double> x(Space::beliefValueCount(n), 0.0), next(x.size());
     Eigen::Map<Eigen::VectorXd>(x.data(), n) = scene.startMean;
-    Eigen::Map<Eigen::MatrixXd>(x.data() + n, n, n) = scene.startCovariance;
+    Space::setSigma(x.data(), n, scene.startCovariance);
     const Eigen::Vector2d u(2.5, 0.5);
     planning::Plan plan;
     auto record = [&](unsigned k)
@@ -27,8 +28,8 @@ planning::Plan straightPlan(unsigned steps)
         planning::PlanState s;
         s.step = k;
         s.mean = Eigen::Map<const Eigen::VectorXd>(x.data(), n);
-        s.sigma = Eigen::Map<const Eigen::MatrixXd>(x.data() + n, n, n);
-        s.lambda = Eigen::Map<const Eigen::MatrixXd>(x.data() + n + n * n, n, n);
+        s.sigma = Space::sigmaOf(x.data(), n);
+        s.lambda = Space::lambdaOf(x.data(), n);
         plan.states.push_back(s);
     };
     record(0);

@@ -168,8 +168,8 @@ int main(int argc, char **argv)
         ompl::base::ScopedState<> current(replanner.problem().beliefSpace());
         auto *b = current->as<gbt::belief::BeliefStateSpace::StateType>();
         Eigen::Map<VectorXd>(b->mean(), 6) = v.x_hat;
-        Eigen::Map<MatrixXd>(b->sigma(6), 6, 6) = v.P;
-        Eigen::Map<MatrixXd>(b->lambda(6), 6, 6).setZero();
+        b->setSigma(6, v.P);
+        b->setLambda(6, MatrixXd::Zero(6, 6));
         const gbt::planning::ReplanResult r = replanner.replanFrom(current.get(), execute, replanTime, true);
         std::printf("re-plan (warm: kept %zu nodes, dropped %zu, reuse %.3f s): %s, first solution after %.3f s, "
                     "cost %.1f m, max collision bound %.4f\n",

@@ -82,12 +82,12 @@ void BeliefStateSpace::setCovarianceSampling(const CovarianceSamplingOptions &op
     sampling_ = options;
 }
 
-void BeliefStateSpace::totalCovariance(const ompl::base::State *state, double *P) const
+void BeliefStateSpace::checkSquare(Eigen::Index rows, Eigen::Index cols, unsigned n)
 {
-    const auto *s = state->as<StateType>();
-    const double *S = s->sigma(n_), *L = s->lambda(n_);
-    for (unsigned i = 0; i < n_ * n_; ++i)
-        P[i] = S[i] + L[i];
+    const auto size = static_cast<Eigen::Index>(n);
+    if (rows != size || cols != size)
+        throw std::invalid_argument("BeliefStateSpace: a covariance must be " + std::to_string(n) + "x" +
+                                    std::to_string(n) + ", not " + std::to_string(rows) + "x" + std::to_string(cols));
 }
 
 void BeliefStateSpace::key(const ompl::base::State *state, double *k) const
@@ -187,8 +187,14 @@ double BeliefStateSpace::distance(const ompl::base::State *state1, const ompl::b
         // The planners' hot path: W2 for n = 2 inline, the same closed form as
         // WassersteinMetric::traceSqrtProduct (tr M + 2 sqrt(det M) for M = P1 P2).
         const double *x = a->values, *y = b->values;
-        const double p0 = x[2] + x[6], p1 = x[3] + x[7], p3 = x[5] + x[9];
-        const double q0 = y[2] + y[6], q1 = y[3] + y[7], q3 = y[5] + y[9];
+        constexpr unsigned s0 = sigmaOffset(2) + packedSymmetricIndex(0, 0),
+                           l0 = lambdaOffset(2) + packedSymmetricIndex(0, 0);
+        constexpr unsigned s1 = sigmaOffset(2) + packedSymmetricIndex(0, 1),
+                           l1 = lambdaOffset(2) + packedSymmetricIndex(0, 1);
+        constexpr unsigned s3 = sigmaOffset(2) + packedSymmetricIndex(1, 1),
+                           l3 = lambdaOffset(2) + packedSymmetricIndex(1, 1);
+        const double p0 = x[s0] + x[l0], p1 = x[s1] + x[l1], p3 = x[s3] + x[l3];
+        const double q0 = y[s0] + y[l0], q1 = y[s1] + y[l1], q3 = y[s3] + y[l3];
         const double dx = x[0] - y[0], dy = x[1] - y[1];
         const double tr = p0 * q0 + 2.0 * p1 * q1 + p3 * q3;
         const double det = (p0 * p3 - p1 * p1) * (q0 * q3 - q1 * q1);
@@ -197,16 +203,11 @@ double BeliefStateSpace::distance(const ompl::base::State *state1, const ompl::b
     }
     // Identical beliefs are at distance 0 exactly (the eigen-solver paths leave ~1e-7 of
     // round-off, which OMPL planners that match states by distance, such as PDST, trip over).
-    if (std::memcmp(a->values, b->values, (n_ + 2 * n_ * n_) * sizeof(double)) == 0)
+    if (std::memcmp(a->values, b->values, beliefValueCount(n_) * sizeof(double)) == 0)
         return 0.0;
     double P1[kMaxStateDim * kMaxStateDim], P2[kMaxStateDim * kMaxStateDim];
-    const unsigned nn = n_ * n_;
-    const double *S1 = a->sigma(n_), *L1 = a->lambda(n_), *S2 = b->sigma(n_), *L2 = b->lambda(n_);
-    for (unsigned i = 0; i < nn; ++i)
-    {
-        P1[i] = S1[i] + L1[i];
-        P2[i] = S2[i] + L2[i];
-    }
+    totalCovariance(a->values, n_, P1);
+    totalCovariance(b->values, n_, P2);
     return metric_->distance(a->mean(), P1, b->mean(), P2, n_);
 }
 
@@ -242,7 +243,7 @@ ompl::base::State *BeliefStateSpace::allocState() const
     s->values = static_cast<double *>(static_cast<void *>(static_cast<char *>(block) + sizeof(StateType)));
     std::uninitialized_fill_n(s->values, valueCount(n_), 0.0);
     for (unsigned i = 0; i < n_; ++i)
-        s->sigma(n_)[i * (n_ + 1)] = 1.0;
+        s->sigmaPacked(n_)[packedSymmetricIndex(i, i)] = 1.0;
     return s;
 }
 
@@ -255,15 +256,14 @@ void BeliefStateSpace::freeState(ompl::base::State *state) const
 
 double *BeliefStateSpace::getValueAddressAtIndex(ompl::base::State *state, unsigned int index) const
 {
-    return index < n_ + 2 * n_ * n_ ? state->as<StateType>()->values + index : nullptr;
+    return index < beliefValueCount(n_) ? state->as<StateType>()->values + index : nullptr;
 }
 
 void BeliefStateSpace::printState(const ompl::base::State *state, std::ostream &out) const
 {
     const auto *s = state->as<StateType>();
     const Eigen::Map<const Eigen::VectorXd> m(s->mean(), n_);
-    const Eigen::Map<const Eigen::MatrixXd> S(s->sigma(n_), n_, n_), L(s->lambda(n_), n_, n_);
-    out << "belief mean [" << m.transpose() << "]\nSigma\n" << S << "\nLambda\n" << L << '\n';
+    out << "belief mean [" << m.transpose() << "]\nSigma\n" << s->sigma(n_) << "\nLambda\n" << s->lambda(n_) << '\n';
 }
 
 void BeliefStateSpace::printSettings(std::ostream &out) const
@@ -292,8 +292,10 @@ void BeliefStateSampler::sampleCovariance(ompl::base::State *state)
 {
     const unsigned n = belief_->stateDim();
     auto *s = state->as<BeliefStateSpace::StateType>();
-    covariance_.sample(rng_, s->sigma(n));
-    std::fill(s->lambda(n), s->lambda(n) + n * n, 0.0);
+    double P[kMaxStateDim * kMaxStateDim];
+    covariance_.sample(rng_, P); // symmetric: packing keeps every value
+    packSymmetric(Eigen::Map<const Eigen::MatrixXd>(P, n, n), s->sigmaPacked(n));
+    std::fill_n(s->lambdaPacked(n), packedSymmetricCount(n), 0.0);
     s->missCharge(n) = 0.0;
     s->missHere(n) = 0.0;
 }

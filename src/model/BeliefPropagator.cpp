@@ -62,8 +62,14 @@ void BeliefPropagator::stepFixed(const double *in, const double *u, double *out,
     const Eigen::Map<const Eigen::Matrix<double, N, N>> F(closedLoop_.data(), n, n);
     const Eigen::Map<const Eigen::Matrix<double, N, 1>> x(in, n);
     const Eigen::Map<const Eigen::Matrix<double, M, 1>> uv(u, m);
-    const Eigen::Map<const Eigen::Matrix<double, N, N>> sigma(in + n, n, n);
-    const Eigen::Map<const Eigen::Matrix<double, N, N>> lambda(in + n + n * n, n, n);
+    // Sigma and Lambda arrive packed (BeliefStateSpace layout): unpacked into full column-major copies.
+    double sigmaFull[MN * MN], lambdaFull[MN * MN];
+    belief::unpackSymmetric(in + belief::BeliefStateSpace::sigmaOffset(n_),
+                            Eigen::Map<Eigen::Matrix<double, N, N>>(sigmaFull, n, n));
+    belief::unpackSymmetric(in + belief::BeliefStateSpace::lambdaOffset(n_),
+                            Eigen::Map<Eigen::Matrix<double, N, N>>(lambdaFull, n, n));
+    const Eigen::Map<const Eigen::Matrix<double, N, N>> sigma(sigmaFull, n, n);
+    const Eigen::Map<const Eigen::Matrix<double, N, N>> lambda(lambdaFull, n, n);
 
     const VecN xNext = A * x + B * uv;
     MatNN sigmaPrior = A * sigma * A.transpose() + Q;
@@ -102,8 +108,11 @@ void BeliefPropagator::stepFixed(const double *in, const double *u, double *out,
     }
 
     Eigen::Map<Eigen::Matrix<double, N, 1>>(out, n) = xNext;
-    Eigen::Map<Eigen::Matrix<double, N, N>>(out + n, n, n) = 0.5 * (sigmaNext + sigmaNext.transpose());
-    Eigen::Map<Eigen::Matrix<double, N, N>>(out + n + n * n, n, n) = 0.5 * (lambdaNext + lambdaNext.transpose());
+    // Symmetric to the last bit, so the packed upper triangle keeps every value.
+    const MatNN sigmaOut = 0.5 * (sigmaNext + sigmaNext.transpose());
+    const MatNN lambdaOut = 0.5 * (lambdaNext + lambdaNext.transpose());
+    belief::packSymmetric(sigmaOut, out + belief::BeliefStateSpace::sigmaOffset(n_));
+    belief::packSymmetric(lambdaOut, out + belief::BeliefStateSpace::lambdaOffset(n_));
 }
 
 void BeliefPropagator::step(const double *in, const double *u, double *out, StepReport *report) const

@@ -126,8 +126,8 @@ BeliefProblem::BeliefProblem(problem::ProblemDescription description) : descript
     ompl::base::ScopedState<> start(space_);
     auto *s = start->as<belief::BeliefStateSpace::StateType>();
     Eigen::Map<Eigen::VectorXd>(s->mean(), n) = description_.startMean;
-    Eigen::Map<Eigen::MatrixXd>(s->sigma(n), n, n) = description_.startCovariance;
-    Eigen::Map<Eigen::MatrixXd>(s->lambda(n), n, n).setZero();
+    s->setSigma(n, description_.startCovariance);
+    s->setLambda(n, Eigen::MatrixXd::Zero(n, n));
     if (!space_->satisfiesBounds(start.get()))
         throw SetupError("start.mean", "outside the state bounds");
     if (!checker_->isValid(start.get()))
@@ -357,12 +357,12 @@ Plan BeliefProblem::makePlan(const ompl::control::PathControl &path) const
 
     auto record = [&](const ompl::base::State *state, unsigned step, bool measured, double collisionBound, bool valid)
     {
-        const double *values = state->as<belief::BeliefStateSpace::StateType>()->values;
+        const auto *b = state->as<belief::BeliefStateSpace::StateType>();
         PlanState ps;
         ps.step = step;
-        ps.mean = Eigen::Map<const Eigen::VectorXd>(values, n);
-        ps.sigma = Eigen::Map<const Eigen::MatrixXd>(values + n, n, n);
-        ps.lambda = Eigen::Map<const Eigen::MatrixXd>(values + n + n * n, n, n);
+        ps.mean = Eigen::Map<const Eigen::VectorXd>(b->mean(), n);
+        ps.sigma = b->sigma(n);
+        ps.lambda = b->lambda(n);
         ps.collisionBound = collisionBound;
         ps.missCharge = state->as<belief::BeliefStateSpace::StateType>()->missCharge(n);
         ps.missBound = state->as<belief::BeliefStateSpace::StateType>()->missHere(n);

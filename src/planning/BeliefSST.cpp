@@ -269,17 +269,17 @@ void BeliefSST::makePointBelief(ompl::base::State *sample) const
     // W2^2 = |mu - mu_s|^2 + tr P: near and certain at once.
     const unsigned n = si_->getStateSpace()->as<belief::BeliefStateSpace>()->stateDim();
     auto *s = sample->as<belief::BeliefStateSpace::StateType>();
-    std::fill(s->sigma(n), s->sigma(n) + n * n, 0.0);
-    std::fill(s->lambda(n), s->lambda(n) + n * n, 0.0);
+    std::fill_n(s->sigmaPacked(n), belief::packedSymmetricCount(n), 0.0);
+    std::fill_n(s->lambdaPacked(n), belief::packedSymmetricCount(n), 0.0);
 }
 
 double BeliefSST::sigmaTrace(const ompl::base::State *state) const
 {
     const unsigned n = si_->getStateSpace()->as<belief::BeliefStateSpace>()->stateDim();
-    const double *S = state->as<belief::BeliefStateSpace::StateType>()->sigma(n);
+    const double *S = state->as<belief::BeliefStateSpace::StateType>()->sigmaPacked(n);
     double t = 0.0;
     for (unsigned i = 0; i < n; ++i)
-        t += S[i * (n + 1)];
+        t += S[belief::packedSymmetricIndex(i, i)];
     return t;
 }
 
@@ -292,10 +292,10 @@ bool BeliefSST::dominates(const Motion *a, const Motion *b) const
 void BeliefSST::addActive(Motion *m)
 {
     const unsigned n = si_->getStateSpace()->as<belief::BeliefStateSpace>()->stateDim();
-    const double *L = m->state->as<belief::BeliefStateSpace::StateType>()->lambda(n);
+    const double *L = m->state->as<belief::BeliefStateSpace::StateType>()->lambdaPacked(n);
     m->totalTrace = sigmaTrace(m->state);
     for (unsigned i = 0; i < n; ++i)
-        m->totalTrace += L[i * (n + 1)];
+        m->totalTrace += L[belief::packedSymmetricIndex(i, i)];
     m->inactive = false;
     m->bounded = false;
     m->handle = nn_->add(ActiveRef{m, m->cost, m->totalTrace}, m->state);

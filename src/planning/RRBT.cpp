@@ -32,9 +32,12 @@ struct StateView
     const ompl::base::State *get() const { return &state; }
 };
 
-/// X <= Y + eps I in the Loewner order (n x n column-major, symmetric): Y - X + eps I is PSD.
-bool loewnerLeq(const double *X, const double *Y, unsigned n, double eps)
+/// X <= Y + eps I in the Loewner order (symmetric n x n, packed as in the belief state): Y - X + eps I is PSD.
+bool loewnerLeq(const double *packedX, const double *packedY, unsigned n, double eps)
 {
+    double X[belief::kMaxStateDim * belief::kMaxStateDim], Y[belief::kMaxStateDim * belief::kMaxStateDim];
+    belief::unpackSymmetric(packedX, Eigen::Map<Eigen::MatrixXd>(X, n, n));
+    belief::unpackSymmetric(packedY, Eigen::Map<Eigen::MatrixXd>(Y, n, n));
     double scale = 1.0;
     for (unsigned i = 0; i < n; ++i)
     {
@@ -228,7 +231,8 @@ bool RRBT::boundPrunes(std::uint32_t v, double cost) const
 std::uint32_t RRBT::append(std::uint32_t v, const double *state, double cost, std::uint32_t parent, std::uint32_t edge)
 {
     Vertex &V = vertices_[v];
-    const double *sigma = state + n_, *lambda = state + n_ + n_ * n_;
+    using Space = belief::BeliefStateSpace;
+    const double *sigma = state + Space::sigmaOffset(n_), *lambda = state + Space::lambdaOffset(n_);
     // A node dominates only if it also carries no more missed-measurement charge (pending included).
     const unsigned k = belief::BeliefStateSpace::beliefValueCount(n_);
     auto missLeq = [k](const double *a, const double *b) { return a[k] + a[k + 1] <= b[k] + b[k + 1]; };
@@ -239,7 +243,8 @@ std::uint32_t RRBT::append(std::uint32_t v, const double *state, double cost, st
     for (std::uint32_t id : V.nodes)
     {
         const double *s = nodeState(id);
-        if (dominates(s + n_, s + n_ + n_ * n_, nodes_[id].cost, sigma, lambda, cost, n_, epsilon_) &&
+        if (dominates(s + Space::sigmaOffset(n_), s + Space::lambdaOffset(n_), nodes_[id].cost, sigma, lambda, cost, n_,
+                      epsilon_) &&
             missLeq(s, state))
         {
             rejected = true;
@@ -253,7 +258,8 @@ std::uint32_t RRBT::append(std::uint32_t v, const double *state, double cost, st
         for (auto it = V.nodes.begin(); it != V.nodes.end(); ++it)
         {
             const double *s = nodeState(*it);
-            if (dominates(sigma, lambda, cost, s + n_, s + n_ + n_ * n_, nodes_[*it].cost, n_, epsilon_) &&
+            if (dominates(sigma, lambda, cost, s + Space::sigmaOffset(n_), s + Space::lambdaOffset(n_),
+                          nodes_[*it].cost, n_, epsilon_) &&
                 missLeq(state, s))
             {
                 nodes_[*it].live = false;

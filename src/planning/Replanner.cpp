@@ -85,8 +85,8 @@ ompl::base::ScopedState<> Replanner::plannedBelief(unsigned step) const
     ompl::base::ScopedState<> s(space);
     auto *b = s->as<belief::BeliefStateSpace::StateType>();
     Eigen::Map<Eigen::VectorXd>(b->mean(), n) = ps.mean;
-    Eigen::Map<Eigen::MatrixXd>(b->sigma(n), n, n) = ps.sigma;
-    Eigen::Map<Eigen::MatrixXd>(b->lambda(n), n, n) = ps.lambda;
+    b->setSigma(n, ps.sigma);
+    b->setLambda(n, ps.lambda);
     // The misses already risked on the way here stay charged to every later step.
     b->missCharge(n) = ps.missCharge;
     b->missHere(n) = ps.missBound;

@@ -13,12 +13,15 @@ WorkspaceBelief workspaceMarginal(const ompl::base::State *state, unsigned n, un
     WorkspaceBelief b;
     b.mean.resize(d);
     b.P.resize(d, d);
-    const double *S = s->sigma(n), *L = s->lambda(n);
+    const double *S = s->sigmaPacked(n), *L = s->lambdaPacked(n);
     for (unsigned c = 0; c < d; ++c)
     {
         b.mean[c] = s->mean()[c];
         for (unsigned r = 0; r < d; ++r)
-            b.P(r, c) = S[r + c * n] + L[r + c * n];
+        {
+            const unsigned k = belief::packedSymmetricIndex(r, c);
+            b.P(r, c) = S[k] + L[k];
+        }
     }
     return b;
 }

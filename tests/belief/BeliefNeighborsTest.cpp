@@ -52,11 +52,11 @@ void randomBelief(std::mt19937 &gen, unsigned n, ob::State *s)
 {
     auto *b = s->as<StateType>();
     Eigen::Map<Eigen::VectorXd>(b->mean(), n) = gbt::test::randomVector(gen, n, -2.0, 22.0);
-    Eigen::Map<Eigen::MatrixXd>(b->sigma(n), n, n) = gbt::test::randomSpd(gen, n, 1e-3, 1e3);
+    b->setSigma(n, gbt::test::randomSpd(gen, n, 1e-3, 1e3));
     if (std::uniform_int_distribution<int>(0, 3)(gen) == 0)
-        Eigen::Map<Eigen::MatrixXd>(b->lambda(n), n, n).setZero();
+        b->setLambda(n, Eigen::MatrixXd::Zero(n, n));
     else
-        Eigen::Map<Eigen::MatrixXd>(b->lambda(n), n, n) = gbt::test::randomSpd(gen, n, 1e-3, 10.0);
+        b->setLambda(n, gbt::test::randomSpd(gen, n, 1e-3, 10.0));
 }
 
 struct Case
@@ -87,7 +87,7 @@ TEST(BeliefNeighborsTest, KeyDistanceBoundsTheMetricFromBelow)
             {
                 space->copyState(b, a);
                 b->as<StateType>()->mean()[0] += 0.01;
-                b->as<StateType>()->sigma(c.n)[0] *= 1.5;
+                b->as<StateType>()->sigmaPacked(c.n)[gbt::belief::packedSymmetricIndex(0, 0)] *= 1.5;
             }
             space->key(a, ka.data());
             space->key(b, kb.data());
@@ -254,8 +254,8 @@ TEST(BeliefNeighborsTest, NearestEvaluatesNoItemTwice)
             v.state = space->allocState();
             auto *b = v.state->as<StateType>();
             Eigen::Map<Eigen::VectorXd>(b->mean(), n) = gbt::test::randomVector(gen, n, 0.0, 20.0);
-            Eigen::Map<Eigen::MatrixXd>(b->sigma(n), n, n) = gbt::test::randomSpd(gen, n, 1e-3, 1.0);
-            Eigen::Map<Eigen::MatrixXd>(b->lambda(n), n, n).setZero();
+            b->setSigma(n, gbt::test::randomSpd(gen, n, 1e-3, 1.0));
+            b->setLambda(n, Eigen::MatrixXd::Zero(n, n));
             v.handle = index.add(&v, v.state);
         }
         ob::State *q = space->allocState();
@@ -264,8 +264,8 @@ TEST(BeliefNeighborsTest, NearestEvaluatesNoItemTwice)
         {
             auto *b = q->as<StateType>();
             Eigen::Map<Eigen::VectorXd>(b->mean(), n) = gbt::test::randomVector(gen, n, 0.0, 20.0);
-            Eigen::Map<Eigen::MatrixXd>(b->sigma(n), n, n) = gbt::test::randomSpd(gen, n, 1.0, 100.0);
-            Eigen::Map<Eigen::MatrixXd>(b->lambda(n), n, n).setZero();
+            b->setSigma(n, gbt::test::randomSpd(gen, n, 1.0, 100.0));
+            b->setLambda(n, Eigen::MatrixXd::Zero(n, n));
             metric->seen.clear();
             Node *got = nullptr;
             ASSERT_TRUE(index.nearest(q, got));
@@ -305,11 +305,11 @@ void sceneBelief(std::mt19937 &gen, const BeliefStateSpace &space, double lo, do
     auto *b = s->as<StateType>();
     for (unsigned i = 0; i < n; ++i)
         b->mean()[i] = std::uniform_real_distribution<double>(space.getBounds().low[i], space.getBounds().high[i])(gen);
-    Eigen::Map<Eigen::MatrixXd>(b->lambda(n), n, n).setZero();
+    b->setLambda(n, Eigen::MatrixXd::Zero(n, n));
     if (hi > 0.0)
-        Eigen::Map<Eigen::MatrixXd>(b->sigma(n), n, n) = gbt::test::randomSpd(gen, n, lo, hi);
+        b->setSigma(n, gbt::test::randomSpd(gen, n, lo, hi));
     else
-        Eigen::Map<Eigen::MatrixXd>(b->sigma(n), n, n).setZero();
+        b->setSigma(n, Eigen::MatrixXd::Zero(n, n));
 }
 
 TEST(BeliefNeighborsTest, PlannerLikeQueriesEqualALinearScan)
@@ -331,8 +331,7 @@ TEST(BeliefNeighborsTest, PlannerLikeQueriesEqualALinearScan)
             v.state = space->allocState();
             sceneBelief(gen, *space, 0.01, 0.3, v.state);
             if (n > 2 && v.state->as<StateType>()->mean()[2] < 5.0)
-                Eigen::Map<Eigen::MatrixXd>(v.state->as<StateType>()->lambda(n), n, n) =
-                    gbt::test::randomSpd(gen, n, 0.5, 20.0);
+                v.state->as<StateType>()->setLambda(n, gbt::test::randomSpd(gen, n, 0.5, 20.0));
             v.cost = unit(gen);
             v.handle = index.add(&v, v.state);
             witnesses.add(&v, v.state);

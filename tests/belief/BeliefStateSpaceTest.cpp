@@ -72,18 +72,28 @@ void randomBelief(std::mt19937 &gen, unsigned n, ob::State *state)
     std::uniform_real_distribution<double> u(-1.0, 2.0);
     for (unsigned i = 0; i < n; ++i)
         s->mean()[i] = u(gen);
-    Eigen::Map<MatrixXd>(s->sigma(n), n, n) = randomSpd(gen, n);
-    Eigen::Map<MatrixXd>(s->lambda(n), n, n) = randomSpd(gen, n, 0.01, 0.5);
+    s->setSigma(n, randomSpd(gen, n));
+    s->setLambda(n, randomSpd(gen, n, 0.01, 0.5));
 }
 
-Eigen::Map<MatrixXd> sigmaOf(ob::State *state, unsigned n)
+MatrixXd sigmaOf(const ob::State *state, unsigned n)
 {
-    return Eigen::Map<MatrixXd>(state->as<StateType>()->sigma(n), n, n);
+    return state->as<StateType>()->sigma(n);
 }
 
-Eigen::Map<MatrixXd> lambdaOf(ob::State *state, unsigned n)
+MatrixXd lambdaOf(const ob::State *state, unsigned n)
 {
-    return Eigen::Map<MatrixXd>(state->as<StateType>()->lambda(n), n, n);
+    return state->as<StateType>()->lambda(n);
+}
+
+void setSigmaOf(ob::State *state, unsigned n, const MatrixXd &S)
+{
+    state->as<StateType>()->setSigma(n, S);
+}
+
+void setLambdaOf(ob::State *state, unsigned n, const MatrixXd &L)
+{
+    state->as<StateType>()->setLambda(n, L);
 }
 
 Eigen::Map<VectorXd> meanOf(ob::State *state, unsigned n)
@@ -286,11 +296,68 @@ TEST(BeliefStateSpaceTest, AllocatedStateIsZeroMeanIdentitySigmaZeroLambda)
         EXPECT_EQ(meanOf(h.state, n), VectorXd::Zero(n)) << "n=" << n;
         EXPECT_EQ(sigmaOf(h.state, n), MatrixXd::Identity(n, n)) << "n=" << n;
         EXPECT_EQ(lambdaOf(h.state, n), MatrixXd::Zero(n, n)) << "n=" << n;
-        // Layout: mean, then Sigma, then Lambda, contiguous.
+        // Layout: mean, then Sigma packed, then Lambda packed, contiguous.
         auto *s = h.state->as<StateType>();
         EXPECT_EQ(s->mean(), s->values);
-        EXPECT_EQ(s->sigma(n), s->values + n);
-        EXPECT_EQ(s->lambda(n), s->values + n + n * n);
+        EXPECT_EQ(s->sigmaPacked(n), s->values + n);
+        EXPECT_EQ(s->lambdaPacked(n), s->values + n + n * (n + 1) / 2);
+        EXPECT_EQ(BeliefStateSpace::valueCount(n), n + n * (n + 1) + 2);
+    }
+}
+
+TEST(BeliefStateSpaceTest, PackedCovariancesRoundTripExactly)
+{
+    using gbt::belief::packedSymmetricIndex;
+    std::mt19937 gen(120);
+    for (unsigned n = 1; n <= gbt::belief::kMaxStateDim; ++n)
+    {
+        auto space = makeSpace(n, 1);
+        StateHolder h(space);
+        auto *s = h.state->as<StateType>();
+        for (unsigned i = 0; i < n; ++i)
+            s->mean()[i] = 0.25 + i;
+        s->missCharge(n) = 0.125;
+        s->missHere(n) = 0.0625;
+        for (int trial = 0; trial < 3; ++trial)
+        {
+            const MatrixXd S = randomSpd(gen, n, 1e-3, 1e3), L = randomSpd(gen, n, 1e-6, 0.5);
+            ASSERT_EQ(S, S.transpose()) << "the inputs are symmetric to the last bit";
+            s->setSigma(n, S);
+            s->setLambda(n, L);
+            EXPECT_EQ(s->sigma(n), S) << "n=" << n;
+            EXPECT_EQ(s->lambda(n), L) << "n=" << n;
+            EXPECT_EQ(BeliefStateSpace::sigmaOf(s->values, n), S);
+            EXPECT_EQ(BeliefStateSpace::lambdaOf(s->values, n), L);
+            // Upper triangle column by column, Lambda right after Sigma.
+            unsigned k = 0;
+            for (unsigned c = 0; c < n; ++c)
+                for (unsigned r = 0; r <= c; ++r, ++k)
+                {
+                    ASSERT_EQ(packedSymmetricIndex(r, c), k);
+                    ASSERT_EQ(packedSymmetricIndex(c, r), k);
+                    EXPECT_EQ(s->values[n + k], S(r, c));
+                    EXPECT_EQ(s->values[n + n * (n + 1) / 2 + k], L(r, c));
+                }
+            EXPECT_EQ(k, gbt::belief::packedSymmetricCount(n));
+            // Sigma + Lambda in both triangles, exactly the sum of the full matrices.
+            MatrixXd P(n, n);
+            space->totalCovariance(h.state, P.data());
+            EXPECT_EQ(P, MatrixXd(S + L)) << "n=" << n;
+            // The mean and the miss accounting around the covariances are untouched.
+            for (unsigned i = 0; i < n; ++i)
+                EXPECT_EQ(s->mean()[i], 0.25 + i);
+            EXPECT_EQ(s->missCharge(n), 0.125);
+            EXPECT_EQ(s->missHere(n), 0.0625);
+        }
+        // Fixed-size unpacking (as the propagator's kernels) gives the same matrix.
+        if (n == 6)
+        {
+            Eigen::Matrix<double, 6, 6> F;
+            gbt::belief::unpackSymmetric(s->sigmaPacked(n), F);
+            EXPECT_EQ(MatrixXd(F), s->sigma(n));
+        }
+        EXPECT_THROW(s->setSigma(n, MatrixXd::Identity(n + 1, n + 1)), std::invalid_argument);
+        EXPECT_THROW(s->setLambda(n, MatrixXd::Zero(n, n + 1)), std::invalid_argument);
     }
 }
 
@@ -306,17 +373,20 @@ TEST(BeliefStateSpaceTest, CopyAndEqualStates)
         space->copyState(b.state, a.state);
         EXPECT_TRUE(space->equalStates(a.state, b.state));
         const auto *va = a.state->as<StateType>()->values, *vb = b.state->as<StateType>()->values;
-        EXPECT_TRUE(std::equal(va, va + n + 2 * n * n, vb)) << "copy is exact, n=" << n;
+        EXPECT_TRUE(std::equal(va, va + BeliefStateSpace::valueCount(n), vb)) << "copy is exact, n=" << n;
         EXPECT_NE(va, vb) << "deep copy";
         // The documented tolerance is 1e-12 absolute on every value, including Lambda's last.
-        const unsigned last = n + 2 * n * n - 1;
+        const unsigned last = BeliefStateSpace::beliefValueCount(n) - 1;
         b.state->as<StateType>()->values[last] += 1e-9;
         EXPECT_FALSE(space->equalStates(a.state, b.state));
         b.state->as<StateType>()->values[last] = va[last] + 1e-13;
         EXPECT_TRUE(space->equalStates(a.state, b.state));
         // A difference in Sigma only is a different state.
         space->copyState(b.state, a.state);
-        sigmaOf(b.state, n)(0, n - 1) += 1e-6;
+        MatrixXd S = sigmaOf(b.state, n);
+        S(0, n - 1) += 1e-6;
+        S(n - 1, 0) = S(0, n - 1);
+        setSigmaOf(b.state, n, S);
         EXPECT_FALSE(space->equalStates(a.state, b.state));
     }
 }
@@ -334,7 +404,7 @@ TEST(BeliefStateSpaceTest, SerializeRoundTrip)
         space->serialize(buffer.data(), a.state);
         space->deserialize(b.state, buffer.data());
         const auto *va = a.state->as<StateType>()->values, *vb = b.state->as<StateType>()->values;
-        EXPECT_TRUE(std::equal(va, va + n + 2 * n * n, vb)) << "bit-exact round trip, n=" << n;
+        EXPECT_TRUE(std::equal(va, va + BeliefStateSpace::valueCount(n), vb)) << "bit-exact round trip, n=" << n;
         EXPECT_TRUE(space->equalStates(a.state, b.state));
     }
 }
@@ -346,8 +416,8 @@ TEST(BeliefStateSpaceTest, BoundsApplyToTheMeanOnly)
     StateHolder h(space);
     EXPECT_TRUE(space->satisfiesBounds(h.state));
     // Huge covariance entries do not matter.
-    sigmaOf(h.state, n) *= 1e6;
-    lambdaOf(h.state, n).setConstant(-1e6);
+    setSigmaOf(h.state, n, 1e6 * sigmaOf(h.state, n));
+    setLambdaOf(h.state, n, MatrixXd::Constant(n, n, -1e6));
     EXPECT_TRUE(space->satisfiesBounds(h.state));
     // The bounds are closed.
     meanOf(h.state, n) << 2.0, -2.0, 4.0, -4.0;
@@ -396,12 +466,18 @@ TEST(BeliefStateSpaceTest, ValueAddressAtIndex)
     auto space = makeSpace(n, 2);
     StateHolder h(space);
     auto *s = h.state->as<StateType>();
-    for (unsigned i = 0; i < n + 2 * n * n; ++i)
+    for (unsigned i = 0; i < n + n * (n + 1); ++i)
         EXPECT_EQ(space->getValueAddressAtIndex(h.state, i), s->values + i);
-    // Column-major: Sigma(i, j) at n + j n + i, Lambda(i, j) at n + n^2 + j n + i.
-    EXPECT_EQ(space->getValueAddressAtIndex(h.state, n + 1 * n + 2), &sigmaOf(h.state, n)(2, 1));
-    EXPECT_EQ(space->getValueAddressAtIndex(h.state, n + n * n + 2 * n + 0), &lambdaOf(h.state, n)(0, 2));
-    EXPECT_EQ(space->getValueAddressAtIndex(h.state, n + 2 * n * n), nullptr);
+    // Packed upper triangle column by column: (0,0) (0,1) (1,1) (0,2) (1,2) (2,2) after the mean,
+    // for Sigma and then for Lambda. Writing through the addresses shows up in both triangles.
+    *space->getValueAddressAtIndex(h.state, n + 4) = 7.0;     // Sigma(1, 2)
+    *space->getValueAddressAtIndex(h.state, n + 6 + 3) = 5.0; // Lambda(0, 2)
+    EXPECT_EQ(sigmaOf(h.state, n)(1, 2), 7.0);
+    EXPECT_EQ(sigmaOf(h.state, n)(2, 1), 7.0);
+    EXPECT_EQ(lambdaOf(h.state, n)(0, 2), 5.0);
+    EXPECT_EQ(lambdaOf(h.state, n)(2, 0), 5.0);
+    EXPECT_EQ(sigmaOf(h.state, n)(1, 1), 1.0);
+    EXPECT_EQ(space->getValueAddressAtIndex(h.state, n + n * (n + 1)), nullptr);
     EXPECT_EQ(space->getValueAddressAtIndex(h.state, 1000), nullptr);
 }
 
@@ -424,7 +500,7 @@ TEST(BeliefStateSpaceTest, DistanceUsesSigmaPlusLambda)
         EXPECT_EQ(space->distance(a.state, b.state), expected) << "n=" << n;
         // Changing Lambda (with Sigma fixed) changes W2.
         space->copyState(c.state, a.state);
-        lambdaOf(c.state, n) *= 3.0;
+        setLambdaOf(c.state, n, 3.0 * lambdaOf(c.state, n));
         const MatrixXd Pc = sigmaOf(a.state, n) + 3.0 * lambdaOf(a.state, n);
         const double expectedC =
             WassersteinMetric().distance(meanOf(a.state, n).data(), Pc.data(), meanOf(b.state, n).data(), Pb.data(), n);
@@ -438,8 +514,8 @@ TEST(BeliefStateSpaceTest, DistanceUsesSigmaPlusLambda)
         // Moving covariance between Sigma and Lambda (same sum) does not change it.
         space->copyState(c.state, a.state);
         const MatrixXd shift = 0.5 * lambdaOf(a.state, n);
-        sigmaOf(c.state, n) += shift;
-        lambdaOf(c.state, n) -= shift;
+        setSigmaOf(c.state, n, sigmaOf(c.state, n) + shift);
+        setLambdaOf(c.state, n, lambdaOf(c.state, n) - shift);
         EXPECT_NEAR(space->distance(c.state, b.state), expected, 1e-12 * expected);
         // The Euclidean metric ignores both.
         space->setMetric(makeMetric("euclidean"));
@@ -727,7 +803,7 @@ TEST(BeliefStateSamplerTest, SamplesHaveMeansInBoundsAndZeroLambda)
         bool ok = true;
         for (std::size_t k = 0; k < N; ++k)
         {
-            lambdaOf(s.state, n).setConstant(1.0); // must be overwritten
+            setLambdaOf(s.state, n, MatrixXd::Constant(n, n, 1.0)); // must be overwritten
             sampler.sampleUniform(s.state);
             ok = ok && space->satisfiesBounds(s.state) && lambdaOf(s.state, n).isZero(0.0);
             const VectorXd ev = sortedEigenvalues(sigmaOf(s.state, n));
@@ -764,7 +840,7 @@ TEST(BeliefStateSamplerTest, SampleCovarianceKeepsTheMean)
     SeededBeliefSampler sampler(space.get(), 410);
     StateHolder s(space);
     meanOf(s.state, n) << 0.1, 0.2, 0.3, 0.4;
-    lambdaOf(s.state, n).setIdentity();
+    setLambdaOf(s.state, n, MatrixXd::Identity(n, n));
     sampler.sampleCovariance(s.state);
     EXPECT_EQ(meanOf(s.state, n), (Eigen::Vector4d() << 0.1, 0.2, 0.3, 0.4).finished());
     EXPECT_TRUE(lambdaOf(s.state, n).isZero(0.0));
@@ -800,8 +876,11 @@ TEST_P(NearestNeighborsBeliefTest, GnatMatchesLinearSearch)
         ob::State *s = space->allocState();
         for (unsigned i = 0; i < n; ++i)
             meanOf(s, n)[i] = rng.uniformReal(0.0, 10.0);
-        sigmaSampler.sample(rng, s->as<StateType>()->sigma(n));
-        lambdaSampler.sample(rng, s->as<StateType>()->lambda(n));
+        MatrixXd P(n, n);
+        sigmaSampler.sample(rng, P.data());
+        setSigmaOf(s, n, P);
+        lambdaSampler.sample(rng, P.data());
+        setLambdaOf(s, n, P);
         return s;
     };
 

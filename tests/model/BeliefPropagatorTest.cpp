@@ -78,21 +78,21 @@ struct Belief
     MatrixXd S, L;
 };
 
-/// \brief Packs a belief into the BeliefStateSpace layout (mean, Sigma, Lambda; column-major).
+/// \brief Packs a belief into the BeliefStateSpace layout (mean, Sigma, Lambda; the covariances packed).
 std::vector<double> pack(const Belief &b)
 {
-    const auto n = b.x.size();
-    std::vector<double> v(n + 2 * n * n);
+    const auto n = static_cast<unsigned>(b.x.size());
+    std::vector<double> v(BeliefStateSpace::beliefValueCount(n));
     Eigen::Map<VectorXd>(v.data(), n) = b.x;
-    Eigen::Map<MatrixXd>(v.data() + n, n, n) = b.S;
-    Eigen::Map<MatrixXd>(v.data() + n + n * n, n, n) = b.L;
+    BeliefStateSpace::setSigma(v.data(), n, b.S);
+    BeliefStateSpace::setLambda(v.data(), n, b.L);
     return v;
 }
 
 Belief unpack(const std::vector<double> &v, unsigned n)
 {
-    return Belief{Eigen::Map<const VectorXd>(v.data(), n), Eigen::Map<const MatrixXd>(v.data() + n, n, n),
-                  Eigen::Map<const MatrixXd>(v.data() + n + n * n, n, n)};
+    return Belief{Eigen::Map<const VectorXd>(v.data(), n), BeliefStateSpace::sigmaOf(v.data(), n),
+                  BeliefStateSpace::lambdaOf(v.data(), n)};
 }
 
 /// \brief The equations of docs/math.md section 2, written out directly (no Joseph form, no symmetrisation):

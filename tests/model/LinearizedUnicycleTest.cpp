@@ -232,8 +232,8 @@ TEST(LinearizedUnicycleTest, SingularityIsRejected)
     ompl::base::State *state = si->allocState();
     auto *bs = state->as<belief::BeliefStateSpace::StateType>();
     const unsigned n = 4;
-    Eigen::Map<Eigen::MatrixXd>(bs->sigma(n), n, n) = 0.1 * Eigen::MatrixXd::Identity(n, n);
-    Eigen::Map<Eigen::MatrixXd>(bs->lambda(n), n, n).setZero();
+    bs->setSigma(n, 0.1 * Eigen::MatrixXd::Identity(n, n));
+    bs->setLambda(n, Eigen::MatrixXd::Zero(n, n));
     const double v = scene.minSpeed;
     for (const auto &[vx, vy, valid] :
          {std::tuple{1.01 * v, 0.0, true}, std::tuple{0.0, -1.01 * v, true},

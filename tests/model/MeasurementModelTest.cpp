@@ -177,8 +177,7 @@ TEST(MeasurementModelTest, MissChargeAccumulatesAlongABranchAndIsZeroWithoutRegi
         const PropagatorFixture s = makeSetup(sys, regions, 3.0);
         // Through the region and out again at 1 m per step, from Sigma = 1.
         std::vector<double> x(belief::BeliefStateSpace::valueCount(n), 0.0), next(x.size());
-        x[k - 2 * n * n] = 1.0; // Sigma(0, 0)
-        x[k - 2 * n * n + 3] = 1.0;
+        belief::BeliefStateSpace::setSigma(x.data(), n, Eigen::Matrix2d::Identity());
         const Eigen::Vector2d u(10.0, 0.0);
         double previousCharge = 0.0, previousHere = 0.0, total = 0.0;
         int counted = 0;
@@ -233,15 +232,17 @@ TEST(MeasurementModelTest, AnUncountedMeasurementCanRaiseALaterPositionVariance)
     const PropagatorFixture never = makeSetup(sys, {}, 0.0), always = makeSetup(sys, {everywhere}, 0.0);
     const unsigned n = 4;
     std::vector<double> start(belief::BeliefStateSpace::valueCount(n), 0.0);
-    Eigen::Map<Eigen::MatrixXd> S0(start.data() + n, n, n);
+    Eigen::Matrix4d S0;
     S0 << 1, 0, -0.9, 0, 0, 1, 0, -0.9, -0.9, 0, 1, 0, 0, -0.9, 0, 1;
+    belief::BeliefStateSpace::setSigma(start.data(), n, S0);
     const Eigen::Vector2d u = Eigen::Vector2d::Zero();
     auto positionVariance = [&](bool measureFirst)
     {
         std::vector<double> x = start;
         for (int t = 1; t <= 9; ++t)
             (t == 1 && measureFirst ? always : never).propagator->advance(x.data(), u.data(), x.data());
-        return x[n] + x[n + n * n]; // (Sigma + Lambda)(0, 0)
+        using Space = belief::BeliefStateSpace;
+        return Space::sigmaOf(x.data(), n)(0, 0) + Space::lambdaOf(x.data(), n)(0, 0);
     };
     const double without = positionVariance(false), with = positionVariance(true);
     EXPECT_NEAR(without, 0.2194, 1e-4);

@@ -58,10 +58,10 @@ void expectPlanSatisfiesChanceConstraints(const BeliefProblem &problem, const io
         risk::makeChecker("sum_of_bounds", std::make_shared<geometry::ObstacleSet>(parts, d), delta);
     const risk::ChanceChecker &fresh = *freshChecker;
 
-    std::vector<double> x(n + 2 * n * n);
+    std::vector<double> x(belief::BeliefStateSpace::beliefValueCount(n));
     Eigen::Map<Eigen::VectorXd>(x.data(), n) = scene.startMean;
-    Eigen::Map<Eigen::MatrixXd>(x.data() + n, n, n) = scene.startCovariance;
-    Eigen::Map<Eigen::MatrixXd>(x.data() + n + n * n, n, n).setZero();
+    belief::BeliefStateSpace::setSigma(x.data(), n, scene.startCovariance);
+    belief::BeliefStateSpace::setLambda(x.data(), n, Eigen::MatrixXd::Zero(n, n));
     std::size_t k = 0;
     double length = 0.0;
     auto checkStep = [&](const PlanState &s)

@@ -76,8 +76,8 @@ void expectEveryStepSafe(const BeliefProblem &problem, const io::Scene &scene, c
 
     std::vector<double> x(belief::BeliefStateSpace::valueCount(n)), next(x.size());
     Eigen::Map<Eigen::VectorXd>(x.data(), n) = scene.startMean;
-    Eigen::Map<Eigen::MatrixXd>(x.data() + n, n, n) = scene.startCovariance;
-    Eigen::Map<Eigen::MatrixXd>(x.data() + n + n * n, n, n).setZero();
+    belief::BeliefStateSpace::setSigma(x.data(), n, scene.startCovariance);
+    belief::BeliefStateSpace::setLambda(x.data(), n, Eigen::MatrixXd::Zero(n, n));
     std::size_t k = 0;
     double length = 0.0;
     auto check = [&]()
@@ -92,8 +92,7 @@ void expectEveryStepSafe(const BeliefProblem &problem, const io::Scene &scene, c
         }
         risk::WorkspaceBelief b;
         b.mean = Eigen::Map<const Eigen::VectorXd>(x.data(), d);
-        b.P = (Eigen::Map<const Eigen::MatrixXd>(x.data() + n, n, n) +
-               Eigen::Map<const Eigen::MatrixXd>(x.data() + n + n * n, n, n))
+        b.P = (belief::BeliefStateSpace::sigmaOf(x.data(), n) + belief::BeliefStateSpace::lambdaOf(x.data(), n))
                   .topLeftCorner(d, d);
         EXPECT_LE(fresh.collisionBound(b), delta) << "step " << k;
     };
@@ -120,9 +119,9 @@ void expectEveryStepSafe(const BeliefProblem &problem, const io::Scene &scene, c
     EXPECT_NEAR(length, plan.cost, 1e-9 * std::max(1.0, length));
     const auto goal = geometry::convexParts(scene.goal, false).front();
     const Eigen::VectorXd mu = Eigen::Map<const Eigen::VectorXd>(x.data(), d);
-    const Eigen::MatrixXd P = (Eigen::Map<const Eigen::MatrixXd>(x.data() + n, n, n) +
-                               Eigen::Map<const Eigen::MatrixXd>(x.data() + n + n * n, n, n))
-                                  .topLeftCorner(d, d);
+    const Eigen::MatrixXd P =
+        (belief::BeliefStateSpace::sigmaOf(x.data(), n) + belief::BeliefStateSpace::lambdaOf(x.data(), n))
+            .topLeftCorner(d, d);
     double miss = 0.0;
     for (unsigned f = 0; f < goal.numFaces(); ++f)
     {
@@ -195,34 +194,42 @@ struct BruteForce
 
 TEST(RRBTDominance, IsTheLoewnerOrderWithTolerance)
 {
+    // dominates() takes the covariances packed, as the belief states hold them.
+    const auto packed = [](const Eigen::MatrixXd &M)
+    {
+        std::vector<double> p(belief::packedSymmetricCount(static_cast<unsigned>(M.rows())));
+        belief::packSymmetric(M, p.data());
+        return p;
+    };
     std::srand(7);
     for (int trial = 0; trial < 200; ++trial)
     {
         const unsigned n = trial % 2 == 0 ? 2 : 4;
         Eigen::MatrixXd S = Eigen::MatrixXd::Random(n, n);
         S = S * S.transpose() + 0.1 * Eigen::MatrixXd::Identity(n, n);
+        S = 0.5 * (S + S.transpose()).eval();
         const Eigen::MatrixXd R = Eigen::MatrixXd::Random(n, n);
         const Eigen::MatrixXd D = 0.5 * (R + R.transpose()); // indefinite in general
         const Eigen::MatrixXd T = S + D;
+        const std::vector<double> pS = packed(S), pT = packed(T), pL = packed(Eigen::MatrixXd::Identity(n, n)),
+                                  pL2 = packed(2.0 * Eigen::MatrixXd::Identity(n, n));
         const double lmin = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(D).eigenvalues().minCoeff();
-        const Eigen::MatrixXd L = Eigen::MatrixXd::Identity(n, n);
         for (double eps : {0.0, 0.3})
         {
             // S <= T + eps I  iff  lambda_min(T - S) >= -eps.
             const bool expected = lmin >= -eps;
             if (std::abs(lmin + eps) < 1e-9)
                 continue;
-            EXPECT_EQ(RRBT::dominates(S.data(), L.data(), 1.0, T.data(), L.data(), 1.0, n, eps), expected)
+            EXPECT_EQ(RRBT::dominates(pS.data(), pL.data(), 1.0, pT.data(), pL.data(), 1.0, n, eps), expected)
                 << "n " << n << " lambda_min " << lmin << " eps " << eps;
         }
         // A higher cost never dominates.
-        EXPECT_FALSE(RRBT::dominates(S.data(), L.data(), 2.0, S.data(), L.data(), 1.0, n, 0.3));
+        EXPECT_FALSE(RRBT::dominates(pS.data(), pL.data(), 2.0, pS.data(), pL.data(), 1.0, n, 0.3));
         // Equal beliefs dominate each other (ties are rejected, not duplicated).
-        EXPECT_TRUE(RRBT::dominates(S.data(), L.data(), 1.0, S.data(), L.data(), 1.0, n, 0.0));
-        // Lambda is compared too.
-        const Eigen::MatrixXd L2 = L + Eigen::MatrixXd::Identity(n, n);
-        EXPECT_FALSE(RRBT::dominates(S.data(), L2.data(), 1.0, S.data(), L.data(), 1.0, n, 0.5));
-        EXPECT_TRUE(RRBT::dominates(S.data(), L.data(), 1.0, S.data(), L2.data(), 1.0, n, 0.0));
+        EXPECT_TRUE(RRBT::dominates(pS.data(), pL.data(), 1.0, pS.data(), pL.data(), 1.0, n, 0.0));
+        // Lambda is compared too (L2 = L + I).
+        EXPECT_FALSE(RRBT::dominates(pS.data(), pL2.data(), 1.0, pS.data(), pL.data(), 1.0, n, 0.5));
+        EXPECT_TRUE(RRBT::dominates(pS.data(), pL.data(), 1.0, pS.data(), pL2.data(), 1.0, n, 0.0));
     }
 }
 
@@ -377,8 +384,8 @@ TEST(RRBTPlanning, TinySceneBestPlanIsNoWorseThanAnySimplePathOfItsGraph)
         std::vector<double> start(belief::BeliefStateSpace::valueCount(problem.beliefSpace()->stateDim()));
         const unsigned n = problem.beliefSpace()->stateDim();
         Eigen::Map<Eigen::VectorXd>(start.data(), n) = scene.startMean;
-        Eigen::Map<Eigen::MatrixXd>(start.data() + n, n, n) = scene.startCovariance;
-        Eigen::Map<Eigen::MatrixXd>(start.data() + n + n * n, n, n).setZero();
+        belief::BeliefStateSpace::setSigma(start.data(), n, scene.startCovariance);
+        belief::BeliefStateSpace::setLambda(start.data(), n, Eigen::MatrixXd::Zero(n, n));
         BruteForce brute(problem, *rrbt);
         brute.search(0, start, 0.0);
         EXPECT_LE(rrbt->bestCost(), brute.best + 1e-9)

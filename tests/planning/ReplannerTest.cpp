@@ -45,7 +45,7 @@ using Values = std::vector<double>;
 Values valuesOf(const ompl::base::State *s, unsigned n)
 {
     const double *v = s->as<belief::BeliefStateSpace::StateType>()->values;
-    return Values(v, v + n + 2 * n * n);
+    return Values(v, v + belief::BeliefStateSpace::beliefValueCount(n));
 }
 
 /// Every edge of the planner's tree, re-propagated step by step from its source vertex with the
@@ -66,8 +66,8 @@ std::size_t expectTreeValidIn(const BeliefProblem &problem, const io::Scene &wor
     {
         risk::WorkspaceBelief b;
         b.mean = Eigen::Map<const Eigen::VectorXd>(x.data(), d);
-        const Eigen::Map<const Eigen::MatrixXd> sigma(x.data() + n, n, n), lambda(x.data() + n + n * n, n, n);
-        b.P = (sigma + lambda).topLeftCorner(d, d);
+        b.P = (belief::BeliefStateSpace::sigmaOf(x.data(), n) + belief::BeliefStateSpace::lambdaOf(x.data(), n))
+                  .topLeftCorner(d, d);
         return checker.collisionBound(b);
     };
 
@@ -106,7 +106,7 @@ void expectStartsAt(const Plan &plan, const ompl::base::State *belief, unsigned 
     ASSERT_FALSE(plan.states.empty());
     const Values b = valuesOf(belief, n);
     EXPECT_TRUE(plan.states.front().mean.isApprox(Eigen::Map<const Eigen::VectorXd>(b.data(), n), 1e-12));
-    EXPECT_TRUE(plan.states.front().sigma.isApprox(Eigen::Map<const Eigen::MatrixXd>(b.data() + n, n, n), 1e-12));
+    EXPECT_TRUE(plan.states.front().sigma.isApprox(belief::BeliefStateSpace::sigmaOf(b.data(), n), 1e-12));
 }
 
 class ReplannerTest : public ::testing::Test

@@ -23,19 +23,24 @@ TEST(ChanceGoal, NonFiniteOrNonSpdBeliefIsNeverInTheGoal)
     auto reset = [&]()
     {
         s->mean()[0] = s->mean()[1] = 0.0;
-        double *S = s->sigma(2), *L = s->lambda(2);
-        for (int i = 0; i < 4; ++i)
-            S[i] = L[i] = 0.0;
-        S[0] = S[3] = 0.01;
+        s->setSigma(2, 0.01 * Eigen::Matrix2d::Identity());
+        s->setLambda(2, Eigen::Matrix2d::Zero());
     };
+    using Space = belief::BeliefStateSpace;
+    const int sigma00 = static_cast<int>(Space::sigmaOffset(2) + belief::packedSymmetricIndex(0, 0));
+    const int sigma01 = static_cast<int>(Space::sigmaOffset(2) + belief::packedSymmetricIndex(0, 1));
+    const int lambda00 = static_cast<int>(Space::lambdaOffset(2) + belief::packedSymmetricIndex(0, 0));
     reset();
     double distance = -1.0;
     EXPECT_TRUE(goal.isSatisfied(state, &distance)) << "control: a small belief at the goal's centre";
     EXPECT_EQ(distance, 0.0);
     const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
-    const std::vector<std::pair<const char *, std::pair<int, double>>> edits{
-        {"NaN mean", {0, nan}},       {"infinite mean", {1, inf}},       {"NaN variance", {2, nan}},
-        {"NaN covariance", {3, nan}}, {"negative variance", {2, -0.01}}, {"infinite Lambda", {2 + 4, inf}}};
+    const std::vector<std::pair<const char *, std::pair<int, double>>> edits{{"NaN mean", {0, nan}},
+                                                                             {"infinite mean", {1, inf}},
+                                                                             {"NaN variance", {sigma00, nan}},
+                                                                             {"NaN covariance", {sigma01, nan}},
+                                                                             {"negative variance", {sigma00, -0.01}},
+                                                                             {"infinite Lambda", {lambda00, inf}}};
     for (const auto &[what, edit] : edits)
     {
         reset();

@@ -25,15 +25,15 @@ planning::Plan straightPlan(const planning::BeliefProblem &problem, const Eigen:
     ompl::base::State *state = space->allocState();
     auto *b = state->as<belief::BeliefStateSpace::StateType>();
     Eigen::Map<Eigen::VectorXd>(b->mean(), n) = s.startMean;
-    Eigen::Map<Eigen::MatrixXd>(b->sigma(n), n, n) = s.startCovariance;
+    b->setSigma(n, s.startCovariance);
     planning::Plan plan;
     auto record = [&](unsigned step, bool measured)
     {
         planning::PlanState ps;
         ps.step = step;
         ps.mean = Eigen::Map<const Eigen::VectorXd>(b->mean(), n);
-        ps.sigma = Eigen::Map<const Eigen::MatrixXd>(b->sigma(n), n, n);
-        ps.lambda = Eigen::Map<const Eigen::MatrixXd>(b->lambda(n), n, n);
+        ps.sigma = b->sigma(n);
+        ps.lambda = b->lambda(n);
         ps.collisionBound = problem.validityChecker()->collisionBound(state);
         ps.measured = measured;
         ps.missBound = b->missHere(n);

@@ -12,10 +12,49 @@
 
 namespace gbt::belief
 {
+/// \brief Number of values of an n x n symmetric matrix stored packed: n (n + 1) / 2.
+constexpr unsigned packedSymmetricCount(unsigned n)
+{
+    return n * (n + 1) / 2;
+}
+
+/// \brief Position of entry (r, c) (and (c, r)) of a symmetric matrix in its packed storage: the
+/// upper triangle column by column (LAPACK's 'U' packed order: (0,0), (0,1), (1,1), (0,2), ...).
+constexpr unsigned packedSymmetricIndex(unsigned r, unsigned c)
+{
+    return r <= c ? r + c * (c + 1) / 2 : c + r * (r + 1) / 2;
+}
+
+/// \brief Writes the symmetric matrix stored packed in \a packed (packedSymmetricIndex() order) into
+/// \a M, which must already be n x n (fixed or dynamic size; both triangles are written).
+template <class Derived> void unpackSymmetric(const double *packed, const Eigen::MatrixBase<Derived> &M)
+{
+    auto &out = const_cast<Eigen::MatrixBase<Derived> &>(M); // Eigen's idiom for an output expression
+    const Eigen::Index n = out.rows();
+    for (Eigen::Index c = 0, k = 0; c < n; ++c)
+    {
+        for (Eigen::Index r = 0; r < c; ++r, ++k)
+            out(r, c) = out(c, r) = packed[k];
+        out(c, c) = packed[k++];
+    }
+}
+
+/// \brief Stores the upper triangle of the square matrix \a M packed into \a packed
+/// (packedSymmetricCount(n) values in packedSymmetricIndex() order). M is meant to be symmetric:
+/// its strict lower triangle is not read.
+template <class Derived> void packSymmetric(const Eigen::MatrixBase<Derived> &M, double *packed)
+{
+    const Eigen::Index n = M.rows();
+    for (Eigen::Index c = 0, k = 0; c < n; ++c)
+        for (Eigen::Index r = 0; r <= c; ++r, ++k)
+            packed[k] = M(r, c);
+}
+
 /// \brief Belief space for an n-dimensional state: each state holds the nominal mean x_nominal
-/// (n), the estimation-error covariance Sigma (n x n) and the estimate spread Lambda (n x n),
-/// all in the state frame, contiguous and column-major. The first d mean entries are the
-/// workspace position (d = workspace dimension). Bounds apply to the mean only.
+/// (n), the estimation-error covariance Sigma and the estimate spread Lambda (both symmetric
+/// n x n, each stored packed: its upper triangle column by column, n (n + 1) / 2 values in
+/// packedSymmetricIndex() order), all in the state frame and contiguous. The first d mean entries
+/// are the workspace position (d = workspace dimension). Bounds apply to the mean only.
 /// Distances use a BeliefMetric on (mean, Sigma + Lambda).
 ///
 /// After the belief come two numbers of missed-measurement accounting (model::BeliefPropagator):
@@ -23,11 +62,15 @@ namespace gbt::belief
 /// step of the branch was missed (charged to this step's chance constraint), and missHere, the
 /// bound for the measurement counted on at this step itself (charged from the next step on).
 /// Both are 0 for samples and fresh states.
+///
+/// The raw layout (mean | Sigma packed | Lambda packed | missCharge | missHere) is also that of the
+/// arrays of model::BeliefPropagator::step() and advance(); read and write the covariances through
+/// the accessors below (sigmaOf(), setSigma(), ...), which also work on such raw arrays.
 class BeliefStateSpace : public ompl::base::StateSpace
 {
 public:
-    /// \brief A belief: mean, Sigma and Lambda in one array of n + 2 n^2 doubles, then the two
-    /// miss-accounting numbers (valueCount(n) doubles in all).
+    /// \brief A belief: mean, Sigma and Lambda (packed) in one array of beliefValueCount(n) =
+    /// n + n (n + 1) doubles, then the two miss-accounting numbers (valueCount(n) doubles in all).
     class StateType : public ompl::base::State
     {
     public:
@@ -37,14 +80,28 @@ public:
         double *mean() { return values; }
         /// \brief Nominal mean (n values).
         const double *mean() const { return values; }
-        /// \brief Sigma, column-major n x n, placed after the mean.
-        double *sigma(unsigned n) { return values + n; }
-        /// \brief Sigma, column-major n x n, placed after the mean.
-        const double *sigma(unsigned n) const { return values + n; }
-        /// \brief Lambda, column-major n x n, placed after Sigma.
-        double *lambda(unsigned n) { return values + n + n * n; }
-        /// \brief Lambda, column-major n x n, placed after Sigma.
-        const double *lambda(unsigned n) const { return values + n + n * n; }
+        /// \brief Sigma packed (packedSymmetricCount(n) values), placed after the mean.
+        double *sigmaPacked(unsigned n) { return values + sigmaOffset(n); }
+        /// \brief Sigma packed (packedSymmetricCount(n) values), placed after the mean.
+        const double *sigmaPacked(unsigned n) const { return values + sigmaOffset(n); }
+        /// \brief Lambda packed (packedSymmetricCount(n) values), placed after Sigma.
+        double *lambdaPacked(unsigned n) { return values + lambdaOffset(n); }
+        /// \brief Lambda packed (packedSymmetricCount(n) values), placed after Sigma.
+        const double *lambdaPacked(unsigned n) const { return values + lambdaOffset(n); }
+        /// \brief Sigma as a full n x n matrix.
+        Eigen::MatrixXd sigma(unsigned n) const { return sigmaOf(values, n); }
+        /// \brief Lambda as a full n x n matrix.
+        Eigen::MatrixXd lambda(unsigned n) const { return lambdaOf(values, n); }
+        /// \brief Stores the symmetric n x n matrix \a S as Sigma (its upper triangle, packed).
+        template <class Derived> void setSigma(unsigned n, const Eigen::MatrixBase<Derived> &S)
+        {
+            BeliefStateSpace::setSigma(values, n, S);
+        }
+        /// \brief Stores the symmetric n x n matrix \a L as Lambda (its upper triangle, packed).
+        template <class Derived> void setLambda(unsigned n, const Eigen::MatrixBase<Derived> &L)
+        {
+            BeliefStateSpace::setLambda(values, n, L);
+        }
         /// \brief Bound on P(a measurement counted on before this step was missed), after Lambda.
         double &missCharge(unsigned n) { return values[beliefValueCount(n)]; }
         /// \brief Bound on P(a measurement counted on before this step was missed), after Lambda.
@@ -55,10 +112,54 @@ public:
         double missHere(unsigned n) const { return values[beliefValueCount(n) + 1]; }
     };
 
-    /// \brief n + 2 n^2: the values of mean, Sigma and Lambda.
-    static constexpr unsigned beliefValueCount(unsigned n) { return n + 2 * n * n; }
+    /// \brief n: where packed Sigma starts in the values.
+    static constexpr unsigned sigmaOffset(unsigned n) { return n; }
+    /// \brief n + n (n + 1) / 2: where packed Lambda starts in the values.
+    static constexpr unsigned lambdaOffset(unsigned n) { return n + packedSymmetricCount(n); }
+    /// \brief n + n (n + 1): the values of mean, Sigma and Lambda.
+    static constexpr unsigned beliefValueCount(unsigned n) { return n + 2 * packedSymmetricCount(n); }
     /// \brief beliefValueCount(n) + 2: every value of a state (the miss accounting included).
     static constexpr unsigned valueCount(unsigned n) { return beliefValueCount(n) + 2; }
+
+    /// \brief Sigma of the raw belief \a values (StateType layout) as a full n x n matrix.
+    static Eigen::MatrixXd sigmaOf(const double *values, unsigned n)
+    {
+        Eigen::MatrixXd S(n, n);
+        unpackSymmetric(values + sigmaOffset(n), S);
+        return S;
+    }
+    /// \brief Lambda of the raw belief \a values (StateType layout) as a full n x n matrix.
+    static Eigen::MatrixXd lambdaOf(const double *values, unsigned n)
+    {
+        Eigen::MatrixXd L(n, n);
+        unpackSymmetric(values + lambdaOffset(n), L);
+        return L;
+    }
+    /// \brief Stores the symmetric n x n matrix \a S as Sigma of the raw belief \a values.
+    template <class Derived> static void setSigma(double *values, unsigned n, const Eigen::MatrixBase<Derived> &S)
+    {
+        checkSquare(S.rows(), S.cols(), n);
+        packSymmetric(S, values + sigmaOffset(n));
+    }
+    /// \brief Stores the symmetric n x n matrix \a L as Lambda of the raw belief \a values.
+    template <class Derived> static void setLambda(double *values, unsigned n, const Eigen::MatrixBase<Derived> &L)
+    {
+        checkSquare(L.rows(), L.cols(), n);
+        packSymmetric(L, values + lambdaOffset(n));
+    }
+    /// \brief Writes Sigma + Lambda of the raw belief \a values into P (n x n, column-major, both
+    /// triangles).
+    static void totalCovariance(const double *values, unsigned n, double *P)
+    {
+        const double *S = values + sigmaOffset(n), *L = values + lambdaOffset(n);
+        for (unsigned c = 0, k = 0; c < n; ++c)
+        {
+            for (unsigned r = 0; r < c; ++r, ++k)
+                P[r + c * n] = P[c + r * n] = S[k] + L[k];
+            P[c + c * n] = S[k] + L[k];
+            ++k;
+        }
+    }
 
     /// \brief A space for n-dimensional states whose first \a workspaceDim entries are positions.
     /// \throws std::invalid_argument if n is 0 or above kMaxStateDim or workspaceDim > n.
@@ -81,8 +182,11 @@ public:
     /// \brief The covariance sampling options.
     const CovarianceSamplingOptions &getCovarianceSampling() const { return sampling_; }
 
-    /// \brief Writes Sigma + Lambda of \a state into P (n x n column-major).
-    void totalCovariance(const ompl::base::State *state, double *P) const;
+    /// \brief Writes Sigma + Lambda of \a state into P (n x n column-major, both triangles).
+    void totalCovariance(const ompl::base::State *state, double *P) const
+    {
+        totalCovariance(state->as<StateType>()->values, n_, P);
+    }
 
     /// \brief Length of the metric's lower-bound key (BeliefMetric::keyDim; 0: no key).
     unsigned keyDim() const { return metric_->keyDim(n_); }
@@ -142,7 +246,8 @@ public:
     ompl::base::State *allocState() const override;
     /// \brief Frees a state from allocState().
     void freeState(ompl::base::State *state) const override;
-    /// \brief Address of value i (mean, then Sigma, then Lambda; nullptr for the miss accounting).
+    /// \brief Address of value i (the mean, then packed Sigma, then packed Lambda: i below
+    /// beliefValueCount(n); nullptr for the miss accounting and beyond).
     double *getValueAddressAtIndex(ompl::base::State *state, unsigned int index) const override;
     /// \brief Prints mean, Sigma and Lambda.
     void printState(const ompl::base::State *state, std::ostream &out) const override;
@@ -154,6 +259,9 @@ public:
     void setup() override;
 
 private:
+    /// \throws std::invalid_argument unless rows = cols = n.
+    static void checkSquare(Eigen::Index rows, Eigen::Index cols, unsigned n);
+
     unsigned n_;
     unsigned d_;
     BeliefMetricPtr metric_;

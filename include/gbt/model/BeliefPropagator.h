@@ -84,8 +84,8 @@ public:
     bool segmentBlocked(const double *from, const double *to) const;
     /// \brief One step on raw arrays: (mean, Sigma, Lambda) in \a in, control u, written to \a out
     /// (may alias \a in); BeliefStateSpace::beliefValueCount(n) values each, layout as
-    /// BeliefStateSpace::StateType. The miss accounting is neither read nor written; if \a report
-    /// is set it receives the step's measurement and its miss bound.
+    /// BeliefStateSpace::StateType (Sigma and Lambda packed). The miss accounting is neither read nor written; if \a
+    /// report is set it receives the step's measurement and its miss bound.
     void step(const double *in, const double *u, double *out, StepReport *report = nullptr) const;
     /// \brief step() on whole states (BeliefStateSpace::valueCount(n) values, \a out may alias
     /// \a in), with the miss accounting carried forward (see the class comment).

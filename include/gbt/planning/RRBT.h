@@ -180,7 +180,8 @@ public:
     bool steer(const double *from, const double *to, Edge &edge) const;
 
     /// \brief Epsilon-dominance: a dominates b iff cost_a <= cost_b, Sigma_a <= Sigma_b + eps I and
-    /// Lambda_a <= Lambda_b + eps I in the Loewner order (n x n column-major, state frame).
+    /// Lambda_a <= Lambda_b + eps I in the Loewner order (symmetric n x n, state frame, each packed as
+    /// in belief::BeliefStateSpace: belief::packSymmetric()).
     static bool dominates(const double *sigmaA, const double *lambdaA, double costA, const double *sigmaB,
                           const double *lambdaB, double costB, unsigned n, double eps);
 
