@@ -18,6 +18,7 @@
 #include <ompl/control/spaces/RealVectorControlSpace.h>
 #include <ompl/tools/config/SelfConfig.h>
 #include <ompl/util/Exception.h>
+#include <typeinfo>
 
 namespace gbt::planning
 {
@@ -185,8 +186,11 @@ void BeliefSST::setup()
             space, pruningRadius_ > 0.0 ? 4.0 * pruningRadius_ : 1.0);
     if (allMotions_.empty())
     {
-        const auto *cspace = dynamic_cast<const ompl::control::RealVectorControlSpace *>(siC_->getControlSpace().get());
-        inlineControlDim_ = cspace != nullptr ? cspace->getDimension() : 0;
+        // Only OMPL's RealVectorControlSpace itself: a derived space may allocate other controls.
+        const ompl::control::ControlSpace *cspace = siC_->getControlSpace().get();
+        inlineControlDim_ = typeid(*cspace) == typeid(ompl::control::RealVectorControlSpace)
+                                ? cspace->as<ompl::control::RealVectorControlSpace>()->getDimension()
+                                : 0;
     }
     if (pdef_ && pdef_->hasOptimizationObjective())
         opt_ = pdef_->getOptimizationObjective();
