@@ -108,11 +108,9 @@ void BeliefPropagator::stepFixed(const double *in, const double *u, double *out,
     }
 
     Eigen::Map<Eigen::Matrix<double, N, 1>>(out, n) = xNext;
-    // Symmetric to the last bit, so the packed upper triangle keeps every value.
-    const MatNN sigmaOut = 0.5 * (sigmaNext + sigmaNext.transpose());
-    const MatNN lambdaOut = 0.5 * (lambdaNext + lambdaNext.transpose());
-    belief::packSymmetric(sigmaOut, out + belief::BeliefStateSpace::sigmaOffset(n_));
-    belief::packSymmetric(lambdaOut, out + belief::BeliefStateSpace::lambdaOffset(n_));
+    // Packed as their symmetric parts (M + M^T) / 2, which removes the round-off asymmetry.
+    belief::packSymmetric(sigmaNext, out + belief::BeliefStateSpace::sigmaOffset(n_));
+    belief::packSymmetric(lambdaNext, out + belief::BeliefStateSpace::lambdaOffset(n_));
 }
 
 void BeliefPropagator::step(const double *in, const double *u, double *out, StepReport *report) const

@@ -126,9 +126,8 @@ BeliefProblem::BeliefProblem(problem::ProblemDescription description) : descript
     ompl::base::ScopedState<> start(space_);
     auto *s = start->as<belief::BeliefStateSpace::StateType>();
     Eigen::Map<Eigen::VectorXd>(s->mean(), n) = description_.startMean;
-    // The scene accepts a start covariance symmetric to 1e-9; the state stores one triangle.
-    const Eigen::MatrixXd &S0 = description_.startCovariance;
-    s->setSigma(n, 0.5 * (S0 + S0.transpose()));
+    // The scene accepts a start covariance symmetric to 1e-9: the state keeps its symmetric part.
+    s->setSigma(n, description_.startCovariance);
     s->setLambda(n, Eigen::MatrixXd::Zero(n, n));
     if (!space_->satisfiesBounds(start.get()))
         throw SetupError("start.mean", "outside the state bounds");

@@ -280,11 +280,7 @@ void BeliefSST::makePointBelief(ompl::base::State *sample) const
 double BeliefSST::sigmaTrace(const ompl::base::State *state) const
 {
     const unsigned n = si_->getStateSpace()->as<belief::BeliefStateSpace>()->stateDim();
-    const double *S = state->as<belief::BeliefStateSpace::StateType>()->sigmaPacked(n);
-    double t = 0.0;
-    for (unsigned i = 0; i < n; ++i)
-        t += S[belief::packedSymmetricIndex(i, i)];
-    return t;
+    return belief::packedTrace(state->as<belief::BeliefStateSpace::StateType>()->sigmaPacked(n), n);
 }
 
 bool BeliefSST::dominates(const Motion *a, const Motion *b) const
@@ -296,6 +292,8 @@ bool BeliefSST::dominates(const Motion *a, const Motion *b) const
 void BeliefSST::addActive(Motion *m)
 {
     const unsigned n = si_->getStateSpace()->as<belief::BeliefStateSpace>()->stateDim();
+    // tr Sigma, then Lambda's diagonal added one by one (not tr Sigma + tr Lambda: the selection
+    // compares these sums, and this order is the one the planner's trees were measured with).
     const double *L = m->state->as<belief::BeliefStateSpace::StateType>()->lambdaPacked(n);
     m->totalTrace = sigmaTrace(m->state);
     for (unsigned i = 0; i < n; ++i)

@@ -361,6 +361,25 @@ TEST(BeliefStateSpaceTest, PackedCovariancesRoundTripExactly)
     }
 }
 
+TEST(BeliefStateSpaceTest, PackingKeepsTheSymmetricPartOfANearlySymmetricMatrix)
+{
+    // A covariance symmetric only up to round-off (a propagated or a given one) is stored as
+    // (S + S^T) / 2, not as one of its triangles; its trace is the packed trace.
+    std::mt19937 gen(121);
+    const unsigned n = 4;
+    auto space = makeSpace(n, 2);
+    StateHolder h(space);
+    auto *s = h.state->as<StateType>();
+    MatrixXd S = randomSpd(gen, n, 0.1, 10.0);
+    S(0, 3) += 1e-9;
+    S(2, 1) -= 1e-9;
+    const MatrixXd half = 0.5 * (S + S.transpose());
+    s->setSigma(n, S);
+    EXPECT_EQ(s->sigma(n), half);
+    EXPECT_NE(s->sigma(n), S);
+    EXPECT_DOUBLE_EQ(gbt::belief::packedTrace(s->sigmaPacked(n), n), S.trace());
+}
+
 TEST(BeliefStateSpaceTest, CopyAndEqualStates)
 {
     std::mt19937 gen(101);

@@ -39,15 +39,25 @@ template <class Derived> void unpackSymmetric(const double *packed, const Eigen:
     }
 }
 
-/// \brief Stores the upper triangle of the square matrix \a M packed into \a packed
-/// (packedSymmetricCount(n) values in packedSymmetricIndex() order). M is meant to be symmetric:
-/// its strict lower triangle is not read.
+/// \brief Stores the symmetric part (M + M^T) / 2 of the square matrix \a M packed into \a packed
+/// (packedSymmetricCount(n) values in packedSymmetricIndex() order). A symmetric M is stored
+/// exactly; a matrix symmetric only up to round-off (a propagated or a given covariance) keeps the
+/// mean of its two triangles rather than one of them.
 template <class Derived> void packSymmetric(const Eigen::MatrixBase<Derived> &M, double *packed)
 {
     const Eigen::Index n = M.rows();
     for (Eigen::Index c = 0, k = 0; c < n; ++c)
         for (Eigen::Index r = 0; r <= c; ++r, ++k)
-            packed[k] = M(r, c);
+            packed[k] = 0.5 * (M(r, c) + M(c, r));
+}
+
+/// \brief Trace of the n x n symmetric matrix stored packed in \a packed.
+inline double packedTrace(const double *packed, unsigned n)
+{
+    double t = 0.0;
+    for (unsigned i = 0; i < n; ++i)
+        t += packed[packedSymmetricIndex(i, i)];
+    return t;
 }
 
 /// \brief Belief space for an n-dimensional state: each state holds the nominal mean x_nominal
@@ -92,12 +102,12 @@ public:
         Eigen::MatrixXd sigma(unsigned n) const { return sigmaOf(values, n); }
         /// \brief Lambda as a full n x n matrix.
         Eigen::MatrixXd lambda(unsigned n) const { return lambdaOf(values, n); }
-        /// \brief Stores the symmetric n x n matrix \a S as Sigma (its upper triangle, packed).
+        /// \brief Stores the n x n matrix \a S as Sigma (its symmetric part, packed).
         template <class Derived> void setSigma(unsigned n, const Eigen::MatrixBase<Derived> &S)
         {
             BeliefStateSpace::setSigma(values, n, S);
         }
-        /// \brief Stores the symmetric n x n matrix \a L as Lambda (its upper triangle, packed).
+        /// \brief Stores the n x n matrix \a L as Lambda (its symmetric part, packed).
         template <class Derived> void setLambda(unsigned n, const Eigen::MatrixBase<Derived> &L)
         {
             BeliefStateSpace::setLambda(values, n, L);
@@ -135,13 +145,13 @@ public:
         unpackSymmetric(values + lambdaOffset(n), L);
         return L;
     }
-    /// \brief Stores the symmetric n x n matrix \a S as Sigma of the raw belief \a values.
+    /// \brief Stores the n x n matrix \a S as Sigma (its symmetric part) of the raw belief \a values.
     template <class Derived> static void setSigma(double *values, unsigned n, const Eigen::MatrixBase<Derived> &S)
     {
         checkSquare(S.rows(), S.cols(), n);
         packSymmetric(S, values + sigmaOffset(n));
     }
-    /// \brief Stores the symmetric n x n matrix \a L as Lambda of the raw belief \a values.
+    /// \brief Stores the n x n matrix \a L as Lambda (its symmetric part) of the raw belief \a values.
     template <class Derived> static void setLambda(double *values, unsigned n, const Eigen::MatrixBase<Derived> &L)
     {
         checkSquare(L.rows(), L.cols(), n);
