@@ -52,11 +52,20 @@ target_link_libraries(gbt
 target_compile_options(gbt PRIVATE -Wall -Wextra -Wpedantic)
 gbt_precompile_headers(gbt)
 
-file(GLOB GBT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/apps/bench/*.cpp)
+# The study harness of `gbt bench` (apps/bench: the study file, runs.csv and the reports) is a
+# library of its own, so that the tests reach its statistics without running studies.
+file(GLOB GBT_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/bench/*.cpp)
+add_library(gbt_study STATIC ${GBT_BENCH_SOURCES})
+target_include_directories(gbt_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/apps)
+target_link_libraries(gbt_study PUBLIC gbt PRIVATE yaml-cpp)
+target_compile_options(gbt_study PRIVATE -Wall -Wextra)
+gbt_precompile_headers(gbt_study)
+
+file(GLOB GBT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
 add_executable(gbt_cli ${GBT_CLI_SOURCES})
 set_target_properties(gbt_cli PROPERTIES OUTPUT_NAME gbt)
 target_include_directories(gbt_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/apps)
-target_link_libraries(gbt_cli PRIVATE gbt CLI11::CLI11 yaml-cpp)
+target_link_libraries(gbt_cli PRIVATE gbt gbt_study CLI11::CLI11 yaml-cpp)
 target_compile_options(gbt_cli PRIVATE -Wall -Wextra)
 gbt_precompile_headers(gbt_cli)
 

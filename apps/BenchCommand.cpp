@@ -11,6 +11,7 @@
 #include "CliSupport.h"
 #include "Commands.h"
 
+#include "bench/Statistics.h"
 #include "bench/Study.h"
 
 #include "gbt/io/Scene.h"
@@ -183,8 +184,8 @@ bench::RunResult failedRun(const std::string &status)
     _exit(code);
 }
 
-/// Writes every output of a study to \a dir.
-void writeOutputs(const std::string &dir, const bench::Study &study, std::vector<bench::RunResult> results)
+/// Writes every output of a study to \a dir; unless \a quiet, prints the study's speed-ups (stdout).
+void writeOutputs(const std::string &dir, const bench::Study &study, std::vector<bench::RunResult> results, bool quiet)
 {
     std::sort(results.begin(), results.end(),
               [](const bench::RunResult &a, const bench::RunResult &b) { return a.index < b.index; });
@@ -206,6 +207,9 @@ void writeOutputs(const std::string &dir, const bench::Study &study, std::vector
     for (const std::string &w : written)
         std::cerr << ' ' << w;
     std::cerr << '\n';
+    if (!quiet)
+        for (const bench::SpeedUp &s : bench::speedUps(study, results))
+            std::cout << bench::speedUpLine(s) << '\n';
 }
 
 std::pair<unsigned, unsigned> parseShard(const std::string &text)
@@ -273,7 +277,7 @@ int runMerge(const BenchArgs &args)
     std::cerr << "gbt: merged " << results.size() << " of " << total << " runs from " << args.merge.size()
               << " directories" << (duplicates ? " (" + std::to_string(duplicates) + " duplicates ignored)" : "")
               << '\n';
-    writeOutputs(args.outDir, *study, results);
+    writeOutputs(args.outDir, *study, results, args.quiet);
     return results.size() == total ? kSolved : kFailure;
 }
 
@@ -443,7 +447,7 @@ int runBench(const BenchArgs &args)
         }
         results.push_back(r);
     }
-    writeOutputs(args.outDir, study, results);
+    writeOutputs(args.outDir, study, results, args.quiet);
     if (badInput)
         return kBadInput;
     return failed ? kFailure : kSolved;
@@ -465,7 +469,7 @@ Command addBenchCommand(CLI::App &app)
     args->timeOption = bench->add_option("--time", args->time, "Override the study's time limit per run (s, > 0)");
     bench->add_option("--merge", args->merge, "Merge these study output directories into --out-dir instead of running")
         ->expected(1, -1);
-    bench->add_flag("-q,--quiet", args->quiet, "No per-run progress lines");
+    bench->add_flag("-q,--quiet", args->quiet, "No per-run progress lines, no speed-up lines at the end");
     return {bench, [args] { return runBench(*args); }};
 }
 } // namespace gbt::cli

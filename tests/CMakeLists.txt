@@ -5,7 +5,7 @@ list(FILTER GBT_TEST_SOURCES EXCLUDE REGEX ".*/support/.*")
 file(GLOB GBT_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_executable(gbt_tests ${GBT_TEST_SOURCES} ${GBT_TEST_SUPPORT})
 target_include_directories(gbt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gbt_tests PRIVATE gbt GTest::gtest GTest::gtest_main yaml-cpp nlohmann_json::nlohmann_json
+target_link_libraries(gbt_tests PRIVATE gbt gbt_study GTest::gtest GTest::gtest_main yaml-cpp nlohmann_json::nlohmann_json
   assimp::assimp)
 target_compile_definitions(gbt_tests PRIVATE
   GBT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -16,6 +16,26 @@ namespace gbt::cli::bench
 namespace
 {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// The "Speed-up" section of table.md (Study::ratios), if the study asks for one.
+void writeSpeedUps(std::ostream &o, const Study &study, const std::vector<RunResult> &results)
+{
+    if (study.ratios.empty())
+        return;
+    const std::string limit = timeLabel(study.time);
+    o << "\n## Speed-up\n\nMedian time to the first solution of the baseline over that of the configuration, "
+         "from the runs of this study. An unsolved run has no solution within the "
+      << limit << " s limit: its time counts as more than " << limit
+      << " s, so a median that takes in an unsolved run is a lower bound (> m), and the speed-up is then a lower "
+         "bound (≥) if it is the baseline's median, an upper bound (≤) if it is the configuration's.\n\n"
+         "| Scene | Baseline | Configuration | Baseline: solved | Baseline: median time 1st (s) | "
+         "Configuration: solved | Configuration: median time 1st (s) | Speed-up |\n"
+         "|---|---|---|---:|---:|---:|---:|---:|\n";
+    for (const SpeedUp &s : speedUps(study, results))
+        o << "| " << s.scene << " | " << s.baseline << " | " << s.config << " | " << solvedCount(s.base) << " | "
+          << medianText(s.base) << " | " << solvedCount(s.other) << " | " << medianText(s.other) << " | "
+          << ratioText(s) << " |\n";
+}
 } // namespace
 
 void writeTable(const std::string &path, const Study &study, const std::vector<RunResult> &results)
@@ -95,6 +115,7 @@ void writeTable(const std::string &path, const Study &study, const std::vector<R
             o << '\n';
         }
     }
+    writeSpeedUps(o, study, results);
     writeFile(path, o.str());
 }
 

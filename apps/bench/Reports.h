@@ -13,7 +13,8 @@ namespace gbt::cli::bench
 /// \brief Writes the Table I shaped Markdown table(s): one per scene group, rows = configurations,
 /// columns = per scene: solved runs, time to first solution, cost of the first solution and
 /// cost at the time limit (mean +- standard error over solved runs; within 10 % of the column's
-/// best in bold).
+/// best in bold); then, if the study has ratios, the "Speed-up" section: per ratio and scene the
+/// solved runs and median times to the first solution of both configurations and their ratio.
 void writeTable(const std::string &path, const Study &study, const std::vector<RunResult> &results);
 /// \brief Writes the cost-vs-p_bias table (the paper's Fig. 3) if some planner and metric appear
 /// with two or more p_bias values; returns whether it wrote one.

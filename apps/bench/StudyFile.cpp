@@ -52,6 +52,61 @@ void checkKeys(const YAML::Node &map, const std::set<std::string> &allowed, cons
             throw io::SceneError(origin, prefix.empty() ? k : prefix + "." + k, "unknown key");
     }
 }
+
+/// The names of \a items (by \a name) separated by ", ", for "known: ..." in errors.
+template <typename T, typename Name> std::string nameList(const std::vector<T> &items, Name name)
+{
+    std::string out;
+    for (const T &item : items)
+        out += (out.empty() ? "" : ", ") + name(item);
+    return out;
+}
+
+/// Parses the study's `ratios` (if \a node is defined) against its scenes and configurations.
+void parseRatios(const YAML::Node &node, const std::string &origin, Study &study)
+{
+    if (!node)
+        return;
+    if (!node.IsSequence())
+        throw io::SceneError(origin, "ratios", "expected a list of maps with scene, baseline, config");
+    for (std::size_t i = 0; i < node.size(); ++i)
+    {
+        const std::string key = "ratios[" + std::to_string(i) + "]";
+        const YAML::Node n = node[i];
+        if (!n.IsMap())
+            throw io::SceneError(origin, key, "expected a map with scene, baseline, config");
+        checkKeys(n, {"scene", "baseline", "config"}, origin, key);
+        StudyRatio ratio;
+        if (n["scene"])
+        {
+            ratio.scene = scalar<std::string>(n["scene"], origin, key + ".scene", "a scene name");
+            const bool known = std::any_of(study.scenes.begin(), study.scenes.end(),
+                                           [&](const StudyScene &s) { return s.name == ratio.scene; });
+            if (!known)
+                throw io::SceneError(origin, key + ".scene",
+                                     "unknown scene '" + ratio.scene + "' (scenes: " +
+                                         nameList(study.scenes, [](const StudyScene &s) { return s.name; }) + ")");
+        }
+        const std::pair<const char *, std::string *> labels[] = {{"baseline", &ratio.baseline},
+                                                                 {"config", &ratio.config}};
+        for (const auto &[field, label] : labels)
+        {
+            const std::string k = key + "." + field;
+            if (!n[field])
+                throw io::SceneError(origin, k, "missing (a configuration label)");
+            *label = scalar<std::string>(n[field], origin, k, "a configuration label");
+            const bool known = std::any_of(study.configs.begin(), study.configs.end(),
+                                           [&](const StudyConfig &c) { return c.label == *label; });
+            if (!known)
+                throw io::SceneError(origin, k,
+                                     "unknown configuration label '" + *label + "' (labels: " +
+                                         nameList(study.configs, [](const StudyConfig &c) { return c.label; }) + ")");
+        }
+        if (ratio.baseline == ratio.config)
+            throw io::SceneError(origin, key + ".config", "the same configuration as the baseline");
+        study.ratios.push_back(ratio);
+    }
+}
 } // namespace
 
 void normaliseCostTimes(Study &study)
@@ -79,10 +134,10 @@ Study parseStudy(const std::string &yamlText, const std::string &origin, const s
     }
     if (!root.IsMap())
         throw io::SceneError(origin, "", "a study file is a YAML map");
-    checkKeys(
-        root,
-        {"name", "time", "runs", "first_seed", "max_iterations", "cost_times", "progress_period", "scenes", "configs"},
-        origin, "");
+    checkKeys(root,
+              {"name", "time", "runs", "first_seed", "max_iterations", "cost_times", "progress_period", "scenes",
+               "configs", "ratios"},
+              origin, "");
     Study study;
     if (root["name"])
         study.name = scalar<std::string>(root["name"], origin, "name", "a string");
@@ -239,6 +294,7 @@ Study parseStudy(const std::string &yamlText, const std::string &origin, const s
             study.configs.push_back(e);
         }
     }
+    parseRatios(root["ratios"], origin, study);
     return study;
 }
 
@@ -287,6 +343,16 @@ std::string emitStudy(const Study &study)
             out << YAML::EndMap;
         }
         out << YAML::EndMap;
+    }
+    out << YAML::EndSeq;
+    out << YAML::Key << "ratios" << YAML::Value << YAML::BeginSeq;
+    for (const StudyRatio &r : study.ratios)
+    {
+        out << YAML::BeginMap;
+        if (!r.scene.empty())
+            out << YAML::Key << "scene" << YAML::Value << r.scene;
+        out << YAML::Key << "baseline" << YAML::Value << r.baseline << YAML::Key << "config" << YAML::Value << r.config
+            << YAML::EndMap;
     }
     out << YAML::EndSeq << YAML::EndMap;
     return std::string(out.c_str()) + "\n";

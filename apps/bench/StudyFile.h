@@ -36,6 +36,18 @@ struct StudyConfig
     std::vector<std::pair<std::string, std::string>> params;
 };
 
+/// \brief A speed-up to report: the median time to the first solution of a baseline configuration
+/// over that of another configuration, on one scene or on every scene.
+struct StudyRatio
+{
+    /// \brief Scene name (StudyScene::name); empty: every scene of the study.
+    std::string scene;
+    /// \brief Label of the baseline configuration (the numerator).
+    std::string baseline;
+    /// \brief Label of the configuration compared with it (the denominator).
+    std::string config;
+};
+
 /// \brief A study: every scene x configuration x seed is one independent run.
 struct Study
 {
@@ -60,6 +72,8 @@ struct Study
     /// \brief The planner configurations (a list of p_bias values in the file expands to one
     /// configuration per value).
     std::vector<StudyConfig> configs;
+    /// \brief The speed-ups reported in table.md and at the end of the study, in file order.
+    std::vector<StudyRatio> ratios;
 };
 
 /// \brief Parses a study from YAML text; \a origin names it in errors, \a baseDir resolves

@@ -257,7 +257,9 @@ TEST(BenchCommandTest, TwoRunStudyWritesCsvTableAndOmplLogThatParseBack)
 {
     const fs::path dir = testDir("full");
     const fs::path out = dir / "out";
-    const CliResult r = runCli("bench " + writeStudy(dir).string() + " --out-dir " + out.string() + " --threads 2");
+    const std::string ratios = "ratios:\n  - {baseline: B-RRT (l2), config: \"B-SST (W2, 0.2 p_bias)\"}\n";
+    const CliResult r =
+        runCli("bench " + writeStudy(dir, ratios).string() + " --out-dir " + out.string() + " --threads 2");
     ASSERT_EQ(r.code, 0) << r.output;
 
     // runs.csv: one row per scene x configuration x seed, every field of its type.
@@ -294,12 +296,23 @@ TEST(BenchCommandTest, TwoRunStudyWritesCsvTableAndOmplLogThatParseBack)
     EXPECT_EQ(seeds["B-SST (W2, 0.2 p_bias)"], (std::set<std::string>{"5", "6"}));
     EXPECT_EQ(seeds["B-RRT (l2)"], (std::set<std::string>{"5", "6"}));
 
-    // table.md: a header, a separator and one row per configuration, with as many cells each.
-    std::vector<std::vector<std::string>> table;
+    // table.md: a header, a separator and one row per configuration, with as many cells each; then
+    // the speed-up section with the solved runs of both configurations.
+    std::vector<std::vector<std::string>> table, speedUp;
+    bool inSpeedUp = false;
     for (const std::string &line : lines(out / "table.md"))
-        if (line.rfind("|", 0) == 0)
-            table.push_back(split(line, "|"));
+        if (line == "## Speed-up")
+            inSpeedUp = true;
+        else if (line.rfind("|", 0) == 0)
+            (inSpeedUp ? speedUp : table).push_back(split(line, "|"));
     ASSERT_EQ(table.size(), 4u);
+    ASSERT_EQ(speedUp.size(), 3u);
+    EXPECT_EQ(speedUp[2][1], " env1_open ");
+    EXPECT_EQ(speedUp[2][2], " B-RRT (l2) ");
+    EXPECT_EQ(speedUp[2][4], " " + std::to_string(solved["B-RRT (l2)"]) + "/2 ");
+    EXPECT_EQ(speedUp[2][6], " " + std::to_string(solved["B-SST (W2, 0.2 p_bias)"]) + "/2 ");
+    EXPECT_NE(r.output.find("speed-up env1_open: B-RRT (l2) / B-SST (W2, 0.2 p_bias) = "), std::string::npos)
+        << r.output;
     for (const auto &cells : table)
         EXPECT_EQ(cells.size(), 1u + 1u + 4u + 1u); // leading and trailing empties, label, 4 per scene
     EXPECT_NE(table[0][2].find("env1_open: solved"), std::string::npos);
@@ -381,6 +394,9 @@ TEST(BenchCommandTest, BadStudyExitsWithTwoNamingTheKey)
         {"  - {planner: sst, colour: red}\n", "configs[2].colour"},
         {"  - {planner: rrt, params: {no_such_param: 1}}\n", "configs[2].params: planner"},
         {"  - {planner: rrt, params: [goal_bias]}\n", "configs[2].params"},
+        {"ratios:\n  - {baseline: RRBT, config: B-RRT (l2)}\n", "ratios[0].baseline: unknown configuration label"},
+        {"ratios:\n  - {scene: env2_narrow_passage, baseline: B-RRT (l2), config: \"B-SST (W2, 0.2 p_bias)\"}\n",
+         "ratios[0].scene: unknown scene"},
     };
     for (const auto &[extra, key] : cases)
     {
