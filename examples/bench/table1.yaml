@@ -7,9 +7,9 @@
 # or GNU parallel
 #   parallel gbt bench examples/bench/table1.yaml --shard {}/8 --out-dir table1-{} ::: $(seq 0 7)
 # then combine: gbt bench --merge table1-* --out-dir table1
-# Needs the planner "rrbt" and the scenes unicycle_env{1,2,3}.yaml (system.model:
-# linearized_unicycle), which come with the RRBT and unicycle work; until then the harness stops
-# with exit code 2 naming configs[0].planner or the missing scene file.
+# The baseline is RRBT (planner rrbt); the unicycle scenes are unicycle_env{1,2,3}.yaml
+# (system.model: linearized_unicycle). table.md's Speed-up section gives RRBT's median time to the
+# first solution over that of belief-SST (W2, 0.2 p_bias) on env2_narrow_passage (ratios below).
 name: table1
 time: 10
 runs: 100
@@ -31,3 +31,5 @@ configs:
   - {label: B-SST (l2), planner: sst, metric: euclidean, p_bias: 0.0}
   - {label: B-SST (W2), planner: sst, metric: wasserstein, p_bias: 0.0}
   - {label: "B-SST (W2, 0.2 p_bias)", planner: sst, metric: wasserstein, p_bias: 0.2}
+ratios:
+  - {scene: env2_narrow_passage, baseline: RRBT, config: "B-SST (W2, 0.2 p_bias)"}

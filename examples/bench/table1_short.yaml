@@ -18,3 +18,6 @@ scenes:
 configs:
   - {label: RRBT, planner: rrbt, metric: wasserstein}
   - {label: "B-SST (W2, 0.2 p_bias)", planner: sst, metric: wasserstein, p_bias: 0.2}
+# RRBT's median time to the first solution over belief-SST's, on every scene (no scene given).
+ratios:
+  - {baseline: RRBT, config: "B-SST (W2, 0.2 p_bias)"}
