@@ -15,3 +15,6 @@ scenes:
 configs:
   - {label: RRBT, planner: rrbt, metric: wasserstein}
   - {label: "B-SST (W2, 0.2 p_bias)", planner: sst, metric: wasserstein, p_bias: 0.2}
+# RRBT over belief-SST on every scene (table.md: Speed-up).
+ratios:
+  - {baseline: RRBT, config: "B-SST (W2, 0.2 p_bias)"}
