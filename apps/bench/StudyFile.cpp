@@ -89,8 +89,11 @@ void parseRatios(const YAML::Node &node, const std::string &origin, Study &study
         }
         const std::pair<const char *, std::string *> labels[] = {{"baseline", &ratio.baseline},
                                                                  {"config", &ratio.config}};
-        for (const auto &[field, label] : labels)
+        for (const auto &entry : labels)
         {
+            // Not a structured binding: C++17 lambdas (clang) cannot capture one.
+            const char *field = entry.first;
+            std::string *const label = entry.second;
             const std::string k = key + "." + field;
             if (!n[field])
                 throw io::SceneError(origin, k, "missing (a configuration label)");
