@@ -152,6 +152,24 @@ bool BeliefPropagator::segmentBlocked(const double *from, const double *to) cons
     return segmentWorld_ && segmentWorld_->segmentHits(from, to);
 }
 
+void BeliefPropagator::positionCrossCovariance(const double *from, double *cross) const
+{
+    const unsigned n = n_;
+    const double *S = from + belief::BeliefStateSpace::sigmaOffset(n);
+    const double *L = from + belief::BeliefStateSpace::lambdaOffset(n);
+    for (unsigned c = 0; c < d_; ++c)
+        for (unsigned r = 0; r < d_; ++r)
+        {
+            double v = 0.0;
+            for (unsigned k = 0; k < n; ++k)
+            {
+                const unsigned i = belief::packedSymmetricIndex(k, c);
+                v += system_.A(r, k) * S[i] + closedLoop_(r, k) * L[i];
+            }
+            cross[r + c * d_] = v;
+        }
+}
+
 void BeliefPropagator::propagate(const ompl::base::State *state, const ompl::control::Control *control, double duration,
                                  ompl::base::State *result) const
 {
@@ -159,14 +177,16 @@ void BeliefPropagator::propagate(const ompl::base::State *state, const ompl::con
     auto *to = result->as<belief::BeliefStateSpace::StateType>();
     const double *u = control->as<ompl::control::RealVectorControlSpace::ControlType>()->values;
     const long steps = std::max(1L, std::lround(duration / system_.dt));
-    double previous[3];
+    const unsigned values = belief::BeliefStateSpace::valueCount(n_);
+    double previous[belief::BeliefStateSpace::valueCount(belief::kMaxStateDim)];
     for (long k = 0; k < steps; ++k)
     {
         const double *in = k == 0 ? from->values : to->values;
-        if (segmentWorld_)
-            std::copy(in, in + d_, previous);
+        if (segmentWorld_ || segmentTest_)
+            std::copy(in, in + values, previous);
         advance(in, u, to->values);
-        if (segmentWorld_ && segmentWorld_->segmentHits(previous, to->values))
+        if ((segmentWorld_ && segmentWorld_->segmentHits(previous, to->values)) ||
+            (segmentTest_ && !segmentTest_(previous, to->values)))
         {
             std::fill(to->values, to->values + n_, std::numeric_limits<double>::quiet_NaN());
             return;

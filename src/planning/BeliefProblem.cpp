@@ -119,6 +119,16 @@ BeliefProblem::BeliefProblem(problem::ProblemDescription description) : descript
         throw SetupError("system.min_speed", e.what());
     }
     si_->setStateValidityChecker(checker_);
+    // Between the steps, for OMPL's planners (which propagate one step at a time and check the
+    // states only): the segment bound of every step (docs/math.md, "Between time steps"). Raw
+    // pointers: si_ owns both, and the propagator does not outlive si_'s use of it.
+    propagator_->setSegmentTest(
+        [checker = checker_.get(), propagator = propagator_.get()](const double *from, const double *to)
+        {
+            double cross[9];
+            propagator->positionCrossCovariance(from, cross);
+            return checker->isSegmentValid(from, to, cross);
+        });
     si_->setup();
 
     goal_ = std::make_shared<risk::ChanceGoal>(si_, description_.goal, 1.0 - description_.chance.pSafe);

@@ -67,10 +67,24 @@ EdgeResult EdgePropagator::run(const ompl::base::State *from, const ompl::contro
         // A blocked step fails without consulting the validity checker (as the NaN mean that
         // model::BeliefPropagator::propagate() leaves on such a step fails its bounds check).
         step.valid = !step.blocked && si_->isValid(next_);
-        if (riskChecker_ != nullptr && (Replay || (pathRisk_ && step.valid)))
-            step.collisionBound = riskChecker_->collisionBound(next_);
-        if (pathRisk_ && step.valid)
-            step.valid = result.risk + step.collisionBound + riskChecker_->missCharge(next_) <= budget;
+        if (riskChecker_ != nullptr && (Replay || step.valid))
+        {
+            // The step's motion: the bound covers the segment from the previous position, so it
+            // is the step's bound (risk::BeliefValidityChecker's class comment).
+            double cross[9];
+            propagator_->positionCrossCovariance(x, cross);
+            const double charge = riskChecker_->missCharge(next_);
+            if (Replay || pathRisk_)
+            {
+                step.collisionBound = riskChecker_->segmentBound(x, y, cross);
+                step.valid = step.valid && step.collisionBound + charge <= budget &&
+                             (!pathRisk_ || result.risk + step.collisionBound + charge <= budget);
+            }
+            else
+            {
+                step.valid = riskChecker_->isSegmentValid(x, y, cross);
+            }
+        }
         if (!Replay && !step.valid)
         {
             result.complete = false;

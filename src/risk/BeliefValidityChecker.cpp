@@ -9,14 +9,19 @@ namespace gbt::risk
 {
 WorkspaceBelief workspaceMarginal(const ompl::base::State *state, unsigned n, unsigned d)
 {
-    const auto *s = state->as<belief::BeliefStateSpace::StateType>();
+    return workspaceMarginal(state->as<belief::BeliefStateSpace::StateType>()->values, n, d);
+}
+
+WorkspaceBelief workspaceMarginal(const double *values, unsigned n, unsigned d)
+{
     WorkspaceBelief b;
     b.mean.resize(d);
     b.P.resize(d, d);
-    const double *S = s->sigmaPacked(n), *L = s->lambdaPacked(n);
+    const double *S = values + belief::BeliefStateSpace::sigmaOffset(n);
+    const double *L = values + belief::BeliefStateSpace::lambdaOffset(n);
     for (unsigned c = 0; c < d; ++c)
     {
-        b.mean[c] = s->mean()[c];
+        b.mean[c] = values[c];
         for (unsigned r = 0; r < d; ++r)
         {
             const unsigned k = belief::packedSymmetricIndex(r, c);
@@ -75,6 +80,30 @@ void BeliefValidityChecker::setMinSpeed(double vMin)
     if (vMin > 0.0 && n_ < 2 * d_)
         throw std::invalid_argument("BeliefValidityChecker: a minimum speed needs velocity states (n >= 2d)");
     minSpeed_ = vMin;
+}
+
+WorkspaceSegment BeliefValidityChecker::workspaceSegment(const double *from, const double *to,
+                                                         const double *cross) const
+{
+    WorkspaceSegment segment{workspaceMarginal(from, n_, d_), workspaceMarginal(to, n_, d_), {}};
+    segment.cross = Eigen::Map<const Eigen::MatrixXd>(cross, d_, d_);
+    return segment;
+}
+
+double BeliefValidityChecker::segmentBound(const double *from, const double *to, const double *cross) const
+{
+    if (!segmentCheck_)
+        return checker_->collisionBound(workspaceMarginal(to, n_, d_));
+    return checker_->segmentBound(workspaceSegment(from, to, cross));
+}
+
+bool BeliefValidityChecker::isSegmentValid(const double *from, const double *to, const double *cross) const
+{
+    if (!segmentCheck_)
+        return true;
+    const double charge = to[belief::BeliefStateSpace::beliefValueCount(n_)]; // missCharge (StateType layout)
+    return charge <= checker_->delta() &&
+           checker_->segmentWithinBudget(workspaceSegment(from, to, cross), checker_->delta() - charge);
 }
 
 double BeliefValidityChecker::collisionBound(const ompl::base::State *state) const

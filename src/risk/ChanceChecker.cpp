@@ -2,6 +2,7 @@
 
 #include "gbt/risk/Checkers.h"
 #include "gbt/risk/EllipsoidChecker.h"
+#include "gbt/risk/Gaussian.h"
 #include "gbt/util/Names.h"
 
 #include <Eigen/Cholesky>
@@ -123,6 +124,86 @@ double ChanceChecker::minStandardisedMargin(std::size_t j, const WorkspaceBelief
     }
     // A degenerate direction (var = 0) gives t = +-inf, i.e. probability 1 or 0 for the face.
     return best.any ? SmallestMargin::value(best.margin, best.var) : std::numeric_limits<double>::infinity();
+}
+
+bool ChanceChecker::isValidSegment(const WorkspaceSegment &segment) const
+{
+    const unsigned d = obstacles_->dimension();
+    const auto n = static_cast<Eigen::Index>(d);
+    if (segment.cross.rows() != n || segment.cross.cols() != n)
+        throw std::invalid_argument("segment cross covariance of " + std::to_string(segment.cross.rows()) + " x " +
+                                    std::to_string(segment.cross.cols()) + " in a workspace of dimension " +
+                                    std::to_string(d));
+    return isValidBelief(segment.from, d) && isValidBelief(segment.to, d) && segment.cross.allFinite();
+}
+
+double ChanceChecker::segmentPartBound(std::size_t j, const WorkspaceSegment &segment) const
+{
+    const geometry::ObstacleSet &obs = *obstacles_;
+    const unsigned d = obs.dimension();
+    const double *mu1 = segment.from.mean.data(), *mu2 = segment.to.mean.data();
+    const double *P1 = segment.from.P.data(), *P2 = segment.to.P.data(), *C = segment.cross.data();
+    double best = 1.0;
+    for (std::size_t f = obs.faceBegin(j); f < obs.faceBegin(j + 1); ++f)
+    {
+        const double *a = obs.normal(f);
+        double am1 = 0.0, am2 = 0.0, v1 = 0.0, v2 = 0.0, c12 = 0.0;
+        for (unsigned r = 0; r < d; ++r)
+        {
+            am1 += a[r] * mu1[r];
+            am2 += a[r] * mu2[r];
+            double pa1 = 0.0, pa2 = 0.0, ca = 0.0;
+            for (unsigned c = 0; c < d; ++c)
+            {
+                pa1 += P1[r + c * d] * a[c];
+                pa2 += P2[r + c * d] * a[c];
+                ca += C[r + c * d] * a[c];
+            }
+            v1 += a[r] * pa1;
+            v2 += a[r] * pa2;
+            c12 += a[r] * ca;
+        }
+        const double b = obs.offset(f);
+        // A degenerate direction (variance 0) gives t = +-inf: probability 1 or 0 for that end.
+        const auto standardised = [](double margin, double var)
+        {
+            if (var > 0.0)
+                return margin / std::sqrt(var);
+            return margin >= 0.0 ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
+        };
+        const double t1 = standardised(b - am1, v1), t2 = standardised(b - am2, v2);
+        // The face's value lies in [max(Phi1, Phi2), Phi1 + Phi2]: skip the bivariate where even
+        // the lower end cannot improve on the best face so far.
+        if (!(std::max(normalCdf(t1), normalCdf(t2)) < best))
+            continue;
+        const double rho = v1 > 0.0 && v2 > 0.0 ? c12 / std::sqrt(v1 * v2) : 0.0;
+        best = std::min(best, normalUnionBound(t1, t2, std::clamp(rho, -1.0, 1.0)));
+    }
+    return best;
+}
+
+double ChanceChecker::segmentBound(const WorkspaceSegment &segment) const
+{
+    if (!isValidSegment(segment))
+        return 1.0;
+    double sum = 0.0;
+    for (std::size_t j = 0; j < obstacles_->size() && sum < 1.0; ++j)
+        sum += segmentPartBound(j, segment);
+    return std::min(1.0, sum);
+}
+
+bool ChanceChecker::segmentWithinBudget(const WorkspaceSegment &segment, double budget) const
+{
+    if (!isValidSegment(segment))
+        return false;
+    double sum = 0.0;
+    for (std::size_t j = 0; j < obstacles_->size(); ++j)
+    {
+        sum += segmentPartBound(j, segment);
+        if (!(sum <= budget))
+            return false;
+    }
+    return std::min(1.0, sum) <= budget;
 }
 
 const std::vector<CheckerInfo> &checkerRegistry()

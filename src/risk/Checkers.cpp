@@ -46,6 +46,27 @@ bool BlackmoreChecker::isSafe(const WorkspaceBelief &belief) const
     return true;
 }
 
+double BlackmoreChecker::segmentBound(const WorkspaceSegment &segment) const
+{
+    if (!isValidSegment(segment))
+        return 1.0;
+    double worst = 0.0;
+    for (std::size_t j = 0; j < obstacles_->size(); ++j)
+        worst = std::max(worst, segmentPartBound(j, segment));
+    return std::min(1.0, static_cast<double>(obstacles_->size()) * worst);
+}
+
+bool BlackmoreChecker::segmentWithinBudget(const WorkspaceSegment &segment, double budget) const
+{
+    if (!isValidSegment(segment))
+        return false;
+    const auto N = static_cast<double>(obstacles_->size());
+    for (std::size_t j = 0; j < obstacles_->size(); ++j)
+        if (!(N * segmentPartBound(j, segment) <= budget))
+            return false;
+    return true;
+}
+
 SumOfBoundsChecker::SumOfBoundsChecker(geometry::ObstacleSetPtr obstacles, double delta)
   : ChanceChecker(std::move(obstacles), delta)
 {
@@ -100,58 +121,99 @@ CulledSumOfBoundsChecker::CulledSumOfBoundsChecker(geometry::ObstacleSetPtr obst
     world_ = &obstacles_->world(); // built now, not in the first (possibly concurrent) check
 }
 
-double CulledSumOfBoundsChecker::nearSum(const WorkspaceBelief &belief, double k, double stopAbove,
-                                         std::size_t &count) const
+namespace
 {
-    const unsigned d = obstacles_->dimension();
-    double lo[3], hi[3];
-    for (unsigned r = 0; r < d; ++r)
+/// The box mu +- k sqrt(diag P) of one belief, in \a lo and \a hi (d values each).
+void beliefBox(const WorkspaceBelief &belief, double k, double *lo, double *hi)
+{
+    for (Eigen::Index r = 0; r < belief.mean.size(); ++r)
     {
         const double h = k * std::sqrt(std::max(0.0, belief.P(r, r)));
         lo[r] = belief.mean[r] - h;
         hi[r] = belief.mean[r] + h;
     }
+}
+} // namespace
+
+/// A culled query of one belief: its box and the part's single-face bound.
+struct CulledSumOfBoundsChecker::PointQuery
+{
+    static constexpr unsigned kEnds = 1;
+    const CulledSumOfBoundsChecker &checker;
+    const WorkspaceBelief &belief;
+    void box(double k, double *lo, double *hi) const { beliefBox(belief, k, lo, hi); }
+    double term(std::size_t j) const { return normalCdf(checker.minStandardisedMargin(j, belief)); }
+};
+
+/// A culled query of a step's segment: the box holding both ends' boxes and the part's segment bound.
+struct CulledSumOfBoundsChecker::SegmentQuery
+{
+    static constexpr unsigned kEnds = 2;
+    const CulledSumOfBoundsChecker &checker;
+    const WorkspaceSegment &segment;
+    void box(double k, double *lo, double *hi) const
+    {
+        double lo2[3], hi2[3];
+        beliefBox(segment.from, k, lo, hi);
+        beliefBox(segment.to, k, lo2, hi2);
+        for (Eigen::Index r = 0; r < segment.from.mean.size(); ++r)
+        {
+            lo[r] = std::min(lo[r], lo2[r]);
+            hi[r] = std::max(hi[r], hi2[r]);
+        }
+    }
+    double term(std::size_t j) const { return checker.segmentPartBound(j, segment); }
+};
+
+template <class Query>
+double CulledSumOfBoundsChecker::nearSum(const Query &query, double k, double stopAbove, std::size_t &count) const
+{
+    double lo[3], hi[3];
+    query.box(k, lo, hi);
     double sum = 0.0;
     count = 0;
     world_->forEachOverlap(lo, hi,
                            [&](std::size_t j)
                            {
-                               sum += normalCdf(minStandardisedMargin(j, belief));
+                               sum += query.term(j);
                                ++count;
                                return !(sum > stopAbove);
                            });
     return sum;
 }
 
-double CulledSumOfBoundsChecker::bound(const WorkspaceBelief &belief, double budget, bool decideOnly) const
+template <class Query> double CulledSumOfBoundsChecker::bound(const Query &query, double budget, bool decideOnly) const
 {
     // Stopping a sum once it exceeds the budget keeps the answer: the terms are non-negative and
     // the grown box's parts include the first box's, so every bound then exceeds the budget.
+    // Each end of the query outside its box is charged: kEnds times a belief's tail.
+    constexpr double ends = Query::kEnds;
     const std::size_t all = obstacles_->size();
     std::size_t count = 0;
-    const double s0 = nearSum(belief, k_, budget, count);
+    const double s0 = nearSum(query, k_, budget, count);
     if (s0 > budget || count == all)
         return s0;
-    const double b0 = tail0_ + s0;
+    const double tail0 = ends * tail0_;
+    const double b0 = tail0 + s0;
     if (decideOnly && b0 <= budget)
         return b0;
     const double target = 0.01 * s0;
-    if (tail0_ <= target)
+    if (tail0 <= target)
         return b0;
     auto level = ladder_.begin();
-    while (level + 1 != ladder_.end() && level->first > target)
+    while (level + 1 != ladder_.end() && ends * level->first > target)
         ++level;
     if (!(level->first < tail0_))
         return b0;
-    const double s1 = nearSum(belief, level->second, budget, count);
-    return std::min(b0, count == all ? s1 : level->first + s1);
+    const double s1 = nearSum(query, level->second, budget, count);
+    return std::min(b0, count == all ? s1 : ends * level->first + s1);
 }
 
 double CulledSumOfBoundsChecker::collisionBound(const WorkspaceBelief &belief) const
 {
     if (!isValidBelief(belief, obstacles_->dimension()))
         return 1.0;
-    return std::min(1.0, bound(belief, std::numeric_limits<double>::infinity(), false));
+    return std::min(1.0, bound(PointQuery{*this, belief}, std::numeric_limits<double>::infinity(), false));
 }
 
 bool CulledSumOfBoundsChecker::isSafe(const WorkspaceBelief &belief) const
@@ -163,7 +225,21 @@ bool CulledSumOfBoundsChecker::withinBudget(const WorkspaceBelief &belief, doubl
 {
     if (!isValidBelief(belief, obstacles_->dimension()))
         return false;
-    return std::min(1.0, bound(belief, budget, true)) <= budget;
+    return std::min(1.0, bound(PointQuery{*this, belief}, budget, true)) <= budget;
+}
+
+double CulledSumOfBoundsChecker::segmentBound(const WorkspaceSegment &segment) const
+{
+    if (!isValidSegment(segment))
+        return 1.0;
+    return std::min(1.0, bound(SegmentQuery{*this, segment}, std::numeric_limits<double>::infinity(), false));
+}
+
+bool CulledSumOfBoundsChecker::segmentWithinBudget(const WorkspaceSegment &segment, double budget) const
+{
+    if (!isValidSegment(segment))
+        return false;
+    return std::min(1.0, bound(SegmentQuery{*this, segment}, budget, true)) <= budget;
 }
 
 MonteCarloEstimate clopperPearson(std::size_t hits, std::size_t n, double confidence)

@@ -176,6 +176,7 @@ EllipsoidChecker::EllipsoidChecker(geometry::ObstacleSetPtr obstacles, double de
     if (!(options_.kTolerance > 0.0) || !(options_.minTail > 0.0 && options_.minTail < delta_) ||
         !(options_.slack >= 0.0))
         throw std::invalid_argument("EllipsoidChecker: need kTolerance > 0, 0 < minTail < Delta and slack >= 0");
+    segmentChecker_ = makeChecker("sum_of_bounds", obstacles_, delta_);
     const geometry::ObstacleSet &obs = *obstacles_;
     const unsigned d = obs.dimension();
     auto impl = std::make_unique<Impl>();
@@ -330,5 +331,14 @@ bool EllipsoidChecker::isSafe(const WorkspaceBelief &belief) const
         if (impl_->collides(o, q, kDelta_))
             return false;
     return true;
+}
+double EllipsoidChecker::segmentBound(const WorkspaceSegment &segment) const
+{
+    return segmentChecker_->segmentBound(segment);
+}
+
+bool EllipsoidChecker::segmentWithinBudget(const WorkspaceSegment &segment, double budget) const
+{
+    return segmentChecker_->segmentWithinBudget(segment, budget);
 }
 } // namespace gbt::risk

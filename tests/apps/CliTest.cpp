@@ -84,16 +84,32 @@ TEST(CliTest, UnknownPlannerExitsTwo)
     EXPECT_NE(r.output.find("planner"), std::string::npos) << r.output;
 }
 
-TEST(CliTest, NoSolutionInTimeExitsThree)
+TEST(CliTest, NoSolutionExitsThree)
 {
-    // 20 ms on the narrow passage: far too short to get through the gap.
-    const fs::path json = tempDir() / "none.json";
-    const Result r = runCli("plan " + scene("env2_narrow_passage") + " --time 0.02 -q --svg '' --out " + json.string());
+    // Infeasible by construction, so the outcome does not depend on the machine's speed: a wall
+    // spans the whole workspace between the start and the goal. An iteration limit ends the run.
+    const fs::path dir = tempDir();
+    const fs::path sceneFile = dir / "walled_off.yaml", json = dir / "none.json";
+    {
+        std::ofstream out(sceneFile);
+        out << "name: walled_off\n"
+               "workspace: {bounds: [[0, 20], [0, 10]]}\n"
+               "system: {model: single_integrator, dt: 0.1, process_noise: 0.01, feedback_gain: 7.0,\n"
+               "         control_bounds: [-5, 5], steps: [1, 10]}\n"
+               "obstacles:\n"
+               "  - {box: {min: [9, -1], max: [11, 11]}}\n"
+               "start: {mean: [2, 5], covariance: 0.01}\n"
+               "goal: {ball: {center: [18, 5], radius: 1.5}}\n"
+               "chance: {p_safe: 0.95}\n";
+    }
+    const Result r = runCli("plan " + sceneFile.string() + " --iterations 2000 --time 600 --seed 1 -q --svg '' --out " +
+                            json.string());
     EXPECT_EQ(r.code, 3) << r.output;
     std::ifstream in(json);
     const auto j = nlohmann::json::parse(in);
     EXPECT_FALSE(j.at("solved").get<bool>());
     EXPECT_NE(j.at("status"), "exact");
+    EXPECT_EQ(j.at("iterations").get<long>(), 2000);
 }
 
 TEST(CliTest, BadOptionExitsTwo)

@@ -64,7 +64,12 @@ void expectPlanSatisfiesChanceConstraints(const BeliefProblem &problem, const io
     belief::BeliefStateSpace::setLambda(x.data(), n, Eigen::MatrixXd::Zero(n, n));
     std::size_t k = 0;
     double length = 0.0;
-    auto checkStep = [&](const PlanState &s)
+    const model::LinearSystem &sys = problem.propagator()->system();
+    const Eigen::MatrixXd F = sys.A - sys.B * sys.K;
+    // Each state's bound: the start's belief alone; every later step's, the bound of the segment
+    // from the previous position (docs/math.md, "Between time steps"), recomputed here from the
+    // cross covariance Cov(x_k, x_{k-1}) = A Sigma_{k-1} + (A - B K) Lambda_{k-1}.
+    auto checkStep = [&](const PlanState &s, const PlanState *previous)
     {
         EXPECT_TRUE(s.mean.isApprox(Eigen::Map<const Eigen::VectorXd>(x.data(), n), 1e-9)) << "step " << k;
         for (unsigned i = 0; i < n; ++i)
@@ -77,10 +82,22 @@ void expectPlanSatisfiesChanceConstraints(const BeliefProblem &problem, const io
         risk::WorkspaceBelief b;
         b.mean = s.mean.head(d);
         b.P = (s.sigma + s.lambda).topLeftCorner(d, d);
-        EXPECT_LE(fresh.collisionBound(b), delta) << "step " << s.step;
-        EXPECT_NEAR(fresh.collisionBound(b), s.collisionBound, 1e-12);
+        EXPECT_LE(fresh.collisionBound(b) + s.missCharge, delta * (1.0 + 1e-12)) << "step " << s.step;
+        if (previous == nullptr)
+        {
+            EXPECT_NEAR(fresh.collisionBound(b), s.collisionBound, 1e-12);
+            return;
+        }
+        risk::WorkspaceSegment segment;
+        segment.from.mean = previous->mean.head(d);
+        segment.from.P = (previous->sigma + previous->lambda).topLeftCorner(d, d);
+        segment.to = b;
+        segment.cross = (sys.A * previous->sigma + F * previous->lambda).topLeftCorner(d, d);
+        const double bound = fresh.segmentBound(segment);
+        EXPECT_LE(bound + s.missCharge, delta * (1.0 + 1e-12)) << "step " << s.step;
+        EXPECT_NEAR(bound, s.collisionBound, 1e-9 * std::max(bound, 1e-12)) << "step " << s.step;
     };
-    checkStep(plan.states[0]);
+    checkStep(plan.states[0], nullptr);
     for (const auto &c : plan.controls)
         for (unsigned j = 0; j < c.steps; ++j)
         {
@@ -90,7 +107,8 @@ void expectPlanSatisfiesChanceConstraints(const BeliefProblem &problem, const io
                 (Eigen::Map<const Eigen::VectorXd>(next.data(), d) - Eigen::Map<const Eigen::VectorXd>(x.data(), d))
                     .norm();
             x.swap(next);
-            checkStep(plan.states[++k]);
+            ++k;
+            checkStep(plan.states[k], &plan.states[k - 1]);
         }
     EXPECT_NEAR(length, plan.cost, 1e-9 * std::max(1.0, length));
 
@@ -168,9 +186,10 @@ INSTANTIATE_TEST_SUITE_P(MeshWorlds, SolvesEnvironment,
 // Localize-then-pass: the window can be passed only after a GPS fix deep enough for the 3-sigma
 // measurement margin. Seeds 2 and 4 need about 6 000 and 7 000 iterations with the certain
 // selection's point target (certain_point, the default; 6 000 and 16 000 since certain_goal and
-// goal_stop are on by default); without it neither solves in 45 000.
+// goal_stop are on by default; seed 2 needs up to 15 000 since every step bounds its segment);
+// without it neither solves in 45 000.
 INSTANTIATE_TEST_SUITE_P(LocalizeThenPass, SolvesEnvironment,
-                         ::testing::Values(PlanRun{"uav3d_window", "sst", 10000, 2},
+                         ::testing::Values(PlanRun{"uav3d_window", "sst", 15000, 2},
                                            PlanRun{"uav3d_window", "sst", 20000, 4}),
                          [](const auto &info) { return info.param.scene + "_seed" + std::to_string(info.param.seed); });
 

@@ -6,6 +6,7 @@
 #include "gbt/io/Scene.h"
 #include "gbt/io/SceneProblem.h"
 #include "gbt/planning/BeliefProblem.h"
+#include "gbt/risk/BeliefValidityChecker.h"
 #include "gbt/risk/Checkers.h"
 
 #include <Eigen/Eigenvalues>
@@ -72,7 +73,10 @@ void expectEveryStepSafe(const BeliefProblem &problem, const io::Scene &scene, c
     for (const auto &o : scene.obstacles)
         for (const auto &p : io::obstacleParts(o))
             parts.push_back(p.inflated(scene.robotRadius));
-    const risk::SumOfBoundsChecker fresh(std::make_shared<geometry::ObstacleSet>(parts, d), delta);
+    // The planner's sum_of_bounds (culled in worlds of 16 parts or more), built anew from the parts.
+    const auto freshChecker =
+        risk::makeChecker("sum_of_bounds", std::make_shared<geometry::ObstacleSet>(parts, d), delta);
+    const risk::ChanceChecker &fresh = *freshChecker;
 
     std::vector<double> x(belief::BeliefStateSpace::valueCount(n)), next(x.size());
     Eigen::Map<Eigen::VectorXd>(x.data(), n) = scene.startMean;
@@ -80,6 +84,9 @@ void expectEveryStepSafe(const BeliefProblem &problem, const io::Scene &scene, c
     belief::BeliefStateSpace::setLambda(x.data(), n, Eigen::MatrixXd::Zero(n, n));
     std::size_t k = 0;
     double length = 0.0;
+    const model::LinearSystem &sys = problem.propagator()->system();
+    const Eigen::MatrixXd F = sys.A - sys.B * sys.K;
+    std::vector<double> previous(x.size());
     auto check = [&]()
     {
         ASSERT_LT(k, plan.states.size());
@@ -95,6 +102,17 @@ void expectEveryStepSafe(const BeliefProblem &problem, const io::Scene &scene, c
         b.P = (belief::BeliefStateSpace::sigmaOf(x.data(), n) + belief::BeliefStateSpace::lambdaOf(x.data(), n))
                   .topLeftCorner(d, d);
         EXPECT_LE(fresh.collisionBound(b), delta) << "step " << k;
+        if (k == 0)
+            return;
+        // The motion from the previous step (docs/math.md, "Between time steps").
+        risk::WorkspaceSegment segment;
+        segment.from = risk::workspaceMarginal(previous.data(), n, d);
+        segment.to = b;
+        segment.cross = (sys.A * belief::BeliefStateSpace::sigmaOf(previous.data(), n) +
+                         F * belief::BeliefStateSpace::lambdaOf(previous.data(), n))
+                            .topLeftCorner(d, d);
+        EXPECT_LE(fresh.segmentBound(segment), delta) << "step " << k;
+        EXPECT_NEAR(fresh.segmentBound(segment), s.collisionBound, 1e-9 * s.collisionBound + 1e-15) << "step " << k;
     };
     check();
     for (const auto &c : plan.controls)
@@ -107,6 +125,7 @@ void expectEveryStepSafe(const BeliefProblem &problem, const io::Scene &scene, c
         for (unsigned j = 0; j < c.steps; ++j)
         {
             problem.propagator()->advance(x.data(), c.u.data(), next.data());
+            previous = x;
             length +=
                 (Eigen::Map<const Eigen::VectorXd>(next.data(), d) - Eigen::Map<const Eigen::VectorXd>(x.data(), d))
                     .norm();
@@ -176,7 +195,11 @@ struct BruteForce
                 {
                     problem.propagator()->advance(x.data(), ctl.u.data(), next.data());
                     std::copy(next.begin(), next.end(), t->as<belief::BeliefStateSpace::StateType>()->values);
-                    ok = problem.validityChecker()->isValid(t);
+                    double cross[9];
+                    problem.propagator()->positionCrossCovariance(x.data(), cross);
+                    ok = problem.validityChecker()->isValid(t) &&
+                         !problem.propagator()->segmentBlocked(x.data(), next.data()) &&
+                         problem.validityChecker()->isSegmentValid(x.data(), next.data(), cross);
                     c += (Eigen::Map<const Eigen::VectorXd>(next.data(), d) -
                           Eigen::Map<const Eigen::VectorXd>(x.data(), d))
                              .norm();

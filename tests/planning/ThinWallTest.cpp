@@ -1,12 +1,12 @@
 // Thin walls: a wall much thinner than one propagation step's travel must never be jumped, neither
 // by a propagation (OMPL's propagateWhileValid, gbt's BeliefSST and RRBT), nor by a plan's
 // re-verification; every planner of the factory is run against it.
+#include "support/ThinWall.h"
 #include "gbt/geometry/CollisionWorld.h"
 #include "gbt/io/Scene.h"
 #include "gbt/io/SceneProblem.h"
 #include "gbt/planning/BeliefProblem.h"
 #include "gbt/planning/PlannerFactory.h"
-#include "support/ThinWall.h"
 
 #include <gtest/gtest.h>
 #include <ompl/base/PlannerData.h>
@@ -111,13 +111,14 @@ TEST_P(ThinWallPlanner, TreeStaysOnTheStartSide)
 
 TEST_P(ThinWallPlanner, WithoutTheSegmentTestTheTreeJumpsTheWall)
 {
-    // Control experiment: the same run with the segment test switched off crosses the wall, so
-    // the test above can fail.
+    // Control experiment: the same run with the segment tests switched off (the mean segment and
+    // the risk bound of the motion between the steps) crosses the wall, so the test above can fail.
     ompl::RNG::setSeed(1);
     io::Scene s = scene();
     s.planner.name = GetParam();
     BeliefProblem problem(io::problemDescription(s));
     problem.propagator()->setSegmentObstacles(nullptr);
+    problem.validityChecker()->setSegmentCheck(false);
     problem.solve(30.0, {}, 3000);
     ompl::base::PlannerData data(problem.spaceInformation());
     problem.planner()->getPlannerData(data);

@@ -4,6 +4,7 @@
 #include "support/MeshWorld.h"
 #include "support/Random.h"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <cmath>
 #include <functional>
@@ -140,6 +141,106 @@ public:
     }
 };
 
+struct SegmentCase
+{
+    ObstacleSetPtr obstacles;
+    WorkspaceSegment segment;
+};
+
+/// Random steps among 1-4 random parts: the earlier end N(mu, P1), the later end
+/// x2 = mu + v + M (x1 - mu) + w with M = I + a random orthogonal matrix times 0.25 and
+/// w ~ N(0, Q) (the law of a closed-loop step: P2 = M P1 M^T + Q, Cov(x2, x1) = M P1), a
+/// displacement v of up to 6 m per axis, so that many segments pass parts their ends avoid.
+std::vector<SegmentCase> randomSegmentCases(unsigned d, int count, unsigned seed)
+{
+    std::mt19937 rng(seed);
+    std::vector<SegmentCase> cases;
+    for (const Case &c : randomCases(d, count, seed))
+    {
+        SegmentCase k;
+        k.obstacles = c.obstacles;
+        k.segment.from = c.belief;
+        k.segment.from.P = test::randomSpd(rng, static_cast<int>(d), 0.01, 4.0);
+        const Eigen::MatrixXd M =
+            Eigen::MatrixXd::Identity(d, d) + 0.25 * test::randomOrthogonal(rng, static_cast<int>(d));
+        const Eigen::MatrixXd Q = test::randomSpd(rng, static_cast<int>(d), 0.001, 0.5);
+        k.segment.to.mean = c.belief.mean + test::randomVector(rng, static_cast<int>(d), -6.0, 6.0);
+        const Eigen::MatrixXd P1 = k.segment.from.P;
+        const Eigen::MatrixXd P2 = M * P1 * M.transpose() + Q;
+        k.segment.to.P = 0.5 * (P2 + P2.transpose());
+        k.segment.cross = M * P1;
+        cases.push_back(std::move(k));
+    }
+    return cases;
+}
+
+/// True if the segment [a, b] meets the convex part j = {a_i^T x <= b_i} (clipping the segment's
+/// parameter interval [0, 1] face by face).
+bool segmentMeetsPart(const ObstacleSet &obs, std::size_t j, const Eigen::VectorXd &a, const Eigen::VectorXd &b)
+{
+    double lo = 0.0, hi = 1.0;
+    for (std::size_t f = obs.faceBegin(j); f < obs.faceBegin(j + 1) && lo <= hi; ++f)
+    {
+        const Eigen::Map<const Eigen::VectorXd> n(obs.normal(f), obs.dimension());
+        const double at = n.dot(a), slope = n.dot(b - a), rhs = obs.offset(f) - at; // slope t <= rhs
+        if (slope > 0.0)
+            hi = std::min(hi, rhs / slope);
+        else if (slope < 0.0)
+            lo = std::max(lo, rhs / slope);
+        else if (rhs < 0.0)
+            return false;
+    }
+    return lo <= hi;
+}
+
+/// Monte Carlo reference of P(the segment between the two jointly Gaussian ends meets a part).
+MonteCarloEstimate segmentReference(const SegmentCase &c, std::size_t samples, double confidence, unsigned seed)
+{
+    const auto d = c.segment.from.mean.size();
+    Eigen::MatrixXd joint(2 * d, 2 * d);
+    joint << c.segment.from.P, c.segment.cross.transpose(), c.segment.cross, c.segment.to.P;
+    const Eigen::LLT<Eigen::MatrixXd> llt(joint);
+    EXPECT_EQ(llt.info(), Eigen::Success);
+    const Eigen::MatrixXd L = llt.matrixL();
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> normal;
+    std::size_t hits = 0;
+    Eigen::VectorXd z(2 * d);
+    for (std::size_t s = 0; s < samples; ++s)
+    {
+        for (Eigen::Index i = 0; i < 2 * d; ++i)
+            z[i] = normal(rng);
+        const Eigen::VectorXd x = L * z;
+        const Eigen::VectorXd a = c.segment.from.mean + x.head(d), b = c.segment.to.mean + x.tail(d);
+        for (std::size_t j = 0; j < c.obstacles->size(); ++j)
+            if (segmentMeetsPart(*c.obstacles, j, a, b))
+            {
+                ++hits;
+                break;
+            }
+    }
+    return clopperPearson(hits, samples, confidence);
+}
+
+/// Counts the segment cases whose bound lies below the reference's lower confidence limit
+/// (Bonferroni over the cases, as countUnsound()); \a hitCases receives the cases with a
+/// reference estimate above 1e-3 (where a bound can be caught).
+int countUnsoundSegments(const std::vector<SegmentCase> &cases, const std::function<double(const SegmentCase &)> &bound,
+                         int *hitCases = nullptr)
+{
+    const double confidence = 1.0 - kFamilyAlpha / static_cast<double>(cases.size());
+    int unsound = 0;
+    for (std::size_t i = 0; i < cases.size(); ++i)
+    {
+        const MonteCarloEstimate mc = segmentReference(cases[i], kReferenceSamples, confidence, 3000 + i);
+        if (hitCases != nullptr && mc.estimate > 1e-3)
+            ++*hitCases;
+        if (bound(cases[i]) < mc.lower)
+            ++unsound;
+    }
+    return unsound;
+}
+
 class CheckerSuite : public ::testing::TestWithParam<std::string>
 {
 protected:
@@ -158,6 +259,16 @@ protected:
             return makeChecker("sum_of_bounds", obstacles, delta, options);
         }
         return makeChecker(GetParam(), obstacles, delta, options);
+    }
+    /// No case's segment bound below its reference, and at least \a minHits cases near enough to a
+    /// part for an unsound bound to be caught.
+    void expectSoundSegments(const std::vector<SegmentCase> &cases, int minHits) const
+    {
+        int hit = 0;
+        EXPECT_EQ(countUnsoundSegments(
+                      cases, [this](const SegmentCase &c) { return make(c.obstacles)->segmentBound(c.segment); }, &hit),
+                  0);
+        EXPECT_GT(hit, minHits) << "too few cases near the parts to test anything";
     }
 };
 } // namespace
@@ -283,6 +394,61 @@ TEST_P(CheckerSuite, FarFromObstaclesIsSafe)
     EXPECT_LE(make(obs)->collisionBound(b), clopperPearson(0, 20000, 0.99).upper);
 }
 
+TEST_P(CheckerSuite, SegmentBoundIsSoundAgainstMonteCarlo2D)
+{
+    expectSoundSegments(randomSegmentCases(2, 120, 31), 20);
+}
+
+TEST_P(CheckerSuite, SegmentBoundIsSoundAgainstMonteCarlo3D)
+{
+    expectSoundSegments(randomSegmentCases(3, 80, 32), 10);
+}
+
+TEST_P(CheckerSuite, SegmentBoundCoversTheLaterEndAndAgreesWithItsBudgetTest)
+{
+    for (unsigned d : {2u, 3u})
+        for (const SegmentCase &c : randomSegmentCases(d, 60, 40 + d))
+        {
+            const auto checker = make(c.obstacles);
+            const double segment = checker->segmentBound(c.segment);
+            EXPECT_GE(segment, 0.0);
+            EXPECT_LE(segment, 1.0);
+            // The segment's face bounds are never below the later end's (the plain sums); the
+            // culled sums may charge different tails and the ellipsoid and Monte Carlo checkers
+            // bound the end another way, so for them only both being sound is asserted (above).
+            if (GetParam() == "sum_of_bounds" || GetParam() == "blackmore")
+                EXPECT_GE(segment, checker->collisionBound(c.segment.to) * (1.0 - 1e-9)) << d;
+            if (segment < 0.5)
+                for (double budget : {0.5 * segment, 2.0 * segment + 1e-12})
+                    EXPECT_EQ(checker->segmentWithinBudget(c.segment, budget), segment <= budget) << d << " " << budget;
+        }
+}
+
+TEST_P(CheckerSuite, NonFiniteSegmentIsUnsafe)
+{
+    const auto obstacles = std::make_shared<ObstacleSet>(
+        std::vector<ConvexPolytope>{ConvexPolytope::box(Eigen::Vector2d(1, 1), Eigen::Vector2d(2, 2))}, 2);
+    const auto checker = make(obstacles);
+    WorkspaceSegment s;
+    s.from.mean = WorkspaceVector::Constant(2, -5.0);
+    s.from.P = WorkspaceMatrix::Identity(2, 2) * 0.01;
+    s.to = s.from;
+    s.cross = s.from.P;
+    EXPECT_TRUE(checker->segmentWithinBudget(s, 0.05));
+    for (int what = 0; what < 3; ++what)
+    {
+        WorkspaceSegment bad = s;
+        if (what == 0)
+            bad.cross(0, 1) = std::numeric_limits<double>::quiet_NaN();
+        else if (what == 1)
+            bad.to.mean[0] = std::numeric_limits<double>::infinity();
+        else
+            bad.from.P(0, 0) = -1.0;
+        EXPECT_EQ(checker->segmentBound(bad), 1.0) << what;
+        EXPECT_FALSE(checker->segmentWithinBudget(bad, 0.05)) << what;
+    }
+}
+
 /// Every registered checker, plus the culled sum of bounds forced on the suite's small worlds.
 std::vector<std::string> suiteCheckers()
 {
@@ -337,6 +503,24 @@ TEST(CheckerSuiteControl, DiagonalOnlyIsUnsoundOnRandomCorrelatedCases)
 {
     auto makeDiag = [](const ObstacleSetPtr &o) { return std::make_shared<DiagonalOnlyChecker>(o, 0.05); };
     EXPECT_GT(countUnsound(randomCases(2, 150, 11), makeDiag), 0);
+}
+
+TEST(CheckerSuiteControl, PointBoundOfTheLaterEndIsCaughtAsUnsoundForSegments)
+{
+    // The per-step bound alone (the later end's belief) ignores the motion between the steps.
+    const auto cases = randomSegmentCases(2, 120, 31);
+    EXPECT_GT(
+        countUnsoundSegments(cases, [](const SegmentCase &c)
+                             { return makeChecker("sum_of_bounds", c.obstacles, 0.05)->collisionBound(c.segment.to); }),
+        0);
+    // So does the union bound of the two ends' beliefs: a segment can cross a part both ends avoid.
+    EXPECT_GT(countUnsoundSegments(cases,
+                                   [](const SegmentCase &c)
+                                   {
+                                       const auto k = makeChecker("sum_of_bounds", c.obstacles, 0.05);
+                                       return k->collisionBound(c.segment.from) + k->collisionBound(c.segment.to);
+                                   }),
+              0);
 }
 
 TEST(CheckerOrder, SumOfBoundsNeverMoreConservativeThanBlackmore)

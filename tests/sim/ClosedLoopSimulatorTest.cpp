@@ -84,8 +84,9 @@ TEST(ClosedLoopSimulatorTest, SmallMarginIsChargedForItsMisses)
     // step's bound plus its miss charge.
     io::Scene s = scene("env2_narrow_passage");
     s.measurementMargin = 2.0;
-    const planning::Plan p = plan(s, 1, 60000);
-    ASSERT_TRUE(p.exact) << "no exact plan with margin 2 in 60000 iterations";
+    // Seed 1 first solves after 60 000 - 100 000 iterations since steps bound their segments.
+    const planning::Plan p = plan(s, 1, 120000);
+    ASSERT_TRUE(p.exact) << "no exact plan with margin 2 in 120000 iterations";
     ASSERT_GT(p.missBound, 0.0) << "the plan counts on no measurement";
     SimulationOptions options;
     options.rollouts = 4000;

@@ -5,6 +5,7 @@
 #include "gbt/model/LinearSystem.h"
 #include "gbt/model/MeasurementModel.h"
 
+#include <functional>
 #include <memory>
 #include <ompl/control/SpaceInformation.h>
 #include <ompl/control/StatePropagator.h>
@@ -62,6 +63,11 @@ struct StepReport
 /// per step of dt, then the validity checker), so a step that crosses a part ends the propagation
 /// with a result whose mean is NaN: every BeliefStateSpace bounds check, and so
 /// risk::BeliefValidityChecker, rejects it, and the planners keep only the steps before.
+///
+/// The robot's motion between the steps: positionCrossCovariance() gives the covariance of two
+/// consecutive true positions, and a segment test set with setSegmentTest() (the planning layer's
+/// risk bound of the segment, risk::BeliefValidityChecker::isSegmentValid()) ends a propagation the
+/// same way where it refuses a step.
 class BeliefPropagator : public ompl::control::StatePropagator
 {
 public:
@@ -82,6 +88,17 @@ public:
     /// \brief True if the segment between the means (first d entries) of the raw states \a from and
     /// \a to meets a segment obstacle part (false without segment obstacles). Thread-safe.
     bool segmentBlocked(const double *from, const double *to) const;
+    /// \brief A test of a step's motion on raw states (from, to): true if admissible.
+    using SegmentTest = std::function<bool(const double *from, const double *to)>;
+    /// \brief Sets the test that propagate() applies to every step after the mean-segment test (an
+    /// empty function switches it off). Call during setup only (not concurrently with propagate()).
+    void setSegmentTest(SegmentTest test) { segmentTest_ = std::move(test); }
+    /// \brief Writes Cov(x_{k+1}, x_k) of the workspace positions (d x d, column-major, row r the
+    /// later position's axis r) for a step from the raw state \a from: the true state's deviation
+    /// from the nominal is x_{k+1} - xn_{k+1} = A (x_k - xn_k) - B K (xhat_k - xn_k) + w_k, and the
+    /// estimate's deviation (covariance Lambda) is uncorrelated with the estimation error (Sigma),
+    /// so the full cross covariance is A Sigma_k + (A - B K) Lambda_k (docs/math.md). Thread-safe.
+    void positionCrossCovariance(const double *from, double *cross) const;
     /// \brief One step on raw arrays: (mean, Sigma, Lambda) in \a in, control u, written to \a out
     /// (may alias \a in); BeliefStateSpace::beliefValueCount(n) values each, layout as
     /// BeliefStateSpace::StateType (Sigma and Lambda packed). The miss accounting is neither read nor written; if \a
@@ -105,6 +122,7 @@ private:
     LinearSystem system_;
     MeasurementModelPtr measurements_;
     std::shared_ptr<const geometry::CollisionWorld> segmentWorld_;
+    SegmentTest segmentTest_;
     Eigen::MatrixXd closedLoop_; // A - B K
     unsigned n_, m_, p_, d_;
 };

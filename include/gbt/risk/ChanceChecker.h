@@ -28,6 +28,20 @@ struct WorkspaceBelief
     WorkspaceMatrix P;
 };
 
+/// \brief The motion of one propagation step in W: the position marginals of the two consecutive
+/// steps and the cross covariance of the two positions. The robot moves on the straight segment
+/// between the two (true) positions; a step's bound covers the whole segment (docs/math.md,
+/// "Between time steps").
+struct WorkspaceSegment
+{
+    /// \brief The earlier step's position belief.
+    WorkspaceBelief from;
+    /// \brief The later step's position belief.
+    WorkspaceBelief to;
+    /// \brief Cov(x_to, x_from) in W (d x d; row r is the later position's axis r).
+    WorkspaceMatrix cross;
+};
+
 /// \brief True if a checker can bound \a belief: a finite mean and a finite covariance that is
 /// symmetric (to 1e-9 of its largest variance) and positive definite. Every checker reports any
 /// other belief as certainly colliding (bound 1, unsafe), whatever the obstacles.
@@ -54,6 +68,15 @@ public:
     /// \brief True if collisionBound(belief) <= \a budget (the chance constraint with a budget other
     /// than Delta, e.g. what a missed-measurement charge leaves). Default: computes the bound.
     virtual bool withinBudget(const WorkspaceBelief &belief, double budget) const;
+    /// \brief An upper bound on P(the straight segment between the two true positions meets an
+    /// obstacle part), 1 if either end is not isValidBelief() or the cross covariance is not finite.
+    /// The segment contains its later end, so this also bounds P(x_to in some obstacle). Default:
+    /// the segment sum of bounds, sum_j min_i P(a_i^T x_from <= b_i or a_i^T x_to <= b_i) over every
+    /// part (segmentPartBound()).
+    virtual double segmentBound(const WorkspaceSegment &segment) const;
+    /// \brief True if segmentBound(segment) <= \a budget. Default: the sum above, stopping once it
+    /// exceeds the budget.
+    virtual bool segmentWithinBudget(const WorkspaceSegment &segment, double budget) const;
     /// \brief The risk budget Delta.
     double delta() const { return delta_; }
     /// \brief The obstacles.
@@ -63,6 +86,12 @@ protected:
     /// \brief For part j: min over faces of t_i = (b_i - a_i^T mu) / sigma_i, so that
     /// P(x in part j) <= Phi(t_min) (each face's halfspace contains the part).
     double minStandardisedMargin(std::size_t j, const WorkspaceBelief &belief) const;
+    /// \brief For part j: min over faces i of P(a_i^T x_from <= b_i or a_i^T x_to <= b_i)
+    /// (normalUnionBound() of the two standardised margins and their correlation), a bound on
+    /// P(the segment meets part j): a segment whose two ends lie beyond one face misses the part.
+    double segmentPartBound(std::size_t j, const WorkspaceSegment &segment) const;
+    /// \brief True if both ends are isValidBelief() and the cross covariance is finite.
+    bool isValidSegment(const WorkspaceSegment &segment) const;
 
     geometry::ObstacleSetPtr obstacles_;
     double delta_;

@@ -26,6 +26,11 @@ public:
     double collisionBound(const WorkspaceBelief &belief) const override;
     /// \brief The erfinv test above (with no parts: always safe).
     bool isSafe(const WorkspaceBelief &belief) const override;
+    /// \brief N max_j of the part's segment bound (segmentPartBound()): the same even split of
+    /// Delta over the parts, for the whole step.
+    double segmentBound(const WorkspaceSegment &segment) const override;
+    /// \brief segmentBound() <= budget, stopping at the first part above budget / N.
+    bool segmentWithinBudget(const WorkspaceSegment &segment, double budget) const override;
 
 private:
     double threshold_; // sqrt(2) erfinv(1 - 2 Delta / N)
@@ -71,6 +76,11 @@ public:
 /// SumOfBoundsChecker's by more than alpha, and may lie below it (loose face bounds of far parts
 /// are replaced by the tail). The parts come from the obstacle set's FCL tree, so a check costs
 /// O(log N + parts near the belief).
+///
+/// A step's segment (segmentBound()) is culled the same way with the box that contains both ends'
+/// boxes B_k(from) and B_k(to): with both ends in their boxes the segment lies in that box, so
+/// parts whose AABB misses it are not met, and the tail charged is that of both ends (twice a
+/// belief's).
 class CulledSumOfBoundsChecker : public ChanceChecker
 {
 public:
@@ -87,6 +97,10 @@ public:
     bool isSafe(const WorkspaceBelief &belief) const override;
     /// \brief collisionBound() <= budget, stopping early where the answer is known.
     bool withinBudget(const WorkspaceBelief &belief, double budget) const override;
+    /// \brief The culled segment sum of bounds (see the class comment).
+    double segmentBound(const WorkspaceSegment &segment) const override;
+    /// \brief segmentBound() <= budget, stopping early where the answer is known.
+    bool segmentWithinBudget(const WorkspaceSegment &segment, double budget) const override;
     /// \brief alpha = tailShare Delta, the chi-square tail of the first box's ellipsoid.
     double tail() const { return alpha_; }
     /// \brief The first box's radius k0 (Mahalanobis units).
@@ -95,11 +109,14 @@ public:
     double minTail() const { return ladder_.back().first; }
 
 private:
-    /// Sum of p_j over the parts meeting the box mu +- k sqrt(diag P) and their count; stops once
-    /// the sum exceeds \a stopAbove.
-    double nearSum(const WorkspaceBelief &belief, double k, double stopAbove, std::size_t &count) const;
+    struct PointQuery;
+    struct SegmentQuery;
+    /// Sum of the query's part terms over the parts meeting its box of radius k and their count;
+    /// stops once the sum exceeds \a stopAbove. A Query (a point or a segment, in Checkers.cpp)
+    /// gives box(k, lo, hi), term(j) and kEnds, the number of beliefs whose tails are charged.
+    template <class Query> double nearSum(const Query &query, double k, double stopAbove, std::size_t &count) const;
     /// The bound; with \a decideOnly, any value on the right side of \a budget once that is known.
-    double bound(const WorkspaceBelief &belief, double budget, bool decideOnly) const;
+    template <class Query> double bound(const Query &query, double budget, bool decideOnly) const;
 
     const geometry::CollisionWorld *world_; // owned by obstacles_
     double alpha_;

@@ -52,6 +52,12 @@ public:
     double collisionBound(const WorkspaceBelief &belief) const override;
     /// \brief Mean outside every obstacle and E_{k_Delta} touching none.
     bool isSafe(const WorkspaceBelief &belief) const override;
+    /// \brief The step's segment bound of the sum of bounds (makeChecker("sum_of_bounds"), culled in
+    /// large worlds): an ellipsoid swept along a segment is not one FCL shape, so the segment is
+    /// bounded face by face (docs/math.md, "Between time steps").
+    double segmentBound(const WorkspaceSegment &segment) const override;
+    /// \brief That checker's segmentWithinBudget().
+    bool segmentWithinBudget(const WorkspaceSegment &segment, double budget) const override;
     /// \brief k_Delta = sqrt(F_chi2^-1(1 - Delta; d)).
     double safeRadius() const { return kDelta_; }
     /// \brief k*: the largest k (within the tolerance, from below) for which E_k is verified free
@@ -63,6 +69,7 @@ public:
 private:
     struct Impl;
     std::unique_ptr<const Impl> impl_;
+    ChanceCheckerPtr segmentChecker_; // the sum of bounds, for segments
     EllipsoidCheckerOptions options_;
     double kDelta_;
     double kMax_;
