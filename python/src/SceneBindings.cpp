@@ -76,12 +76,23 @@ void bindSystem(py::module_ &m)
 
     py::class_<model::MeasurementRegion>(m, "MeasurementRegion", "A region where the robot is measured, with noise R.")
         .def(py::init(
-                 [](const Region &region, const Eigen::MatrixXd &R) {
+                 [](const Region &region, const Eigen::MatrixXd &R)
+                 {
+                     region.validate();
+                     model::validateNoise(R);
                      return model::MeasurementRegion{region, R};
                  }),
-             py::arg("region"), py::arg("R"))
+             py::arg("region"), py::arg("R"),
+             "Raises ValueError unless the region is well formed and R is finite, symmetric and positive definite.")
         .def_readwrite("region", &model::MeasurementRegion::region)
-        .def_readwrite("R", &model::MeasurementRegion::R);
+        .def_property(
+            "R", [](const model::MeasurementRegion &r) { return r.R; },
+            [](model::MeasurementRegion &r, const Eigen::MatrixXd &R)
+            {
+                model::validateNoise(R);
+                r.R = R;
+            },
+            "Noise covariance (p x p); raises ValueError unless finite, symmetric and positive definite.");
     py::bind_vector<std::vector<model::MeasurementRegion>>(m, "MeasurementRegionList");
 }
 

@@ -362,6 +362,7 @@ ConvexPolytope ConvexPolytope::inflated(double r) const
 
 std::vector<ConvexPolytope> convexParts(const Region &region, bool overApproximate)
 {
+    region.validate();
     switch (region.kind)
     {
     case Region::Kind::Box:

@@ -1,17 +1,46 @@
 #include "gbt/geometry/Region.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
 namespace gbt::geometry
 {
+namespace
+{
+std::string text(double v)
+{
+    std::ostringstream out;
+    out << v;
+    return out.str();
+}
+
+[[noreturn]] void refuse(const char *shape, const std::string &reason)
+{
+    throw std::invalid_argument(std::string(shape) + ": " + reason);
+}
+
+/// Refuses a corner or centre \a v (named \a name) of \a shape unless it has 2 or 3 finite entries.
+void checkPoint(const char *shape, const char *name, const Eigen::VectorXd &v)
+{
+    if (v.size() != 2 && v.size() != 3)
+        refuse(shape,
+               std::string(name) + ": expected 2 or 3 entries (a 2D or 3D workspace), got " + std::to_string(v.size()));
+    for (Eigen::Index i = 0; i < v.size(); ++i)
+        if (!std::isfinite(v[i]))
+            refuse(shape,
+                   std::string(name) + "[" + std::to_string(i) + "] = " + text(v[i]) + " is not a finite number");
+}
+} // namespace
+
 Region Region::box(const Eigen::VectorXd &lo, const Eigen::VectorXd &hi)
 {
     Region r;
     r.kind = Kind::Box;
     r.min = lo;
     r.max = hi;
+    r.validate();
     return r;
 }
 
@@ -20,6 +49,7 @@ Region Region::polygon(std::vector<Eigen::Vector2d> vertices)
     Region r;
     r.kind = Kind::Polygon;
     r.vertices = std::move(vertices);
+    r.validate();
     return r;
 }
 
@@ -29,7 +59,39 @@ Region Region::ball(const Eigen::VectorXd &c, double radius)
     r.kind = Kind::Ball;
     r.center = c;
     r.radius = radius;
+    r.validate();
     return r;
+}
+
+void Region::validate() const
+{
+    switch (kind)
+    {
+    case Kind::Box:
+        checkPoint("box", "min", min);
+        checkPoint("box", "max", max);
+        if (min.size() != max.size())
+            refuse("box", "min has " + std::to_string(min.size()) + " entries, max " + std::to_string(max.size()));
+        for (Eigen::Index i = 0; i < min.size(); ++i)
+            if (min[i] > max[i])
+                refuse("box", "min[" + std::to_string(i) + "] = " + text(min[i]) + " is above max[" +
+                                  std::to_string(i) + "] = " + text(max[i]));
+        return;
+    case Kind::Ball:
+        checkPoint("ball", "center", center);
+        if (!(radius > 0.0) || !std::isfinite(radius))
+            refuse("ball", "the radius must be a positive finite number (got " + text(radius) + ")");
+        return;
+    case Kind::Polygon:
+        if (vertices.size() < 3)
+            refuse("polygon", "needs at least 3 vertices (got " + std::to_string(vertices.size()) + ")");
+        for (std::size_t i = 0; i < vertices.size(); ++i)
+            if (!vertices[i].allFinite())
+                refuse("polygon", "vertices[" + std::to_string(i) + "] = [" + text(vertices[i].x()) + ", " +
+                                      text(vertices[i].y()) + "] is not a finite point");
+        return;
+    }
+    throw std::invalid_argument("region: unknown kind");
 }
 
 unsigned Region::dimension() const

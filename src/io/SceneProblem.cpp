@@ -91,6 +91,19 @@ template <typename F> auto atObstacle(const Scene &scene, std::size_t k, F &&f)
         throw SceneError(scene.sourcePath, "obstacles[" + std::to_string(k) + "]", e.what());
     }
 }
+
+/// Runs \a f, reporting a malformed region or noise (std::invalid_argument) as a scene error at \a key.
+template <typename F> auto atKey(const Scene &scene, const std::string &key, F &&f)
+{
+    try
+    {
+        return f();
+    }
+    catch (const std::invalid_argument &e)
+    {
+        throw SceneError(scene.sourcePath, key, e.what());
+    }
+}
 } // namespace
 
 std::vector<geometry::ConvexPolytope> inflatedObstacleParts(const Scene &scene)
@@ -168,10 +181,16 @@ problem::ProblemDescription problemDescription(const Scene &scene)
     p.maxSteps = scene.maxSteps;
     p.minSpeed = scene.minSpeed;
     p.obstacles = sceneObstacleSets(scene);
+    for (std::size_t k = 0; k < scene.measurementRegions.size(); ++k)
+    {
+        const std::string key = "measurement_regions[" + std::to_string(k) + "]";
+        atKey(scene, key, [&] { scene.measurementRegions[k].region.validate(); });
+        atKey(scene, key + ".noise", [&] { model::validateNoise(scene.measurementRegions[k].R); });
+    }
     p.measurements = std::make_shared<model::MeasurementModel>(scene.measurementRegions, scene.measurementMargin);
     p.startMean = scene.startMean;
     p.startCovariance = scene.startCovariance;
-    const auto goalParts = geometry::convexParts(scene.goal, false);
+    const auto goalParts = atKey(scene, "goal", [&] { return geometry::convexParts(scene.goal, false); });
     if (goalParts.size() != 1)
         throw SceneError(scene.sourcePath, "goal", "the goal must be convex (a box, convex polygon or ball)");
     p.goal = goalParts.front();

@@ -1,11 +1,14 @@
 #include "gbt/model/MeasurementModel.h"
 
+#include "gbt/model/LinearSystem.h"
 #include "gbt/risk/Gaussian.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
+#include <string>
 
 namespace gbt::model
 {
@@ -108,13 +111,40 @@ double distanceToBoundary(const std::vector<Eigen::Vector2d> &v, const double *x
 }
 } // namespace
 
+void validateNoise(const Eigen::MatrixXd &R)
+{
+    if (R.rows() == 0 || R.rows() != R.cols())
+        throw std::invalid_argument("noise R: expected a non-empty square matrix, got " + std::to_string(R.rows()) +
+                                    "x" + std::to_string(R.cols()));
+    if (!R.allFinite())
+        throw std::invalid_argument("noise R: has a non-finite entry");
+    if (R.rows() == 1 && !(R(0, 0) > 0.0))
+    {
+        std::ostringstream got;
+        got << R(0, 0);
+        throw std::invalid_argument("noise R: a scalar noise must be positive (got " + got.str() + ")");
+    }
+    if (!isSymmetricPositiveDefinite(R))
+        throw std::invalid_argument("noise R: not symmetric positive definite");
+}
+
 MeasurementModel::MeasurementModel(std::vector<MeasurementRegion> regions, double marginSigmas)
   : regions_(std::move(regions)), margin_(marginSigmas)
 {
     if (!(margin_ >= 0.0) || !std::isfinite(margin_))
         throw std::invalid_argument("MeasurementModel: the margin must be a non-negative number of sigmas");
-    for (const auto &r : regions_)
+    for (std::size_t k = 0; k < regions_.size(); ++k)
     {
+        const MeasurementRegion &r = regions_[k];
+        try
+        {
+            r.region.validate();
+            validateNoise(r.R);
+        }
+        catch (const std::invalid_argument &e)
+        {
+            throw std::invalid_argument("MeasurementModel: region " + std::to_string(k) + ": " + e.what());
+        }
         const geometry::Region &g = r.region;
         switch (g.kind)
         {

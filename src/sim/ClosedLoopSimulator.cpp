@@ -12,6 +12,7 @@
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <thread>
 
 namespace gbt::sim
@@ -300,6 +301,26 @@ ClosedLoopSimulator::ClosedLoopSimulator(io::Scene scene, planning::Plan plan)
             throw std::invalid_argument("simulate: plan states do not match the scene's state dimension");
     if (!plan_.states.front().mean.isApprox(scene_.startMean, 1e-9))
         throw std::invalid_argument("simulate: the plan does not start at the scene's start mean");
+    // Collisions and the goal miss are counted against the regions themselves: a region edited in
+    // code after its factory checked it (a NaN corner contains nothing) is refused here.
+    try
+    {
+        scene_.goal.validate();
+    }
+    catch (const std::invalid_argument &e)
+    {
+        throw std::invalid_argument(std::string("simulate: goal: ") + e.what());
+    }
+    for (std::size_t i = 0; i < scene_.obstacles.size(); ++i)
+        try
+        {
+            if (!scene_.obstacles[i].isMesh)
+                scene_.obstacles[i].region.validate();
+        }
+        catch (const std::invalid_argument &e)
+        {
+            throw std::invalid_argument("simulate: obstacles[" + std::to_string(i) + "]: " + e.what());
+        }
     // The steps that count on a measurement: from the plan, or (plan files without the flags)
     // re-derived with the scene's measurement model from the predicted beliefs of the plan.
     measured_.assign(plan_.states.size(), 0);

@@ -2,7 +2,8 @@
 /// \brief Missed measurements: MeasurementModel::missBound() against Monte Carlo for every region
 /// kind (2D and 3D, overlapping regions of other noise), the miss charge that
 /// BeliefPropagator::advance() carries along a branch, and the counterexample to the old claim
-/// that a measurement the plan did not count on never increases Sigma + Lambda.
+/// that a measurement the plan did not count on never increases Sigma + Lambda; and the model refuses
+/// malformed regions and noise that is not a finite symmetric positive definite matrix.
 #include "gbt/model/MeasurementModel.h"
 #include "gbt/belief/BeliefStateSpace.h"
 #include "gbt/model/BeliefPropagator.h"
@@ -16,7 +17,10 @@
 #include <ompl/control/SpaceInformation.h>
 #include <ompl/control/spaces/RealVectorControlSpace.h>
 
+#include <limits>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 namespace gbt::model
 {
@@ -262,5 +266,74 @@ TEST(MeasurementModelTest, AnUncountedMeasurementCanRaiseALaterPositionVariance)
     EXPECT_NEAR(without, 0.2194, 1e-4);
     EXPECT_NEAR(with, 0.3420, 1e-4);
     EXPECT_GT(with, 1.5 * without);
+}
+} // namespace gbt::model
+
+namespace gbt::model
+{
+namespace
+{
+/// The message of the std::invalid_argument that building a model of \a regions throws ("" if none).
+std::string refusal(std::vector<MeasurementRegion> regions)
+{
+    try
+    {
+        MeasurementModel model(std::move(regions));
+    }
+    catch (const std::invalid_argument &e)
+    {
+        return e.what();
+    }
+    return "";
+}
+
+const Region kBox = Region::box(Eigen::Vector2d(0, 0), Eigen::Vector2d(10, 10));
+} // namespace
+
+TEST(MeasurementModelTest, NegativeOrZeroNoiseIsRefused)
+{
+    for (const double noise : {-0.1, 0.0})
+    {
+        const std::string why = refusal({region(kBox, noise, 2)});
+        EXPECT_NE(why.find("region 0"), std::string::npos) << why;
+        EXPECT_NE(why.find("positive definite"), std::string::npos) << why;
+        // A scalar noise (one measured quantity) says what it got.
+        const std::string scalar = refusal({{kBox, MatrixXd::Constant(1, 1, noise)}});
+        EXPECT_NE(scalar.find("must be positive"), std::string::npos) << scalar;
+    }
+    EXPECT_EQ(refusal({region(kBox, 0.1, 2), region(kBox, 0.2, 2)}), "");
+}
+
+TEST(MeasurementModelTest, NoiseThatIsNotSymmetricPositiveDefiniteAndFiniteIsRefused)
+{
+    MatrixXd indefinite(2, 2);
+    indefinite << 1, 0, 0, -1;
+    MatrixXd asymmetric(2, 2);
+    asymmetric << 1, 0.5, 0, 1;
+    MatrixXd infinite = MatrixXd::Identity(2, 2);
+    infinite(1, 1) = std::numeric_limits<double>::infinity();
+    MatrixXd notANumber = MatrixXd::Identity(2, 2);
+    notANumber(0, 1) = notANumber(1, 0) = std::numeric_limits<double>::quiet_NaN();
+    for (const MatrixXd &R :
+         {indefinite, asymmetric, infinite, notANumber, MatrixXd(MatrixXd::Identity(2, 3)), MatrixXd(0, 0)})
+    {
+        const std::string why = refusal({region(kBox, 0.1, 2), {kBox, R}});
+        EXPECT_NE(why.find("region 1: noise R"), std::string::npos) << R << "\n" << why;
+        EXPECT_THROW(validateNoise(R), std::invalid_argument) << R;
+    }
+    EXPECT_NO_THROW(validateNoise(0.1 * MatrixXd::Identity(3, 3)));
+}
+
+TEST(MeasurementModelTest, MalformedRegionIsRefused)
+{
+    MeasurementRegion ball = region(Region::ball(Eigen::Vector2d(5, 5), 1), 0.1, 2);
+    ball.region.radius = -1; // edited after the factory checked it
+    std::string why = refusal({ball});
+    EXPECT_NE(why.find("region 0"), std::string::npos) << why;
+    EXPECT_NE(why.find("radius"), std::string::npos) << why;
+    MeasurementRegion box = region(kBox, 0.1, 2);
+    box.region.max[0] = std::numeric_limits<double>::quiet_NaN();
+    why = refusal({box});
+    EXPECT_NE(why.find("max[0]"), std::string::npos) << why;
 }
 } // namespace gbt::model

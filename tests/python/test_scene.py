@@ -116,3 +116,99 @@ def test_wrong_sizes_in_code_name_the_key(env1, edit, key):
     with pytest.raises(gbt.SceneError) as error:
         gbt.Problem(scene)
     assert error.value.key == key
+
+
+NAN = float("nan")
+
+
+@pytest.mark.parametrize("make, reason", [
+    (lambda: gbt.Region.box([NAN, 0], [1, 1]), "box: min[0] = nan is not a finite number"),
+    (lambda: gbt.Region.box([0, 0], [1, float("inf")]), "box: max[1] = inf is not a finite number"),
+    (lambda: gbt.Region.box([0, 2], [1, 1]), "box: min[1] = 2 is above max[1] = 1"),
+    (lambda: gbt.Region.box([0, 0], [1, 1, 1]), "box: min has 2 entries, max 3"),
+    (lambda: gbt.Region.ball([0, 0], -1), "ball: the radius must be a positive finite number (got -1)"),
+    (lambda: gbt.Region.ball([0, 0], 0), "ball: the radius must be a positive finite number (got 0)"),
+    (lambda: gbt.Region.ball([NAN, 0], 1), "ball: center[0] = nan is not a finite number"),
+    (lambda: gbt.Region.polygon([[0, 0], [1, NAN], [0, 1]]), "polygon: vertices[1] = [1, nan] is not a finite point"),
+    (lambda: gbt.Region.polygon([[0, 0], [1, 0]]), "polygon: needs at least 3 vertices (got 2)"),
+    (lambda: gbt.Obstacle.ball([50, 50], -2), "ball: the radius must be a positive finite number (got -2)"),
+    (lambda: gbt.Obstacle.box([NAN, 0], [1, 1]), "box: min[0] = nan is not a finite number"),
+])
+def test_malformed_regions_are_refused_with_the_reason(make, reason):
+    with pytest.raises(ValueError) as error:
+        make()
+    assert str(error.value) == reason
+
+
+def test_nan_box_contains_nothing_because_it_cannot_be_made():
+    with pytest.raises(ValueError):
+        gbt.Region.box([NAN, 0], [1, 1]).contains([0.5, 0.5])
+
+
+@pytest.mark.parametrize("R, reason", [
+    (-0.1 * np.eye(2), "noise R: not symmetric positive definite"),
+    (np.zeros((2, 2)), "noise R: not symmetric positive definite"),
+    (np.array([[1.0, 0.5], [0.0, 1.0]]), "noise R: not symmetric positive definite"),
+    (np.array([[1.0, 0.0], [0.0, NAN]]), "noise R: has a non-finite entry"),
+    (np.array([[-0.1]]), "noise R: a scalar noise must be positive (got -0.1)"),
+])
+def test_measurement_noise_must_be_positive_definite(R, reason):
+    box = gbt.Region.box([0, 0], [30, 30])
+    with pytest.raises(ValueError) as error:
+        gbt.MeasurementRegion(box, R)
+    assert str(error.value) == reason
+    region = gbt.MeasurementRegion(box, 0.1 * np.eye(2))
+    with pytest.raises(ValueError) as error:
+        region.R = R
+    assert str(error.value) == reason
+    np.testing.assert_array_equal(region.R, 0.1 * np.eye(2))  # unchanged
+
+
+def test_negative_noise_is_never_planned_with(env1):
+    """A negative noise would make the filter count on measurements better than perfect."""
+    scene = env1.copy()
+    with pytest.raises(ValueError, match="positive definite"):
+        scene.measurement_regions.append(gbt.MeasurementRegion(gbt.Region.box([0, 0], [100, 100]), -np.eye(2)))
+    assert len(scene.measurement_regions) == 0
+
+
+def _edited_goal(scene):
+    goal = gbt.Region.ball([90, 90], 5)
+    goal.radius = -5
+    scene.goal = goal
+
+
+def _edited_obstacle(scene):
+    obstacle = gbt.Obstacle.box([40, 40], [60, 60])
+    obstacle.region.min = [NAN, 40]
+    scene.obstacles.append(obstacle)
+
+
+def _edited_measurement_region(scene):
+    region = gbt.MeasurementRegion(gbt.Region.ball([30, 30], 10), 0.1 * np.eye(2))
+    region.region.radius = -10
+    scene.measurement_regions.append(region)
+
+
+@pytest.mark.parametrize("edit, key, reason", [
+    (_edited_goal, "goal", "ball: the radius must be a positive finite number (got -5)"),
+    (_edited_obstacle, "obstacles[0]", "box: min[0] = nan is not a finite number"),
+    (_edited_measurement_region, "measurement_regions[0]", "ball: the radius must be a positive finite number (got -10)"),
+])
+def test_regions_edited_field_by_field_are_refused_at_their_key(env1, edit, key, reason):
+    scene = env1.copy()
+    edit(scene)
+    with pytest.raises(gbt.SceneError) as error:
+        gbt.Problem(scene)
+    assert error.value.key == key
+    assert error.value.reason == reason
+
+
+def test_simulate_refuses_an_obstacle_edited_into_nan(env1, env1_plan):
+    """The simulator counts collisions against the regions themselves: a NaN corner would hit nothing."""
+    scene = env1.copy()
+    obstacle = gbt.Obstacle.box([40, 0], [45, 5])
+    obstacle.region.max = [NAN, 5]
+    scene.obstacles.append(obstacle)
+    with pytest.raises(ValueError, match=r"simulate: obstacles\[0\]: box: max\[0\] = nan is not a finite number"):
+        gbt.simulate(scene, env1_plan, rollouts=10)

@@ -62,6 +62,6 @@ private:
 /// \brief Turns a region into convex polytopes covering it exactly: a box or convex polygon is one
 /// part, a non-convex polygon is partitioned into convex polygons (CGAL), a ball becomes its
 /// circumscribing polytope when \a overApproximate is true (obstacles) or its inscribed one when
-/// false (goals).
+/// false (goals). \throws std::invalid_argument (Region::validate()) if the region is malformed.
 std::vector<ConvexPolytope> convexParts(const struct Region &region, bool overApproximate);
 } // namespace gbt::geometry

@@ -30,12 +30,21 @@ struct Region
     /// \brief Ball radius (Kind::Ball).
     double radius{0.0};
 
-    /// \brief An axis-aligned box [lo, hi].
+    /// \brief An axis-aligned box [lo, hi]. \throws std::invalid_argument (see validate()) unless
+    /// lo and hi have 2 or 3 finite entries each, as many of one as of the other, and lo <= hi.
     static Region box(const Eigen::VectorXd &lo, const Eigen::VectorXd &hi);
-    /// \brief A simple polygon with the given vertices (any orientation).
+    /// \brief A simple polygon with the given vertices (any orientation). \throws
+    /// std::invalid_argument (see validate()) unless there are at least 3 vertices, all finite.
     static Region polygon(std::vector<Eigen::Vector2d> vertices);
-    /// \brief A ball of radius r around c.
+    /// \brief A ball of radius r around c. \throws std::invalid_argument (see validate()) unless c
+    /// has 2 or 3 finite entries and r is positive and finite.
     static Region ball(const Eigen::VectorXd &c, double r);
+
+    /// \brief Checks the fields of the region's kind as the factories do (the fields are public, so
+    /// a region edited after it was made is checked again where it is used: convexParts(),
+    /// model::MeasurementModel). \throws std::invalid_argument with the shape, the field and the
+    /// reason ("box: min[0] = nan is not a finite number").
+    void validate() const;
 
     /// \brief Dimension of the workspace the region lives in (2 or 3).
     unsigned dimension() const;

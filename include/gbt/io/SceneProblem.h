@@ -43,6 +43,7 @@ geometry::ObstacleSetPtr sceneObstacles(const Scene &scene);
 /// (sceneObstacleSets()), the measurement model of its regions and margin, the goal as one convex
 /// polytope. Checks that need planning (a feasible start, lambda_max sizes) are the planner's
 /// (planning::SetupError).
-/// \throws SceneError for a broken obstacle or a goal that is not convex.
+/// \throws SceneError for a broken obstacle, a goal that is malformed or not convex, or a malformed
+/// measurement region (key measurement_regions[i]) or noise (measurement_regions[i].noise).
 problem::ProblemDescription problemDescription(const Scene &scene);
 } // namespace gbt::io

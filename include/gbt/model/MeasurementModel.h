@@ -20,6 +20,11 @@ struct MeasurementRegion
     Eigen::MatrixXd R;
 };
 
+/// \brief Throws std::invalid_argument with the reason ("noise R: ...") unless \a R is a noise
+/// covariance: a non-empty square matrix, finite, symmetric and positive definite (a 1 x 1 R, a
+/// scalar noise, must be positive).
+void validateNoise(const Eigen::MatrixXd &R);
+
 /// \brief R(x): the noise of the region containing the workspace position of x, or no
 /// measurement at all (Kalman gain 0) outside every region. Where regions overlap, the one with
 /// the smallest trace of R (the most precise sensor) wins; among equal traces the first.
@@ -48,6 +53,9 @@ public:
     /// \brief No regions: the robot is never measured.
     MeasurementModel() = default;
     /// \brief A model with the given regions and a margin of \a marginSigmas standard deviations.
+    /// \throws std::invalid_argument naming the region ("region 2: ...") if a region is malformed
+    /// (geometry::Region::validate()) or its R is not a noise covariance (validateNoise()), or if
+    /// the margin is negative or not finite.
     explicit MeasurementModel(std::vector<MeasurementRegion> regions, double marginSigmas = 0.0);
     /// \brief R at the workspace position x_W, or nullptr if there is no measurement there.
     const Eigen::MatrixXd *noiseAt(const double *x_W) const;
