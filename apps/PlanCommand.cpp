@@ -1,6 +1,7 @@
 // gbt plan: plans a scene and writes the plan and its picture.
 #include "CliSupport.h"
 #include "Commands.h"
+#include "PlanSignals.h"
 
 #include "gbt/io/PlanFile.h"
 #include "gbt/io/Scene.h"
@@ -128,6 +129,8 @@ int runPlan(const PlanArgs &args)
 
     const auto problem = makeProblem(scene);
     applyPlannerParams(*problem->planner(), parsePlannerParams(args.params), "--param");
+    // From here on SIGINT and SIGTERM stop the planner, and the plan found so far is written.
+    const StopOnSignal signals;
     std::cerr << "gbt: planning '" << scene.name << "' with " << scene.planner.name << " ("
               << problem->beliefSpace()->getMetric()->name() << ", p_safe " << scene.pSafe << ", " << scene.checker
               << ") for " << seconds(scene.planner.time) << " s"
@@ -138,7 +141,10 @@ int runPlan(const PlanArgs &args)
         if (!args.quiet)
             std::cerr << "gbt: " << line << '\n';
     };
-    const gbt::planning::Plan plan = problem->solve(scene.planner.time, progress, args.iterations);
+    const gbt::planning::Plan plan =
+        problem->solve(scene.planner.time, progress, args.iterations, [&] { return signals.stopRequested(); });
+    if (signals.stopRequested())
+        std::cerr << "gbt: " << signals.signalName() << ": planning stopped, writing the plan found so far\n";
 
     const gbt::io::Provenance origin = provenance(scene);
     if (!args.out.empty())
