@@ -60,7 +60,12 @@ int runSimulate(const SimulateArgs &args)
     for (const auto &s : r.steps)
         plannedMax = std::max(plannedMax, s.plannedBound);
     std::printf("rollouts                        %zu (%s s)\n", args.rollouts, seconds(r.seconds).c_str());
-    std::printf("chance constraint Delta         %.4f per step\n", delta);
+    // The frequency the plan's risk allocation bounds by Delta: the worst step's (per_step) or
+    // the path-wise one (path: the probability of a collision at any step).
+    const bool pathRisk = plan.pathRisk;
+    const gbt::risk::MonteCarloEstimate &judged = pathRisk ? r.pathwise : worst.collision;
+    std::printf("chance constraint Delta         %.4f %s\n", delta,
+                pathRisk ? "over the path (risk: path)" : "per step");
     std::printf("planned max per-step bound      %.5f\n", plannedMax);
     std::printf("simulated max per-step freq.    %.5f  [%.5f, %.5f] at step %u (planned bound there %.5f)\n",
                 worst.collision.estimate, worst.collision.lower, worst.collision.upper, worst.step, worst.plannedBound);
@@ -81,9 +86,11 @@ int runSimulate(const SimulateArgs &args)
             std::cerr << "gbt: wrote " << args.svg << '\n';
         }
     }
-    const bool violated = worst.collision.lower > delta || r.goalMiss.lower > delta;
+    const bool violated = judged.lower > delta || r.goalMiss.lower > delta;
     if (violated)
-        std::cerr << "gbt: the execution violates the chance constraint (lower confidence limit above Delta)\n";
+        std::cerr << "gbt: the execution violates the chance constraint (lower confidence limit of the "
+                  << (judged.lower > delta ? (pathRisk ? "path-wise" : "max per-step") : "goal-miss")
+                  << " frequency above Delta)\n";
     return violated ? kConstraintViolated : kSolved;
 }
 } // namespace
