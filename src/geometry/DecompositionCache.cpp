@@ -28,8 +28,9 @@ namespace
 {
 namespace fs = std::filesystem;
 
-/// Bump whenever the file layout or the meaning of a decomposition changes.
-constexpr std::uint32_t kFormatVersion = 5;
+/// Bump whenever the file layout or the meaning of a decomposition changes (6: parts grown by a
+/// margin hold the vertices of their grown faces, no longer those of the faces before growing).
+constexpr std::uint32_t kFormatVersion = 6;
 /// Kinds of cache entry of decomposeFile() and footprintFile().
 constexpr char kFileKind3 = 'M', kFileKind2 = 'F';
 constexpr char kMagic[8] = {'G', 'B', 'T', 'D', 'C', 'A', 'C', 'H'};

@@ -49,10 +49,12 @@ ConvexPolytope coveringConvexPolygon(const std::vector<Eigen::Vector2d> &polygon
         for (const auto &p : polygon)
             m = std::max(m, normals[i].dot(p));
         N.row(static_cast<Eigen::Index>(i)) = normals[i].transpose();
-        b[static_cast<Eigen::Index>(i)] = m + margin;
+        b[static_cast<Eigen::Index>(i)] = m;
     }
+    // The polygon's corners lie on its faces; the margin moves both (the vertices and the box are
+    // recomputed from the pushed faces, see ConvexPolytope::inflated()).
     std::vector<Eigen::VectorXd> vertices(polygon.begin(), polygon.end());
-    return ConvexPolytope(std::move(N), std::move(b), std::move(vertices));
+    return ConvexPolytope(std::move(N), std::move(b), std::move(vertices)).inflated(margin);
 }
 
 Footprint footprintPartition(const TriangleMesh &mesh, const FootprintOptions &options)

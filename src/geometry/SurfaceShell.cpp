@@ -37,10 +37,12 @@ ConvexPolytope hullWithMargin(const std::vector<Eigen::Vector3d> &points, double
         double m = -std::numeric_limits<double>::infinity();
         for (const auto &p : points)
             m = std::max(m, unique[i].dot(p));
-        b[static_cast<Eigen::Index>(i)] = m + margin;
+        b[static_cast<Eigen::Index>(i)] = m;
     }
     std::vector<Eigen::VectorXd> verts(vertices.begin(), vertices.end());
-    return ConvexPolytope(std::move(N), std::move(b), std::move(verts));
+    // The hull's faces pass through its vertices; the margin moves both (the vertices and the box
+    // are recomputed from the pushed faces, see ConvexPolytope::inflated()).
+    return ConvexPolytope(std::move(N), std::move(b), std::move(verts)).inflated(margin);
 }
 
 namespace
@@ -91,9 +93,10 @@ double area2(const std::vector<Eigen::Vector2d> &p, const std::vector<std::size_
 }
 
 /// The slab around a planar convex patch: the prism over the hull of its corners (plane basis
-/// u, w, normal n = u x w), half-thickness h. Every offset is the largest over the prism's
-/// corners plus the margin, so the corners (and the patch) satisfy every face whatever the
-/// rounding; built directly, without a 3D hull.
+/// u, w, normal n = u x w), half-thickness h, grown by the margin. Every offset of the prism is
+/// the largest over its corners, so the corners (and the patch) satisfy every face whatever the
+/// rounding; built directly, without a 3D hull. The margin is ConvexPolytope::inflated(), which
+/// recomputes the vertices and the box from the pushed faces.
 ConvexPolytope slab(const std::vector<Eigen::Vector3d> &corners, const std::vector<Eigen::Vector2d> &flat,
                     const Eigen::Vector3d &u, const Eigen::Vector3d &w, const Eigen::Vector3d &n, double h,
                     double margin)
@@ -120,9 +123,9 @@ ConvexPolytope slab(const std::vector<Eigen::Vector3d> &corners, const std::vect
         for (const auto &c : corners)
             m = std::max({m, normals[f].dot(c + h * n), normals[f].dot(c - h * n)});
         N.row(static_cast<Eigen::Index>(f)) = normals[f].transpose();
-        b[static_cast<Eigen::Index>(f)] = m + margin;
+        b[static_cast<Eigen::Index>(f)] = m;
     }
-    return ConvexPolytope(std::move(N), std::move(b), std::move(vertices));
+    return ConvexPolytope(std::move(N), std::move(b), std::move(vertices)).inflated(margin);
 }
 } // namespace
 

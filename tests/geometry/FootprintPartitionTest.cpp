@@ -34,6 +34,26 @@ double polygonArea(const ConvexPolytope &p)
     return 0.5 * a;
 }
 
+/// The parts are the exact convex pieces grown by 1e-9 of the mesh size (their vertices those of
+/// the grown faces): their areas sum to \a area (the pieces') plus at most their perimeters times
+/// that push (and its square at the corners).
+void expectGrownArea(const Footprint &f, const TriangleMesh &m, double area)
+{
+    Eigen::Vector3d lo, hi;
+    m.bounds(lo, hi);
+    const double push = 1e-9 * std::max(1.0, (hi - lo).head<2>().norm() + FootprintOptions{}.minThickness);
+    double sum = 0.0, perimeter = 0.0;
+    for (const auto &p : f.parts)
+    {
+        sum += polygonArea(p);
+        const auto &v = p.vertices();
+        for (std::size_t i = 0; i < v.size(); ++i)
+            perimeter += (v[(i + 1) % v.size()] - v[i]).norm();
+    }
+    EXPECT_GE(sum, area - 1e-9 * area);
+    EXPECT_LE(sum, area + perimeter * push + 1e-9 * area);
+}
+
 bool inAnyPart(const Footprint &f, const Eigen::Vector2d &x)
 {
     for (const auto &p : f.parts)
@@ -89,10 +109,7 @@ TEST(FootprintPartitionTest, SquareWithHoleIsCoveredExactly)
     EXPECT_EQ(f.report.polygons, 1u);
     EXPECT_EQ(f.report.holes, 1u);
     EXPECT_DOUBLE_EQ(f.report.area, 100.0 - 16.0);
-    double sum = 0.0;
-    for (const auto &p : f.parts)
-        sum += polygonArea(p);
-    EXPECT_NEAR(sum, 84.0, 1e-9);
+    expectGrownArea(f, m, 84.0);
     EXPECT_EQ(f.report.parts, f.parts.size());
     EXPECT_GE(f.parts.size(), 4u); // a ring needs at least four convex parts
     const auto sd = [](const Eigen::Vector2d &x)
@@ -125,10 +142,7 @@ TEST(FootprintPartitionTest, RandomOverlappingTrianglesAreCoveredExactly)
         tris.push_back(t);
     }
     const Footprint f = footprintPartition(m);
-    double sum = 0.0;
-    for (const auto &p : f.parts)
-        sum += polygonArea(p);
-    EXPECT_NEAR(sum, f.report.area, 1e-9 * f.report.area);
+    expectGrownArea(f, m, f.report.area);
     // Signed distance to the union (exact sign; outside, a lower bound of the distance).
     const auto sd = [&](const Eigen::Vector2d &x)
     {
@@ -160,10 +174,7 @@ TEST(FootprintPartitionTest, MazeFloorPartsCoverTheWalls)
         {20, 0, 22, 70}, {40, 30, 42, 100}, {60, 0, 62, 70}, {60, 68, 80, 70}, {80, 30, 82, 100}};
     // Five walls of 140 m^2 and 40 m^2; two of them overlap in a 2 x 2 corner.
     EXPECT_NEAR(f.report.area, 4 * 140.0 + 40.0 - 4.0, 1e-9);
-    double sum = 0.0;
-    for (const auto &p : f.parts)
-        sum += polygonArea(p);
-    EXPECT_NEAR(sum, f.report.area, 1e-9);
+    expectGrownArea(f, m, f.report.area);
     // The third, fourth and fifth walls touch (overlap, shared edge at x = 80): three polygons.
     EXPECT_EQ(f.report.polygons, 3u);
     EXPECT_EQ(f.report.holes, 0u);

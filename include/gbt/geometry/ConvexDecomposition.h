@@ -85,9 +85,9 @@ struct Decomposition
 /// order): closed ones (outward oriented) into their hull if convex, exactly into convex parts
 /// (CGAL's Nef_polyhedron_3 + convex_decomposition_3) within maxExactFaces and exactSeconds, and
 /// by solidCover() beyond them or when CGAL fails; open ones by the chosen fallback (the shell
-/// by default). Every part's faces are pushed out by max(margin, 1e-9 of the mesh size), so
-/// rounding the exact parts to doubles never shrinks them. Repair the mesh first (repairMesh(),
-/// as loadMesh() does) so that cracked or double-sided solids are classified closed.
+/// by default). Every part is grown by max(margin, 1e-9 of the mesh size) (ConvexPolytope::inflated(),
+/// the cover's boxes as boxes), so rounding the exact parts to doubles never shrinks them. Repair
+/// the mesh first (repairMesh(), as loadMesh() does) so cracked or double-sided solids are closed.
 Decomposition decomposeMesh(const TriangleMesh &mesh, const DecompositionOptions &options = {});
 
 /// \brief The convex hull of points in 3D as a ConvexPolytope (CGAL convex_hull_3).

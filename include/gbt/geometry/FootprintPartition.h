@@ -65,8 +65,8 @@ struct Footprint
 Footprint footprintPartition(const TriangleMesh &mesh, const FootprintOptions &options = {});
 
 /// \brief A convex polygon (counter-clockwise, possibly with collinear or, after rounding, nearly
-/// repeated vertices) as a ConvexPolytope that contains it grown by \a margin: each face offset
-/// is the largest over all vertices plus margin, repeated normals are merged.
+/// repeated vertices) as a ConvexPolytope that contains it grown by \a margin: its faces (offsets
+/// the largest over all vertices, repeated normals merged) grown by ConvexPolytope::inflated().
 /// \throws std::invalid_argument if the polygon has no area.
 ConvexPolytope coveringConvexPolygon(const std::vector<Eigen::Vector2d> &polygon, double margin);
 } // namespace gbt::geometry
