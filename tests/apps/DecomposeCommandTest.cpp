@@ -87,6 +87,27 @@ TEST(DecomposeCommandTest, BrokenMeshesExitWithTwo)
     EXPECT_EQ(out.code, 2) << out.output;
 }
 
+// The finding: a closed convex component that repair moves by 0.0587 m (copies of its corners
+// welded back) becomes its hull with that margin, and `--out` writes the hull's faces. Before the
+// hull's vertices were those of its pushed faces, no vertex lay on a face and the export failed
+// ("nothing to write (no triangles)", exit 2).
+TEST(DecomposeCommandTest, RepairedConvexComponentIsWritten)
+{
+    const fs::path dir = freshDir();
+    const std::string file = (dir / "octahedron.obj").string();
+    gbt::test::writeObj(gbt::test::displacedOctahedron(Eigen::Vector3d(500, 400, 300), 400.0, 0.0587, 11), file);
+    const fs::path out = dir / "parts.obj";
+    const Result r = runCli("decompose " + file + " --no-cache --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("surface moved by at most 0.0587"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("closed, convex, 1 parts"), std::string::npos) << r.output;
+    Assimp::Importer importer;
+    const aiScene *s = importer.ReadFile(out.string(), 0);
+    ASSERT_NE(s, nullptr);
+    ASSERT_EQ(s->mNumMeshes, 1u);
+    EXPECT_GE(s->mMeshes[0]->mNumFaces, 8u);
+}
+
 TEST(DecomposeCommandTest, RepairsAndBudgetsAreReportedPerComponent)
 {
     const fs::path dir = freshDir();

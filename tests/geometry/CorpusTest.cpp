@@ -7,11 +7,23 @@
 // orientation) are in: with the `hull` fallback the open room and the trap become one convex part
 // each (their insides are not free), and the double-sided L (inconsistently oriented once its
 // duplicates are dropped) becomes its hull, which fills its notch.
+//
+// Every part of every bundled mesh (and of the synthetic meshes of tests/support) has the vertices
+// of its halfspaces, in its box, and is written by the export: expected to fail before parts grown
+// by a margin had their vertices recomputed (the cracked cube, whose repair moves it by 1 mm, had
+// none on its pushed faces, and every other part missed the 1e-9 push).
 #include "gbt/geometry/CollisionWorld.h"
 #include "gbt/geometry/ConvexDecomposition.h"
+#include "gbt/geometry/DecompositionCache.h"
 #include "gbt/geometry/MeshLoader.h"
+#include "gbt/geometry/MeshRepair.h"
+#include "support/PartChecks.h"
+#include "support/SyntheticMeshes.h"
 
+#include <algorithm>
+#include <filesystem>
 #include <gtest/gtest.h>
+#include <iostream>
 #include <random>
 
 namespace gbt::geometry
@@ -254,5 +266,74 @@ TEST(CorpusTest, InflatedPartBoxesHoldEveryPointWithinTheRadius)
         }
         EXPECT_EQ(bad, 0u) << name;
     }
+}
+} // namespace gbt::geometry
+
+namespace gbt::geometry
+{
+// Every part of every mesh under meshes/ (the corpus and the other bundled meshes), decomposed as
+// `gbt decompose` does (repaired, the faces pushed out by the repair's displacement; with the
+// slabs fallback, with the hull fallback if a component is open, and with the fast cover for every
+// closed component), and of its 2D footprint; and every part of the synthetic meshes of
+// tests/support, with the repair's displacement as the margin: its vertices are those of its
+// halfspaces, its box holds them, and the export writes it (test::partDefect).
+TEST(CorpusTest, EveryPartHasTheVerticesOfItsFacesInItsBoxAndExports)
+{
+    CacheSettings off;
+    off.enabled = false;
+    DecompositionCache cache(off);
+    std::vector<std::string> files;
+    for (const auto &entry : std::filesystem::directory_iterator(std::string(GBT_SOURCE_DIR) + "/meshes"))
+        if (entry.path().extension() == ".obj")
+            files.push_back(entry.path().string());
+    std::sort(files.begin(), files.end());
+    ASSERT_GE(files.size(), 11u);
+    test::PartStats stats;
+    double largestMargin = 0.0;
+    for (const std::string &file : files)
+    {
+        const std::string name = std::filesystem::path(file).stem().string();
+        DecompositionOptions options;
+        const MeshDecomposition slabs = cache.decomposeFile(file, {}, {}, options);
+        largestMargin = std::max(largestMargin, slabs.repair.maxDisplacement);
+        test::checkParts(slabs.decomposition.parts, name + " (slabs)", stats);
+        const auto &reports = slabs.decomposition.components;
+        if (std::any_of(reports.begin(), reports.end(), [](const ComponentReport &r) { return !r.closed; }))
+        {
+            options.fallback = MeshFallback::Hull;
+            test::checkParts(cache.decomposeFile(file, {}, {}, options).decomposition.parts, name + " (hull)", stats);
+        }
+        if (std::any_of(reports.begin(), reports.end(), [](const ComponentReport &r) { return r.closed; }))
+        {
+            options.fallback = MeshFallback::Slabs;
+            options.maxExactFaces = 1;
+            options.coverResolution = 16;
+            test::checkParts(cache.decomposeFile(file, {}, {}, options).decomposition.parts, name + " (cover)", stats);
+        }
+        test::checkParts(cache.footprintFile(file, {}, {}, {}).footprint.parts, name + " (2D)", stats);
+    }
+    const std::vector<std::pair<std::string, TriangleMesh>> synthetic{
+        {"trap", test::doubleSidedTrap(10.0, 5)},
+        {"cracked cube", test::crackedCube(1e-4, 3)},
+        {"twisted star", test::twistedStar(5, 4, 1.0, 0.3)},
+        {"octahedron", test::displacedOctahedron(Eigen::Vector3d(1, 2, 3), 10.0, 1e-3, 7)}};
+    for (const auto &[name, original] : synthetic)
+    {
+        TriangleMesh m = original;
+        const RepairReport repair = repairMesh(m);
+        largestMargin = std::max(largestMargin, repair.maxDisplacement);
+        for (MeshFallback fallback : {MeshFallback::Slabs, MeshFallback::Hull})
+        {
+            DecompositionOptions options;
+            options.fallback = fallback;
+            options.margin = repair.maxDisplacement;
+            test::checkParts(decomposeMesh(m, options).parts, name, stats);
+        }
+    }
+    std::cout << "[          ] " << stats.parts << " parts checked (" << stats.bruteForced
+              << " against every corner of their faces), largest repair margin " << largestMargin << " m\n";
+    EXPECT_EQ(stats.defective, 0u) << "of " << stats.parts << " parts";
+    for (const auto &d : stats.defects)
+        ADD_FAILURE() << d;
 }
 } // namespace gbt::geometry

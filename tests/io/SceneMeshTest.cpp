@@ -1,13 +1,16 @@
-// Mesh obstacles in scene files: parsing, path resolution, errors naming the key, and the
-// planning problem built on the decomposed parts.
+// Mesh obstacles in scene files: parsing, path resolution, errors naming the key, the planning
+// problem built on the decomposed parts, and the consistency of every example scene's parts.
 #include "gbt/io/Scene.h"
 #include "gbt/io/SceneProblem.h"
 #include "gbt/planning/BeliefProblem.h"
+#include "support/PartChecks.h"
 #include "support/TempDir.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
+#include <iostream>
 #include <ompl/util/Console.h>
 
 namespace gbt::io
@@ -123,6 +126,39 @@ TEST(SceneMeshTest, RepairAndDecompositionKeys)
             std::string::npos)
             << bad;
     }
+}
+
+// Every obstacle part of every example scene, as decomposed through the cache (the faces pushed
+// out by the repair's displacement) and as the planner gets it (inflated by the robot radius): its
+// vertices are those of its halfspaces, its box holds them, and the export writes it.
+TEST(SceneMeshTest, EveryExampleSceneObstaclePartIsConsistent)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    std::vector<std::string> scenes;
+    for (const auto &entry : std::filesystem::directory_iterator(std::string(GBT_SOURCE_DIR) + "/examples/scenes"))
+        if (entry.path().extension() == ".yaml")
+            scenes.push_back(entry.path().string());
+    std::sort(scenes.begin(), scenes.end());
+    ASSERT_GE(scenes.size(), 18u);
+    gbt::test::PartStats stats;
+    std::size_t meshScenes = 0;
+    for (const std::string &file : scenes)
+    {
+        const Scene scene = loadScene(file);
+        const bool hasMesh =
+            std::any_of(scene.obstacles.begin(), scene.obstacles.end(), [](const ObstacleSpec &o) { return o.isMesh; });
+        meshScenes += hasMesh ? 1 : 0;
+        const std::string name = std::filesystem::path(file).filename().string();
+        for (std::size_t k = 0; k < scene.obstacles.size(); ++k)
+            gbt::test::checkParts(obstacleParts(scene.obstacles[k]), name + " obstacle " + std::to_string(k), stats);
+        gbt::test::checkParts(inflatedObstacleParts(scene), name + " (inflated)", stats);
+    }
+    std::cout << "[          ] " << stats.parts << " parts of " << scenes.size() << " scenes (" << meshScenes
+              << " with meshes) checked\n";
+    EXPECT_GE(meshScenes, 6u);
+    EXPECT_EQ(stats.defective, 0u) << "of " << stats.parts << " parts";
+    for (const auto &d : stats.defects)
+        ADD_FAILURE() << d;
 }
 
 TEST(SceneMeshTest, BrokenMeshFileIsABadScene)

@@ -1,5 +1,6 @@
 #include "support/SyntheticMeshes.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -202,6 +203,49 @@ double distanceToSurface(const TriangleMesh &mesh, const Eigen::Vector3d &x)
                                                      mesh.vertices[static_cast<std::size_t>(t[2])]))
                                   .norm());
     return best;
+}
+
+TriangleMesh displacedOctahedron(const Eigen::Vector3d &centre, double radius, double displacement, unsigned seed)
+{
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> g;
+    // Drawn one at a time: the order of evaluation of a call's arguments is unspecified.
+    auto gaussian3 = [&]
+    {
+        Eigen::Vector3d v;
+        for (int k = 0; k < 3; ++k)
+            v[k] = g(rng);
+        return v;
+    };
+    const double w = g(rng);
+    const Eigen::Vector3d axis = gaussian3();
+    const Eigen::Quaterniond turn = Eigen::Quaterniond(w, axis.x(), axis.y(), axis.z()).normalized();
+    std::vector<Eigen::Vector3d> corner;
+    for (int k = 0; k < 3; ++k)
+        for (double s : {1.0, -1.0})
+            corner.push_back(centre + turn * (s * radius * Eigen::Vector3d::Unit(k)));
+    TriangleMesh m;
+    std::vector<char> seen(corner.size(), 0);
+    auto copy = [&](int c)
+    {
+        Eigen::Vector3d p = corner[static_cast<std::size_t>(c)];
+        if (seen[static_cast<std::size_t>(c)] != 0)
+            p += displacement * gaussian3().normalized();
+        seen[static_cast<std::size_t>(c)] = 1;
+        return vertex(m, p);
+    };
+    // Corners 2 k and 2 k + 1 lie on +-axis k; a face takes one of each pair, wound outwards.
+    for (int x = 0; x < 2; ++x)
+        for (int y = 0; y < 2; ++y)
+            for (int z = 0; z < 2; ++z)
+            {
+                const int a = x, b = 2 + y, c = 4 + z;
+                if ((x + y + z) % 2 == 0)
+                    m.triangles.push_back({copy(a), copy(b), copy(c)});
+                else
+                    m.triangles.push_back({copy(a), copy(c), copy(b)});
+            }
+    return m;
 }
 
 void writeObj(const TriangleMesh &mesh, const std::string &path)

@@ -25,6 +25,16 @@ geometry::TriangleMesh crackedCube(double jitter, unsigned seed);
 /// 4 points (rings - 1) side triangles plus two caps of 2 points triangles each.
 geometry::TriangleMesh twistedStar(int points, int rings, double height, double twist);
 
+/// A closed convex octahedron of circumradius \a radius around \a centre, turned by a random
+/// rotation (seeded by \a seed, so no face is axis-aligned), as exports break it: every triangle
+/// has its own copies of its corners, and every copy of a corner but the first (in vertex order)
+/// is moved by exactly \a displacement in a random direction. Repair (with a weld tolerance of at
+/// least \a displacement) welds the copies onto the first ones, so the repaired mesh is the
+/// octahedron again, reports \a displacement as its largest move, and the decomposition pushes the
+/// hull's faces out by it. 8 triangles, 24 vertices.
+geometry::TriangleMesh displacedOctahedron(const Eigen::Vector3d &centre, double radius, double displacement,
+                                           unsigned seed);
+
 /// A uniformly random point of triangle \a t of \a mesh.
 Eigen::Vector3d pointOnTriangle(const geometry::TriangleMesh &mesh, std::size_t t, std::mt19937 &rng);
 
