@@ -243,19 +243,81 @@ std::vector<Eigen::VectorXd> planarRing(std::vector<Eigen::VectorXd> points, con
     return ring;
 }
 
+/// A face polygon of the clipped polyhedron (or the 2D polygon) with the bounding box of its points.
+struct ClipFace
+{
+    std::vector<Eigen::VectorXd> points;
+    Eigen::VectorXd lo, hi;
+
+    explicit ClipFace(std::vector<Eigen::VectorXd> p) : points(std::move(p))
+    {
+        lo = hi = points.front();
+        for (const auto &x : points)
+        {
+            lo = lo.cwiseMin(x);
+            hi = hi.cwiseMax(x);
+        }
+    }
+    /// True if every point lies strictly inside n^T x < c, whatever the rounding of n^T x: the
+    /// support of the face's box in direction n, with a bound on the rounding of the dot product,
+    /// stays below c. Such a face is kept as it is and adds no point to the cap.
+    bool strictlyInside(const Eigen::VectorXd &n, double c) const
+    {
+        double support = 0.0, size = 0.0;
+        for (Eigen::Index k = 0; k < n.size(); ++k)
+        {
+            support += n[k] >= 0.0 ? n[k] * hi[k] : n[k] * lo[k];
+            size += std::abs(n[k]) * std::max(std::abs(lo[k]), std::abs(hi[k]));
+        }
+        return support + 1e-12 * (size + std::abs(c)) < c;
+    }
+};
+
+/// The distinct points of \a faces (exact comparison), in the order they first occur.
+std::vector<Eigen::VectorXd> distinctPoints(const std::vector<ClipFace> &faces)
+{
+    std::vector<const Eigen::VectorXd *> all;
+    for (const auto &f : faces)
+        for (const auto &v : f.points)
+            all.push_back(&v);
+    // Sorted by value, then by first occurrence: the first of each run of equal points is kept.
+    std::vector<std::size_t> order(all.size());
+    for (std::size_t i = 0; i < order.size(); ++i)
+        order[i] = i;
+    auto less = [&](std::size_t a, std::size_t b)
+    {
+        const Eigen::VectorXd &x = *all[a], &y = *all[b];
+        for (Eigen::Index k = 0; k < x.size(); ++k)
+            if (x[k] != y[k])
+                return x[k] < y[k];
+        return a < b;
+    };
+    std::sort(order.begin(), order.end(), less);
+    std::vector<char> keep(all.size(), 0);
+    for (std::size_t i = 0; i < order.size(); ++i)
+        keep[order[i]] = i == 0 || !(*all[order[i]] == *all[order[i - 1]]) ? 1 : 0;
+    std::vector<Eigen::VectorXd> vertices;
+    for (std::size_t i = 0; i < all.size(); ++i)
+        if (keep[i] != 0)
+            vertices.push_back(*all[i]);
+    return vertices;
+}
+
 /// The vertices of the box [lo, hi] cut by every halfspace N.row(i) x <= c[i], by clipping the
 /// box with one halfspace after another: every step is an exact convex clip (no tolerance decides
 /// which faces meet at a vertex), so degenerate vertices (more than d faces) and faces that pass
 /// near but not through a vertex are handled alike. 3D keeps the polyhedron as its face polygons;
-/// each clip closes it with the cap polygon of the new corners.
+/// each clip closes it with the cap polygon of the new corners. A face whose box lies strictly
+/// inside a halfspace is kept without visiting its points (the clip would return it unchanged), so
+/// that a part of F faces costs O(F) box tests per halfspace and points only near its plane.
 std::vector<Eigen::VectorXd> clippedBoxVertices(const Eigen::VectorXd &lo, const Eigen::VectorXd &hi,
                                                 const Eigen::MatrixXd &N, const Eigen::VectorXd &c)
 {
     const auto d = lo.size();
-    std::vector<std::vector<Eigen::VectorXd>> faces;
+    std::vector<ClipFace> faces;
     if (d == 2)
-        faces.push_back({Eigen::Vector2d(lo[0], lo[1]), Eigen::Vector2d(hi[0], lo[1]), Eigen::Vector2d(hi[0], hi[1]),
-                         Eigen::Vector2d(lo[0], hi[1])});
+        faces.emplace_back(std::vector<Eigen::VectorXd>{Eigen::Vector2d(lo[0], lo[1]), Eigen::Vector2d(hi[0], lo[1]),
+                                                        Eigen::Vector2d(hi[0], hi[1]), Eigen::Vector2d(lo[0], hi[1])});
     else
     {
         auto corner = [&](int k) -> Eigen::VectorXd
@@ -265,34 +327,36 @@ std::vector<Eigen::VectorXd> clippedBoxVertices(const Eigen::VectorXd &lo, const
             for (int side = 0; side < 2; ++side)
             {
                 const int fixed = side << axis, b1 = 1 << ((axis + 1) % 3), b2 = 1 << ((axis + 2) % 3);
-                faces.push_back({corner(fixed), corner(fixed | b1), corner(fixed | b1 | b2), corner(fixed | b2)});
+                faces.emplace_back(std::vector<Eigen::VectorXd>{corner(fixed), corner(fixed | b1),
+                                                                corner(fixed | b1 | b2), corner(fixed | b2)});
             }
     }
     for (Eigen::Index i = 0; i < N.rows(); ++i)
     {
         const Eigen::VectorXd n = N.row(i).transpose();
         std::vector<Eigen::VectorXd> cap;
-        std::vector<std::vector<Eigen::VectorXd>> next;
-        for (const auto &f : faces)
+        std::vector<ClipFace> next;
+        next.reserve(faces.size() + 1);
+        for (auto &f : faces)
         {
-            auto clipped = clipPolygon(f, n, c[i], d == 3 ? &cap : nullptr);
+            if (f.strictlyInside(n, c[i]))
+            {
+                next.push_back(std::move(f));
+                continue;
+            }
+            auto clipped = clipPolygon(f.points, n, c[i], d == 3 ? &cap : nullptr);
             if (clipped.size() >= 3)
-                next.push_back(std::move(clipped));
+                next.emplace_back(std::move(clipped));
         }
         if (d == 3)
         {
             auto ring = planarRing(std::move(cap), n);
             if (!ring.empty())
-                next.push_back(std::move(ring));
+                next.emplace_back(std::move(ring));
         }
         faces = std::move(next);
     }
-    std::vector<Eigen::VectorXd> vertices;
-    for (const auto &f : faces)
-        for (const auto &v : f)
-            if (std::none_of(vertices.begin(), vertices.end(), [&](const Eigen::VectorXd &q) { return q == v; }))
-                vertices.push_back(v);
-    return vertices;
+    return distinctPoints(faces);
 }
 } // namespace
 
