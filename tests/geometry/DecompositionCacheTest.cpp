@@ -1,12 +1,15 @@
 // The decomposition cache: a second decomposition comes from the cache and equals the first, a
-// changed option or mesh misses, a corrupted file or one whose name collides with another mesh's is
-// recomputed, an unusable directory is bypassed, and the test run never touches the user's cache.
+// changed option or mesh misses, a corrupted file, one of an older format (5: parts grown by a
+// margin with the vertices of their ungrown faces) or one whose name collides with another mesh's
+// is recomputed, an unusable directory is bypassed, and the test run never touches the user's
+// cache.
 #include "gbt/geometry/DecompositionCache.h"
 #include "gbt/geometry/MeshLoader.h"
 #include "support/CacheEnv.h"
 #include "support/Cli.h"
 #include "support/TempDir.h"
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
@@ -154,9 +157,16 @@ TEST(DecompositionCacheTest, CorruptedFileIsRecomputed)
     const Decomposition reference = cache.decompose(mesh, {});
     const std::string file = cache.fileFor(mesh, DecompositionOptions{});
     const auto size = fs::file_size(file);
-    for (const std::string how : {"truncate", "flip", "garbage", "empty"})
+    for (const std::string how : {"older format", "truncate", "flip", "garbage", "empty"})
     {
-        if (how == "truncate")
+        if (how == "older format")
+        {
+            std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+            f.seekp(8); // after the magic
+            const std::uint32_t older = 5;
+            f.write(reinterpret_cast<const char *>(&older), sizeof older);
+        }
+        else if (how == "truncate")
             fs::resize_file(file, size / 2);
         else if (how == "flip")
         {
