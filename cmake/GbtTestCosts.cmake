@@ -4,6 +4,7 @@
 # test starts, never whether it runs. The non-gtest tests carry theirs next to their add_test.
 # The sanitizer suite (scripts/sanitize.sh) runs most of them too, several times longer each.
 set_tests_properties([=[Culling.BoundIsSoundAgainstMonteCarlo]=] PROPERTIES COST 19.3)
+set_tests_properties([=[CorpusTest.EveryPartHasTheVerticesOfItsFacesInItsBoxAndExports]=] PROPERTIES COST 18.2)
 set_tests_properties([=[CorpusTest.TwistedSolidCoreCoveredNotchFree]=] PROPERTIES COST 5.7)
 set_tests_properties([=[RRBTDominance.PruningNeverRemovesTheCheapestBeliefAtAVertex]=] PROPERTIES COST 4.0)
 set_tests_properties([=[ReplannerTest.ColdReplanAndWorldEditing]=] PROPERTIES COST 3.5)
