@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace gbt::geometry
 {
@@ -19,6 +20,53 @@ std::string FootprintReport::summary() const
       << " convex parts";
     return s.str();
 }
+
+namespace
+{
+/// The rectangle of \a points grown by \a margin, its sides along and across the direction of the
+/// two points farthest apart (any direction if they all coincide).
+ConvexPolytope coveringRectangle(const std::vector<Eigen::Vector2d> &points, double margin)
+{
+    Eigen::Vector2d along(1.0, 0.0);
+    double longest = 0.0;
+    for (std::size_t i = 0; i < points.size(); ++i)
+        for (std::size_t j = i + 1; j < points.size(); ++j)
+            if ((points[j] - points[i]).norm() > longest)
+            {
+                longest = (points[j] - points[i]).norm();
+                along = (points[j] - points[i]) / longest;
+            }
+    const Eigen::Vector2d across(-along.y(), along.x());
+    Eigen::MatrixXd N(4, 2);
+    N << along.transpose(), -along.transpose(), across.transpose(), -across.transpose();
+    Eigen::VectorXd b = Eigen::VectorXd::Constant(4, -std::numeric_limits<double>::infinity());
+    for (const auto &p : points)
+        for (Eigen::Index f = 0; f < 4; ++f)
+            b[f] = std::max(b[f], N.row(f).dot(p));
+    b.array() += margin;
+    // Counter-clockwise: (+along, -across), (+along, +across), (-along, +across), (-along, -across).
+    std::vector<Eigen::VectorXd> vertices;
+    for (const auto &[s, t] : {std::pair{1, -1}, std::pair{1, 1}, std::pair{-1, 1}, std::pair{-1, -1}})
+        vertices.emplace_back(Eigen::Vector2d((s > 0 ? b[0] : -b[1]) * along + (t > 0 ? b[2] : -b[3]) * across));
+    return ConvexPolytope(std::move(N), std::move(b), std::move(vertices));
+}
+
+/// A part of the exact partition, rounded to doubles, as a polytope that covers it grown by
+/// \a margin (> 0). A sliver of the exact union narrower than a double's rounding (between walls
+/// whose rotated edges nearly coincide, say) can round to a polygon without area, which
+/// coveringConvexPolygon() refuses: its rectangle grown by margin covers it instead.
+ConvexPolytope coveringPart(const std::vector<Eigen::Vector2d> &part, double margin)
+{
+    try
+    {
+        return coveringConvexPolygon(part, margin);
+    }
+    catch (const std::invalid_argument &)
+    {
+        return coveringRectangle(part, margin);
+    }
+}
+} // namespace
 
 ConvexPolytope coveringConvexPolygon(const std::vector<Eigen::Vector2d> &polygon, double margin)
 {
@@ -84,7 +132,7 @@ Footprint footprintPartition(const TriangleMesh &mesh, const FootprintOptions &o
     const double eps = 1e-9 * std::max(1.0, (hi - lo).head<2>().norm() + options.minThickness);
     Footprint out;
     for (const auto &part : exact.parts)
-        out.parts.push_back(coveringConvexPolygon(part, eps));
+        out.parts.push_back(coveringPart(part, eps));
     out.report.triangles = mesh.triangles.size();
     out.report.edgeOn = exact.edgeOn;
     out.report.covered = exact.covered;

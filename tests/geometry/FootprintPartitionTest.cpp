@@ -4,9 +4,16 @@
 #include "gbt/geometry/FootprintPartition.h"
 #include "gbt/geometry/MeshLoader.h"
 #include "support/Random.h"
+#include "support/SyntheticMeshes.h"
+#include "support/TempDir.h"
 
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <functional>
 #include <gtest/gtest.h>
+#include <limits>
 #include <random>
 
 namespace gbt::geometry
@@ -217,6 +224,108 @@ TEST(FootprintPartitionTest, EdgeOnWallOverApproximatesItsSegment)
     for (double x = 0.0; x <= 10.0; x += 0.25)
         EXPECT_TRUE(inAnyPart(f, Eigen::Vector2d(x, 5.0))) << x;
     EXPECT_FALSE(inAnyPart(f, Eigen::Vector2d(5.0, 5.3)));
+}
+
+TEST(FootprintPartitionTest, RotatedWallsAreCoveredAtEveryYaw)
+{
+    // A walls mesh, loaded with a yaw as a scene's rotation_rpy places it: the rotated vertices
+    // are rounded, so walls that touched or overlapped exactly now nearly do, and the exact union
+    // has slivers narrower than a double's rounding. Open vertical walls of a 20 x 20 room (a
+    // 2 m door in the y = 0 wall; edge-on, thickened) and flat floor-plan walls (rectangles in
+    // the plane z = 0: overlapping, touching along an edge, meeting at corners).
+    TriangleMesh walls;
+    const auto addWall = [&](double x0, double y0, double x1, double y1)
+    {
+        const int b = static_cast<int>(walls.vertices.size());
+        walls.vertices.emplace_back(x0, y0, 0.0);
+        walls.vertices.emplace_back(x1, y1, 0.0);
+        walls.vertices.emplace_back(x1, y1, 3.0);
+        walls.vertices.emplace_back(x0, y0, 3.0);
+        walls.triangles.push_back({b, b + 1, b + 2});
+        walls.triangles.push_back({b, b + 2, b + 3});
+    };
+    const std::vector<std::array<double, 4>> segments{
+        {0, 0, 9, 0}, {11, 0, 20, 0}, {20, 0, 20, 20}, {20, 20, 0, 20}, {0, 20, 0, 0}};
+    for (const auto &s : segments)
+        addWall(s[0], s[1], s[2], s[3]);
+    TriangleMesh plan;
+    const std::vector<std::array<double, 4>> boxes{
+        {30, 0, 32, 14}, {30, 12, 44, 14}, {44, 0, 46, 20}, {46, 18, 56, 20}, {40, 14, 42, 20}};
+    for (const auto &b : boxes)
+        addRect(plan, b[0], b[1], b[2], b[3]);
+    const std::string wallsFile = test::tempPath("rotated_walls.obj").string();
+    const std::string planFile = test::tempPath("rotated_plan.obj").string();
+    test::writeObj(walls, wallsFile);
+    test::writeObj(plan, planFile);
+
+    FootprintOptions options;
+    options.minThickness = 0.2;
+    const double h = 0.5 * options.minThickness;
+    // Distance from x (mesh frame) to the nearest wall segment.
+    const auto wallDistance = [&](const Eigen::Vector2d &x)
+    {
+        double best = std::numeric_limits<double>::infinity();
+        for (const auto &s : segments)
+        {
+            const Eigen::Vector2d a(s[0], s[1]), b(s[2], s[3]);
+            const double t = std::clamp((x - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+            best = std::min(best, (a + t * (b - a) - x).norm());
+        }
+        return best;
+    };
+    for (const double yaw : {0.0, 0.1, 0.5, 1.0, M_PI / 3.0, 2.0, 3.0, M_PI})
+    {
+        MeshPlacement placement;
+        placement.rotationRpy = Eigen::Vector3d(0.0, 0.0, yaw);
+        placement.translation = Eigen::Vector3d(5.0, -3.0, 0.0);
+        const Eigen::Rotation2Dd rotation(yaw);
+        const Eigen::Vector2d shift(5.0, -3.0);
+
+        Footprint f;
+        ASSERT_NO_THROW(f = footprintPartition(loadMesh(wallsFile, placement), options)) << "yaw " << yaw;
+        EXPECT_EQ(f.report.edgeOn, 10u) << "yaw " << yaw;
+        EXPECT_NEAR(f.report.area, 2 * (9 + 2 * h) * 2 * h + 3 * (20 + 2 * h) * 2 * h - 4 * (2 * h) * (2 * h), 1e-6)
+            << "yaw " << yaw;
+        std::mt19937 rng(3);
+        int near = 0, far = 0;
+        for (int k = 0; k < 20000; ++k)
+        {
+            const Eigen::Vector2d x = test::randomVector(rng, 2, -1.0, 21.0);
+            const Eigen::Vector2d w = shift + rotation * x;
+            const double dist = wallDistance(x);
+            if (dist < 0.9 * h)
+            {
+                ++near;
+                EXPECT_TRUE(inAnyPart(f, w)) << "yaw " << yaw << ": " << x.transpose();
+            }
+            else if (dist > 1.5 * h)
+            {
+                ++far;
+                EXPECT_FALSE(inAnyPart(f, w)) << "yaw " << yaw << ": " << x.transpose();
+            }
+        }
+        EXPECT_GT(near, 100);
+        EXPECT_GT(far, 1000);
+
+        Footprint g;
+        ASSERT_NO_THROW(g = footprintPartition(loadMesh(planFile, placement), options)) << "yaw " << yaw;
+        EXPECT_NEAR(g.report.area, 28 + 28 - 4 + 40 + 20 + 12, 1e-6) << "yaw " << yaw;
+        int inside = 0;
+        for (int k = 0; k < 20000; ++k)
+        {
+            const Eigen::Vector2d x(28.0 + 30.0 * test::randomVector(rng, 1, 0.0, 1.0)[0],
+                                    -2.0 + 24.0 * test::randomVector(rng, 1, 0.0, 1.0)[0]);
+            const double sd = boxUnionDistance(boxes, x);
+            if (sd < -1e-6)
+            {
+                ++inside;
+                EXPECT_TRUE(inAnyPart(g, shift + rotation * x)) << "yaw " << yaw << ": " << x.transpose();
+            }
+            else if (sd > 1e-6)
+                EXPECT_FALSE(inAnyPart(g, shift + rotation * x)) << "yaw " << yaw << ": " << x.transpose();
+        }
+        EXPECT_GT(inside, 1000);
+    }
 }
 
 TEST(FootprintPartitionTest, BadInputIsAnError)
