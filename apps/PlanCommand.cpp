@@ -73,8 +73,10 @@ struct PlanArgs
 /// cannot be written is an error (exit 2) before any work.
 void validate(const PlanArgs &args)
 {
-    if (args.timeOption->count() > 0 && !(args.time > 0.0 && std::isfinite(args.time)))
+    if (args.timeOption->count() > 0 && !(args.time > 0.0))
         throw std::invalid_argument("--time: must be > 0 seconds (got " + std::to_string(args.time) + ")");
+    if (args.timeOption->count() > 0 && std::isinf(args.time) && args.iterations == 0)
+        throw std::invalid_argument("--time: inf (no time limit) needs an iteration limit, --iterations N with N > 0");
     if (args.seedOption->count() > 0 &&
         (args.seed < 0 || args.seed > static_cast<long long>(std::numeric_limits<std::uint32_t>::max())))
         throw std::invalid_argument("--seed: must be an integer in [0, 4294967295] (0: OMPL picks a random seed; got " +
@@ -198,7 +200,8 @@ Command addPlanCommand(CLI::App &app)
                      "Override the scene's metric (planner.metric): " + joinNames(metricNameList()));
     plan->add_option("--checker", args->checker,
                      "Override the scene's checker (chance.checker): " + joinNames(checkerNameList()));
-    args->timeOption = plan->add_option("--time", args->time, "Override the scene's planning time (s, > 0)");
+    args->timeOption = plan->add_option(
+        "--time", args->time, "Override the scene's planning time (s, > 0; inf: no time limit, needs --iterations)");
     args->seedOption = plan->add_option(
         "--seed", args->seed, "Override the scene's random seed (0 ... 4294967295; 0: OMPL picks a random seed)");
     args->biasOption = plan->add_option("--sampling-bias", args->samplingBias,

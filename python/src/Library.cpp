@@ -6,6 +6,7 @@
 #include "gbt/planning/BeliefProblem.h"
 #include "gbt/planning/PlannerFactory.h"
 
+#include <cmath>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 #include <stdexcept>
@@ -66,6 +67,8 @@ void validateShapes(const io::Scene &scene)
     if (d != 2 && d != 3)
         throw io::SceneError(origin, "workspace.bounds", "expected 2 or 3 axes (got " + std::to_string(d) + ")");
     requireSize(origin, "workspace.bounds", scene.workspaceUpper.size(), d);
+    if (!(scene.system.dt > 0.0) || !std::isfinite(scene.system.dt))
+        throw io::SceneError(origin, "system.dt", "must be a positive finite number of seconds");
     try
     {
         scene.system.validate();

@@ -8,6 +8,7 @@
 #include "Module.h"
 
 #include <chrono>
+#include <cmath>
 #include <optional>
 #include <sstream>
 
@@ -60,6 +61,8 @@ PlanHandle solve(Problem &problem, const std::optional<double> &seconds, const p
     const double time = seconds ? *seconds : problem.planning->scene().planner.time;
     if (!(time > 0.0))
         throw std::invalid_argument("solve: seconds must be positive");
+    if (std::isinf(time) && maxIterations == 0)
+        throw std::invalid_argument("solve: seconds = inf (no time limit) needs max_iterations > 0");
     std::optional<py::error_already_set> pending; // a Python exception raised while planning
     bool stopped = false;
     auto next = std::chrono::steady_clock::now();
@@ -119,8 +122,9 @@ void bindProblem(py::module_ &m)
              py::arg("params") = py::dict())
         .def("solve", &solve, py::arg("seconds") = py::none(), py::arg("progress") = py::none(),
              py::arg("max_iterations") = 0,
-             "Plans for up to `seconds` (default: the scene's planner.time) and, if max_iterations > 0, at most "
-             "that many iterations; progress(line) is called once a second. Releases the GIL; Ctrl-C raises "
+             "Plans for up to `seconds` (default: the scene's planner.time; float('inf'): no time limit, which "
+             "needs max_iterations > 0) and, if max_iterations > 0, at most that many iterations; progress(line) "
+             "is called once a second. Releases the GIL; Ctrl-C raises "
              "KeyboardInterrupt within about 20 ms, with the plan so far in last_plan.")
         .def_property_readonly(
             "params", [](const Problem &p) { return p.planning->params(); }, "The planner's OMPL parameters.")

@@ -1,7 +1,9 @@
 #include "gbt/belief/BeliefNeighbors.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace gbt::belief
 {
@@ -12,6 +14,10 @@ BeliefGridLayout::BeliefGridLayout(const BeliefStateSpace *space, double cellSiz
     // Grid the workspace position only if the key starts with the mean (BeliefMetric::key).
     g_ = space->keyDim() >= space->stateDim() ? std::min(3u, space->workspaceDim()) : 0u;
     const auto &b = space->getBounds();
+    for (unsigned i = 0; i < g_; ++i)
+        if (!std::isfinite(b.high[i] - b.low[i]))
+            throw std::invalid_argument("BeliefGridLayout: the extent of bounds axis " + std::to_string(i) +
+                                        " is not finite (hi - lo overflows)");
     h_ = cellSize;
     for (;;)
     {

@@ -21,36 +21,144 @@ namespace gbt::planning
 namespace
 {
 using Clock = std::chrono::steady_clock;
-} // namespace
 
-namespace
+/// The largest magnitude of a bound (workspace, velocity and control bounds): the planner squares
+/// numbers of the bounds' size (distances, the variances of lambda_max auto) and multiplies those
+/// (the W2 metric's covariance products), so bounds near 1e308 overflow to infinity (hi - lo
+/// itself does at +-1e308). 1e12 keeps every such product finite and a position's rounding below
+/// a millimetre.
+constexpr double kMaxBound = 1e12;
+
+std::string numberText(double v)
 {
+    std::ostringstream out;
+    out << v;
+    return out.str();
+}
+
 /// Throws SetupError at \a key unless \a v has \a size entries.
 void expectSize(const Eigen::VectorXd &v, unsigned size, const std::string &key)
 {
     if (v.size() != static_cast<Eigen::Index>(size))
         throw SetupError(key, "expected " + std::to_string(size) + " values (got " + std::to_string(v.size()) + ")");
 }
+
+/// Throws SetupError at \a key unless every pair [lo[i], hi[i]] is finite, within +-kMaxBound and
+/// ordered (lo < hi, or lo <= hi if \a allowEqual); \a what names an entry ("axis", "control axis").
+void expectBounds(const Eigen::VectorXd &lo, const Eigen::VectorXd &hi, const std::string &key, const std::string &what,
+                  bool allowEqual)
+{
+    for (Eigen::Index i = 0; i < lo.size(); ++i)
+    {
+        const std::string pair =
+            what + " " + std::to_string(i) + ": [" + numberText(lo[i]) + ", " + numberText(hi[i]) + "]";
+        if (!std::isfinite(lo[i]) || !std::isfinite(hi[i]))
+            throw SetupError(key, pair + " is not finite");
+        if (std::abs(lo[i]) > kMaxBound || std::abs(hi[i]) > kMaxBound)
+            throw SetupError(key, pair + " exceeds +-" + numberText(kMaxBound) +
+                                      " (the planner squares and multiplies numbers of the bounds' size, which "
+                                      "overflow to infinity)");
+        if (allowEqual ? !(lo[i] <= hi[i]) : !(lo[i] < hi[i]))
+            throw SetupError(key, pair + (allowEqual ? ": lo is above hi" : ": lo is not below hi"));
+    }
+}
+
+/// The checks of the numbers that the problem's objects (OMPL's bounds, the samplers, the
+/// neighbour grid) take for granted: sizes, finite and ordered bounds, the system, the start
+/// belief, the step range and p_safe. A description built in code (the Python module, the fuzz
+/// targets) reaches them without the scene parser's checks.
+void validateNumbers(const problem::ProblemDescription &p)
+{
+    const unsigned d = p.workspaceDim();
+    if (d != 2 && d != 3)
+        throw SetupError("workspace.bounds", "expected 2 or 3 axes (got " + std::to_string(d) + ")");
+    expectSize(p.workspaceUpper, d, "workspace.bounds");
+    expectBounds(p.workspaceLower, p.workspaceUpper, "workspace.bounds", "axis", false);
+    if (!(p.system.dt > 0.0) || !std::isfinite(p.system.dt))
+        throw SetupError("system.dt",
+                         "must be a positive finite number of seconds (got " + numberText(p.system.dt) + ")");
+    try
+    {
+        p.system.validate();
+    }
+    catch (const std::invalid_argument &e)
+    {
+        throw SetupError("system", e.what());
+    }
+    const unsigned n = p.system.stateDim(), m = p.system.controlDim();
+    if (p.system.workspaceDim != d)
+        throw SetupError("system", "model workspace dimension differs from the workspace");
+    expectSize(p.controlLower, m, "system.control_bounds");
+    expectSize(p.controlUpper, m, "system.control_bounds");
+    expectBounds(p.controlLower, p.controlUpper, "system.control_bounds", "control axis", true);
+    if (n > d)
+    {
+        if (p.velocityLower.size() != static_cast<Eigen::Index>(n - d) ||
+            p.velocityUpper.size() != static_cast<Eigen::Index>(n - d))
+            throw SetupError("system.velocity_bounds",
+                             "required: one pair for each of the " + std::to_string(n - d) + " non-position states");
+        expectBounds(p.velocityLower, p.velocityUpper, "system.velocity_bounds", "state", false);
+    }
+    if (p.minSteps < 1)
+        throw SetupError("system.steps", "min must be at least 1 (got " + std::to_string(p.minSteps) + ")");
+    if (p.minSteps > p.maxSteps)
+        throw SetupError("system.steps",
+                         "min = " + std::to_string(p.minSteps) + " is larger than max = " + std::to_string(p.maxSteps));
+    expectSize(p.startMean, n, "start.mean");
+    if (!p.startMean.allFinite())
+        throw SetupError("start.mean", "not finite");
+    if (p.startCovariance.rows() != n || p.startCovariance.cols() != n)
+        throw SetupError("start.covariance", "expected " + std::to_string(n) + " x " + std::to_string(n));
+    if (!model::isSymmetricPositiveDefinite(p.startCovariance))
+        throw SetupError("start.covariance", "not symmetric positive definite");
+    if (!(p.chance.pSafe > 0.0 && p.chance.pSafe < 1.0))
+        throw SetupError("chance.p_safe", "must lie strictly between 0 and 1 (got " + numberText(p.chance.pSafe) + ")");
+    if (!p.measurements)
+        throw SetupError("measurement_regions", "no measurement model");
+    const auto &regions = p.measurements->regions();
+    for (std::size_t i = 0; i < regions.size(); ++i)
+        if (!model::isSymmetricPositiveDefinite(regions[i].R))
+            throw SetupError("measurement_regions[" + std::to_string(i) + "].noise", "not symmetric positive definite");
+    const problem::PlannerSettings &ps = p.planner;
+    const auto positive = [](double v, const std::string &key)
+    {
+        if (!(v > 0.0) || !std::isfinite(v))
+            throw SetupError(key, "must be a positive finite number (got " + numberText(v) + ")");
+    };
+    const auto probability = [](double v, const std::string &key)
+    {
+        if (!(v >= 0.0 && v <= 1.0))
+            throw SetupError(key, "must lie in [0, 1] (got " + numberText(v) + ")");
+    };
+    probability(ps.goalBias, "planner.goal_bias");
+    probability(ps.samplingBias, "planner.sampling_bias");
+    positive(ps.lambdaLow, "planner.lambda_low");
+    for (Eigen::Index i = 0; i < ps.lambdaMax.size(); ++i)
+        positive(ps.lambdaMax[i], "planner.lambda_max");
+    positive(ps.selectionRadius, "planner.selection_radius");
+    positive(ps.pruningRadius, "planner.pruning_radius");
+}
+
+/// The time point \a seconds after \a t0, or the clock's last one if that is beyond it (the clock
+/// counts int64 nanoseconds, about 292 years: a conversion of 9.3e9 s and more would overflow).
+Clock::time_point deadline(Clock::time_point t0, double seconds)
+{
+    if (!(seconds > 0.0))
+        return t0;
+    // Half the room left, so that rounding in the conversion cannot overflow either.
+    if (!(seconds < 0.5 * std::chrono::duration<double>(Clock::time_point::max() - t0).count()))
+        return Clock::time_point::max();
+    return t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+}
 } // namespace
 
 BeliefProblem::BeliefProblem(problem::ProblemDescription description) : description_(std::move(description))
 {
+    validateNumbers(description_);
     const auto &sys = description_.system;
     const unsigned n = sys.stateDim(), d = description_.workspaceDim(), m = sys.controlDim();
-    if (d != 2 && d != 3)
-        throw SetupError("workspace.bounds", "expected 2 or 3 axes (got " + std::to_string(d) + ")");
-    expectSize(description_.workspaceUpper, d, "workspace.bounds");
-    if (sys.workspaceDim != d)
-        throw SetupError("system", "model workspace dimension differs from the workspace");
-    expectSize(description_.controlLower, m, "system.control_bounds");
-    expectSize(description_.controlUpper, m, "system.control_bounds");
-    expectSize(description_.startMean, n, "start.mean");
-    if (description_.startCovariance.rows() != n || description_.startCovariance.cols() != n)
-        throw SetupError("start.covariance", "expected " + std::to_string(n) + " x " + std::to_string(n));
     if (description_.goal.dimension() != d)
         throw SetupError("goal", "expected a region of the workspace's dimension " + std::to_string(d));
-    if (!description_.measurements)
-        throw SetupError("measurement_regions", "no measurement model");
 
     space_ = std::make_shared<belief::BeliefStateSpace>(n, d, belief::makeMetric(description_.planner.metric));
     ompl::base::RealVectorBounds bounds(n);
@@ -59,17 +167,10 @@ BeliefProblem::BeliefProblem(problem::ProblemDescription description) : descript
         bounds.setLow(i, description_.workspaceLower[i]);
         bounds.setHigh(i, description_.workspaceUpper[i]);
     }
-    if (n > d)
+    for (unsigned i = d; i < n; ++i)
     {
-        if (description_.velocityLower.size() != static_cast<Eigen::Index>(n - d) ||
-            description_.velocityUpper.size() != static_cast<Eigen::Index>(n - d))
-            throw SetupError("system.velocity_bounds",
-                             "required: one pair for each of the " + std::to_string(n - d) + " non-position states");
-        for (unsigned i = d; i < n; ++i)
-        {
-            bounds.setLow(i, description_.velocityLower[i - d]);
-            bounds.setHigh(i, description_.velocityUpper[i - d]);
-        }
+        bounds.setLow(i, description_.velocityLower[i - d]);
+        bounds.setHigh(i, description_.velocityUpper[i - d]);
     }
     space_->setBounds(bounds);
 
@@ -257,6 +358,11 @@ Plan BeliefProblem::resume(double seconds, const std::function<void(const std::s
 Plan BeliefProblem::run(double seconds, const std::function<void(const std::string &)> &progress,
                         unsigned long long maxIterations, bool clearFirst, const std::function<bool()> &stop)
 {
+    if (std::isnan(seconds))
+        throw std::invalid_argument("planning time: not a number");
+    if (std::isinf(seconds) && seconds > 0.0 && maxIterations == 0)
+        throw std::invalid_argument(
+            "planning time: an infinite time limit needs an iteration limit (maxIterations > 0)");
     pdef_->clearSolutionPaths();
     // OMPL's PDST crashes in clear() before setup(): clear only a planner that has run.
     if (!planner_->isSetup())
@@ -264,7 +370,7 @@ Plan BeliefProblem::run(double seconds, const std::function<void(const std::stri
     else if (clearFirst)
         planner_->clear();
     const auto t0 = Clock::now();
-    const auto end = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+    const Clock::time_point end = deadline(t0, seconds);
     auto nextReport = t0 + std::chrono::seconds(1);
     unsigned long long calls = 0;
     const auto *stats = dynamic_cast<const PlannerStatistics *>(planner_.get());

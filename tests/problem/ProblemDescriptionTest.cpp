@@ -9,8 +9,13 @@
 #include "gbt/planning/SetupError.h"
 #include "support/Ompl.h"
 
+#include <functional>
 #include <gtest/gtest.h>
+#include <limits>
 #include <ompl/util/Console.h>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace gbt::problem
 {
@@ -45,6 +50,36 @@ ProblemDescription codeProblem()
     p.planner.lambdaMax = Eigen::Vector2d::Constant(1.0);
     p.planner.lambdaLow = 0.01;
     return p;
+}
+
+/// codeProblem() with a double integrator: position and velocity, velocity bounds +-5 m/s.
+ProblemDescription secondOrderProblem()
+{
+    ProblemDescription p = codeProblem();
+    p.system = model::doubleIntegrator(2, 0.1, 0.001 * Eigen::Matrix4d::Identity(), Eigen::Matrix4d::Identity(),
+                                       Eigen::Matrix2d::Identity());
+    p.velocityLower = Eigen::Vector2d::Constant(-5);
+    p.velocityUpper = Eigen::Vector2d::Constant(5);
+    p.startMean = Eigen::Vector4d(3, 3, 0, 0);
+    p.startCovariance = 0.01 * Eigen::Matrix4d::Identity();
+    p.planner.lambdaMax = Eigen::Vector4d::Constant(1.0);
+    return p;
+}
+
+/// The key of the planning::SetupError that building \a p throws ("no error" if none).
+std::string setupErrorKey(ProblemDescription p)
+{
+    try
+    {
+        planning::BeliefProblem problem(std::move(p));
+    }
+    catch (const planning::SetupError &e)
+    {
+        EXPECT_FALSE(e.reason().empty());
+        EXPECT_EQ(std::string(e.what()), e.key() + ": " + e.reason());
+        return e.key();
+    }
+    return std::string("no error");
 }
 
 TEST(ProblemDescriptionTest, JoinedObstaclesKeepEachClosedMeshOnItsParts)
@@ -129,6 +164,82 @@ TEST(ProblemDescriptionTest, SetupErrorsNameTheField)
     p.goal =
         geometry::convexParts(geometry::Region::box(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones()), false).front();
     EXPECT_EQ(keyOf(p), "goal");
+}
+
+TEST(ProblemDescriptionTest, BadNumbersAreSetupErrorsNamingTheField)
+{
+    // What the Python module lets code set: NaN, inverted or overflowing bounds, a NaN start, a
+    // covariance that is not SPD, a bad step or step range. Each is a SetupError at its key,
+    // never an assertion or a crash in OMPL or the planner.
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+    const std::vector<std::pair<std::function<void(ProblemDescription &)>, std::string>> cases{
+        {[&](ProblemDescription &p) { p.controlLower[0] = nan; }, "system.control_bounds"},
+        {[&](ProblemDescription &p) { p.controlUpper[1] = inf; }, "system.control_bounds"},
+        {[](ProblemDescription &p) { p.controlLower[0] = 11.0; }, "system.control_bounds"},
+        {[](ProblemDescription &p) { p.controlLower = Eigen::Vector2d::Constant(-1e308); }, "system.control_bounds"},
+        {[](ProblemDescription &p) { p.controlUpper = Eigen::Vector2d::Constant(1e308); }, "system.control_bounds"},
+        {[&](ProblemDescription &p) { p.workspaceLower[1] = nan; }, "workspace.bounds"},
+        {[](ProblemDescription &p) { p.workspaceLower[0] = 25.0; }, "workspace.bounds"},
+        {[](ProblemDescription &p) { p.workspaceUpper[0] = 0.0; }, "workspace.bounds"},
+        {[](ProblemDescription &p)
+         {
+             p.workspaceLower = Eigen::Vector2d::Constant(-1e308);
+             p.workspaceUpper = Eigen::Vector2d::Constant(1e308);
+         },
+         "workspace.bounds"},
+        {[](ProblemDescription &p)
+         {
+             p.workspaceLower = Eigen::Vector2d::Constant(-1e307);
+             p.workspaceUpper = Eigen::Vector2d::Constant(1e307);
+         },
+         "workspace.bounds"},
+        {[&](ProblemDescription &p) { p.startMean[0] = nan; }, "start.mean"},
+        {[&](ProblemDescription &p) { p.startCovariance(0, 0) = nan; }, "start.covariance"},
+        {[](ProblemDescription &p) { p.startCovariance = -Eigen::Matrix2d::Identity(); }, "start.covariance"},
+        {[](ProblemDescription &p) { p.startCovariance(0, 1) = 1.0; }, "start.covariance"},
+        {[](ProblemDescription &p) { p.system.dt = 0.0; }, "system.dt"},
+        {[&](ProblemDescription &p) { p.system.dt = nan; }, "system.dt"},
+        {[](ProblemDescription &p) { p.minSteps = 0; }, "system.steps"},
+        {[](ProblemDescription &p) { p.minSteps = 11; }, "system.steps"},
+        {[](ProblemDescription &p) { p.chance.pSafe = 1.5; }, "chance.p_safe"},
+        {[&](ProblemDescription &p) { p.chance.pSafe = nan; }, "chance.p_safe"},
+    };
+    for (std::size_t k = 0; k < cases.size(); ++k)
+    {
+        ProblemDescription p = codeProblem();
+        cases[k].first(p);
+        EXPECT_EQ(setupErrorKey(p), cases[k].second) << "case " << k;
+    }
+    const std::vector<std::function<void(ProblemDescription &)>> velocity{
+        [&](ProblemDescription &p) { p.velocityLower[0] = nan; },
+        [](ProblemDescription &p) { p.velocityLower[1] = 6.0; },
+        [](ProblemDescription &p)
+        {
+            p.velocityLower = Eigen::Vector2d::Constant(-1e308);
+            p.velocityUpper = Eigen::Vector2d::Constant(1e308);
+        },
+    };
+    for (std::size_t k = 0; k < velocity.size(); ++k)
+    {
+        ProblemDescription p = secondOrderProblem();
+        velocity[k](p);
+        EXPECT_EQ(setupErrorKey(p), "system.velocity_bounds") << "case " << k;
+    }
+    EXPECT_EQ(setupErrorKey(secondOrderProblem()), "no error");
+}
+
+TEST(ProblemDescriptionTest, HugeAndInfiniteTimeLimitsRunTheIterationLimit)
+{
+    // A time limit beyond the int64 nanoseconds of the clock (about 9.2e9 s) is no limit: the
+    // iteration limit ends planning. An infinite time needs one.
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    test::reseedOmpl(3);
+    planning::BeliefProblem problem(codeProblem());
+    for (const double seconds : {1e10, 1e300, std::numeric_limits<double>::infinity()})
+        EXPECT_EQ(problem.solve(seconds, {}, 50).iterations, 50u) << seconds;
+    EXPECT_THROW(problem.solve(std::numeric_limits<double>::infinity()), std::invalid_argument);
+    EXPECT_THROW(problem.solve(std::numeric_limits<double>::quiet_NaN(), {}, 50), std::invalid_argument);
 }
 } // namespace
 } // namespace gbt::problem

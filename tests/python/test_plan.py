@@ -80,6 +80,21 @@ def test_overrides_and_params(env1):
         gbt.Problem(env1, planner="nope")
 
 
+@pytest.mark.parametrize("seconds", [1e10, 1e300, float("inf")])
+def test_huge_and_infinite_times_run_the_iteration_limit(env1, seconds):
+    """Times beyond the clock's int64 nanoseconds (about 9.2e9 s) and inf plan up to max_iterations."""
+    plan = gbt.Problem(env1).solve(seconds, max_iterations=50)
+    assert plan.iterations == 50
+
+
+def test_infinite_time_needs_an_iteration_limit(env1):
+    problem = gbt.Problem(env1)
+    with pytest.raises(ValueError, match="max_iterations"):
+        problem.solve(float("inf"))
+    with pytest.raises(ValueError, match="seconds"):
+        problem.solve(float("nan"), max_iterations=50)
+
+
 def test_progress_callback_exception_stops_planning(env1):
     lines = []
 

@@ -116,3 +116,35 @@ def test_wrong_sizes_in_code_name_the_key(env1, edit, key):
     with pytest.raises(gbt.SceneError) as error:
         gbt.Problem(scene)
     assert error.value.key == key
+
+
+NAN = float("nan")
+
+
+@pytest.mark.parametrize("edit, key", [
+    (lambda s: setattr(s, "control_lower", [NAN, -10.0]), "system.control_bounds"),
+    (lambda s: setattr(s, "control_upper", [10.0, float("inf")]), "system.control_bounds"),
+    (lambda s: setattr(s, "control_lower", [11.0, -10.0]), "system.control_bounds"),
+    (lambda s: setattr(s, "control_lower", [-1e308, -1e308]), "system.control_bounds"),
+    (lambda s: setattr(s, "workspace_lower", [NAN, 0.0]), "workspace.bounds"),
+    (lambda s: setattr(s, "workspace_upper", [-5.0, 100.0]), "workspace.bounds"),
+    (lambda s: (setattr(s, "workspace_lower", [-1e308, -1e308]), setattr(s, "workspace_upper", [1e308, 1e308])),
+     "workspace.bounds"),
+    (lambda s: setattr(s, "start_mean", [NAN, 10.0]), "start.mean"),
+    (lambda s: setattr(s, "start_covariance", -np.eye(2)), "start.covariance"),
+    (lambda s: setattr(s, "start_covariance", [[5.0, NAN], [NAN, 5.0]]), "start.covariance"),
+    (lambda s: setattr(s.system, "dt", 0.0), "system.dt"),
+    (lambda s: setattr(s, "min_steps", 0), "system.steps"),
+    (lambda s: setattr(s, "min_steps", 30), "system.steps"),
+    (lambda s: setattr(s, "goal", gbt.Region.ball([90, 90], 1e-300)), "goal.ball.radius"),
+    (lambda s: setattr(s, "goal", gbt.Region.ball([90, 90], NAN)), "goal.ball.radius"),
+    (lambda s: setattr(s, "robot_radius", NAN), "robot.radius"),
+    (lambda s: setattr(s, "p_safe", 1.5), "chance.p_safe"),
+])
+def test_bad_numbers_in_code_name_the_key(env1, edit, key):
+    """A number set in code that planning cannot use raises gbt.SceneError at its key (no abort)."""
+    scene = env1.copy()
+    edit(scene)
+    with pytest.raises(gbt.SceneError) as error:
+        gbt.Problem(scene)
+    assert error.value.key == key, str(error.value)

@@ -28,7 +28,8 @@ public:
 
     /// \brief A grid over \a space's bounds with cells of side at least \a cellSize (metric units);
     /// no grid (one cell) if the space's metric has no key.
-    /// \throws std::invalid_argument if cellSize is not positive.
+    /// \throws std::invalid_argument if cellSize is not positive or the extent hi - lo of a gridded
+    /// axis of the bounds is not finite.
     BeliefGridLayout(const BeliefStateSpace *space, double cellSize);
 
     /// \brief Number of cells.
