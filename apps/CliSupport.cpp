@@ -8,8 +8,11 @@
 #include "gbt/risk/ChanceChecker.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <fcntl.h>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -91,28 +94,57 @@ void requireWritable(const std::string &option, const std::string &path)
     std::error_code ec;
     if (fs::is_directory(path, ec))
         throw std::invalid_argument(option + ": '" + path + "' is a folder, not a file");
-    if (fs::exists(path, ec))
+    // Opening the file for writing is the test (permissions alone pass a read-only file system,
+    // or /proc, which refuses new files even to root): an existing file is opened without
+    // truncating it, a new one is created and removed again.
+    const bool existed = fs::exists(fs::symlink_status(path, ec));
+    const int fd = existed ? ::open(path.c_str(), O_WRONLY | O_NONBLOCK | O_CLOEXEC)
+                           : ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0)
     {
-        if (access(path.c_str(), W_OK) != 0)
-            throw std::invalid_argument(option + ": cannot write '" + path + "' (no write permission)");
-        return;
+        const std::string reason = std::strerror(errno);
+        if (!existed && !writableDir(folderOf(path)))
+            throw std::invalid_argument(option + ": cannot write '" + path + "' (the folder " +
+                                        folderOf(path).string() + " does not exist or is not writable)");
+        throw std::invalid_argument(option + ": cannot write '" + path + "' (" + reason + ")");
     }
-    if (!writableDir(folderOf(path)))
-        throw std::invalid_argument(option + ": cannot write '" + path + "' (the folder " + folderOf(path).string() +
-                                    " does not exist or is not writable)");
+    ::close(fd);
+    if (!existed)
+        ::unlink(path.c_str());
 }
 
 void requireWritableDir(const std::string &option, const std::string &path)
 {
     std::error_code ec;
-    fs::path p = fs::absolute(path);
-    if (fs::exists(p, ec) && !fs::is_directory(p, ec))
+    const fs::path target = fs::absolute(path);
+    if (fs::exists(target, ec) && !fs::is_directory(target, ec))
         throw std::invalid_argument(option + ": '" + path + "' is a file, not a folder");
-    while (!fs::exists(p, ec) && p.has_parent_path() && p.parent_path() != p)
-        p = p.parent_path();
-    if (!writableDir(p))
-        throw std::invalid_argument(option + ": cannot create or write the folder '" + path + "' (" + p.string() +
-                                    " is not a writable folder)");
+    fs::path existing = target;
+    while (!fs::exists(existing, ec) && existing.has_parent_path() && existing.parent_path() != existing)
+        existing = existing.parent_path();
+    if (!writableDir(existing))
+        throw std::invalid_argument(option + ": cannot create or write the folder '" + path + "' (" +
+                                    existing.string() + " is not a writable folder)");
+    // The test: the missing folders are created and a file in the folder, then whatever the test
+    // made is removed again.
+    fs::path made;
+    if (existing != target)
+    {
+        made = existing / *target.lexically_relative(existing).begin();
+        fs::create_directories(target, ec);
+    }
+    const fs::path probe = target / (".gbt-write-test-" + std::to_string(::getpid()));
+    const int fd = ec ? -1 : ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    const std::string reason = ec ? ec.message() : std::strerror(errno);
+    if (fd >= 0)
+    {
+        ::close(fd);
+        ::unlink(probe.c_str());
+    }
+    if (!made.empty())
+        fs::remove_all(made, ec);
+    if (fd < 0)
+        throw std::invalid_argument(option + ": cannot create or write the folder '" + path + "' (" + reason + ")");
 }
 
 void checkPlanScene(const io::Provenance &plan, const std::string &planPath, const io::Scene &scene, bool force)

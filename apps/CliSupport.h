@@ -34,11 +34,12 @@ std::string joinNames(const std::vector<std::string> &names);
 /// \brief Throws std::invalid_argument "OPTION: unknown KIND 'v' (known: ...)" unless \a value is in \a names.
 void requireKnown(const std::string &option, const std::string &kind, const std::string &value,
                   const std::vector<std::string> &names);
-/// \brief Throws std::invalid_argument naming \a option unless \a path can be written: an existing
-/// file that is writable, or a new file in an existing, writable folder. Nothing is created.
+/// \brief Throws std::invalid_argument naming \a option and \a path unless \a path can be opened
+/// for writing: an existing file is opened without truncating it, a new one is created and
+/// removed again (so a folder that refuses new files, such as /proc, is found before any work).
 void requireWritable(const std::string &option, const std::string &path);
-/// \brief Like requireWritable() for an output folder: an existing writable folder, or a new one
-/// whose nearest existing ancestor is a writable folder.
+/// \brief Like requireWritable() for an output folder: the folder (and its missing ancestors) is
+/// created and a file written in it, then whatever the test created is removed again.
 void requireWritableDir(const std::string &option, const std::string &path);
 
 /// \brief Compares the scene hash a plan records with the hash of \a scene's file. If they differ,

@@ -147,7 +147,9 @@ TriangleMesh loadMesh(const std::string &path, const MeshPlacement &placement, c
     namespace fs = std::filesystem;
     std::error_code ec;
     if (!fs::is_regular_file(path, ec))
-        throw MeshError(path, fs::exists(path, ec) ? "not a regular file" : "no such file");
+        throw MeshError(path, fs::is_directory(path, ec) ? "is a directory, not a mesh file"
+                              : fs::exists(path, ec)     ? "not a regular file"
+                                                         : "no such file");
     if (!(placement.scale > 0.0) || !std::isfinite(placement.scale) || !placement.translation.allFinite() ||
         !placement.rotationRpy.allFinite())
         throw MeshError(path, "placement needs a positive scale and finite translation and rotation");

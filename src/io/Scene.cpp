@@ -794,8 +794,12 @@ private:
         if (resolved.is_relative() && !sourcePath_.empty())
             resolved = std::filesystem::path(sourcePath_).parent_path() / resolved;
         std::error_code ec;
-        if (!std::filesystem::is_regular_file(resolved, ec))
+        if (std::filesystem::is_directory(resolved, ec))
+            fail(join(path, "file"), "'" + resolved.string() + "' is a directory, not a mesh file");
+        if (!std::filesystem::exists(resolved, ec))
             fail(join(path, "file"), "no such mesh file '" + resolved.string() + "'");
+        if (!std::filesystem::is_regular_file(resolved, ec))
+            fail(join(path, "file"), "'" + resolved.string() + "' is not a regular file (a mesh file is needed)");
         o.meshFile = resolved.string();
         if (node["scale"].IsDefined())
         {

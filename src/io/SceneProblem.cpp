@@ -3,7 +3,9 @@
 #include "gbt/geometry/DecompositionCache.h"
 #include "gbt/util/Progress.h"
 
+#include <cmath>
 #include <ompl/util/Console.h>
+#include <sstream>
 
 namespace gbt::io
 {
@@ -153,8 +155,69 @@ geometry::ObstacleSetPtr sceneObstacles(const Scene &scene)
     return problem::joinObstacles(sceneObstacleSets(scene), scene.workspaceDim());
 }
 
+namespace
+{
+std::string numberText(double v)
+{
+    std::ostringstream out;
+    out << v;
+    return out.str();
+}
+
+/// The goal region as the one convex polytope planning uses (a ball as its inscribed polytope),
+/// or a SceneError at the goal's key: a ball's radius or centre, a box, a polygon.
+geometry::ConvexPolytope goalPolytope(const Scene &scene)
+{
+    const geometry::Region &goal = scene.goal;
+    std::string key = "goal";
+    switch (goal.kind)
+    {
+    case geometry::Region::Kind::Ball:
+        if (!goal.center.allFinite())
+            throw SceneError(scene.sourcePath, "goal.ball.center", "not finite");
+        if (!(goal.radius > 0.0) || !std::isfinite(goal.radius))
+            throw SceneError(scene.sourcePath, "goal.ball.radius",
+                             "must be a positive finite number (got " + numberText(goal.radius) + ")");
+        key = "goal.ball.radius";
+        break;
+    case geometry::Region::Kind::Box:
+        if (!goal.min.allFinite() || !goal.max.allFinite())
+            throw SceneError(scene.sourcePath, "goal.box", "not finite");
+        key = "goal.box";
+        break;
+    case geometry::Region::Kind::Polygon:
+        for (const auto &v : goal.vertices)
+            if (!v.allFinite())
+                throw SceneError(scene.sourcePath, "goal.polygon", "a vertex is not finite");
+        key = "goal.polygon";
+        break;
+    }
+    std::vector<geometry::ConvexPolytope> parts;
+    try
+    {
+        parts = geometry::convexParts(goal, false);
+    }
+    catch (const std::invalid_argument &e)
+    {
+        if (goal.kind == geometry::Region::Kind::Ball)
+            throw SceneError(scene.sourcePath, key,
+                             "the radius " + numberText(goal.radius) +
+                                 " is too small for the centre's magnitude: the ball's inscribed polytope, which "
+                                 "planning uses as the goal, has no extent in double precision (" +
+                                 e.what() + ")");
+        throw SceneError(scene.sourcePath, key, e.what());
+    }
+    if (parts.size() != 1)
+        throw SceneError(scene.sourcePath, "goal", "the goal must be convex (a box, convex polygon or ball)");
+    return parts.front();
+}
+} // namespace
+
 problem::ProblemDescription problemDescription(const Scene &scene)
 {
+    if (!(scene.robotRadius >= 0.0) || !std::isfinite(scene.robotRadius))
+        throw SceneError(scene.sourcePath, "robot.radius",
+                         "must be a non-negative finite number (got " + numberText(scene.robotRadius) + ")");
     problem::ProblemDescription p;
     p.name = scene.name;
     p.workspaceLower = scene.workspaceLower;
@@ -171,10 +234,7 @@ problem::ProblemDescription problemDescription(const Scene &scene)
     p.measurements = std::make_shared<model::MeasurementModel>(scene.measurementRegions, scene.measurementMargin);
     p.startMean = scene.startMean;
     p.startCovariance = scene.startCovariance;
-    const auto goalParts = geometry::convexParts(scene.goal, false);
-    if (goalParts.size() != 1)
-        throw SceneError(scene.sourcePath, "goal", "the goal must be convex (a box, convex polygon or ball)");
-    p.goal = goalParts.front();
+    p.goal = goalPolytope(scene);
     p.chance.pSafe = scene.pSafe;
     p.chance.checker = scene.checker;
     p.chance.pathRisk = scene.pathRisk;

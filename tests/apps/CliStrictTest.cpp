@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -179,4 +180,102 @@ TEST(CliStrictTest, PlanningSetupErrorsNameTheSceneKey)
     r = runCli("plan " + pathRisk.string() + " -q --time 0.2 --svg '' --out '' --planner rrt");
     EXPECT_EQ(r.code, 2) << r.output;
     EXPECT_NE(r.output.find(pathRisk.string() + ": chance.risk: path-wise risk needs"), std::string::npos) << r.output;
+}
+
+namespace
+{
+/// env1_open.yaml with \a from replaced by \a to, written to \a name in the test folder.
+std::string editedScene(const std::string &name, const std::string &from, const std::string &to)
+{
+    std::ifstream in(scene("env1_open"));
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string yaml = text.str();
+    EXPECT_NE(yaml.find(from), std::string::npos) << from;
+    if (yaml.find(from) != std::string::npos)
+        yaml.replace(yaml.find(from), from.size(), to);
+    const fs::path file = tempDir() / name;
+    std::ofstream(file) << yaml;
+    return file.string();
+}
+} // namespace
+
+TEST(CliStrictTest, ExtremeSceneNumbersExitTwoNamingTheKey)
+{
+    // Bounds whose extent hi - lo overflows (or whose squares would) are refused at their key;
+    // so is a goal ball too small to have an inside at its centre, and a mesh file that is a folder.
+    const std::vector<std::tuple<std::string, std::string, std::string>> cases{
+        {"workspace: {bounds: [[0, 100], [0, 100]]}", "workspace: {bounds: [[-1e308, 1e308], [-1e308, 1e308]]}",
+         "workspace.bounds"},
+        {"workspace: {bounds: [[0, 100], [0, 100]]}", "workspace: {bounds: [[-1e307, 1e307], [-1e307, 1e307]]}",
+         "workspace.bounds"},
+        {"control_bounds: [-10, 10]", "control_bounds: [-1e308, 1e308]", "system.control_bounds"},
+        {"goal: {ball: {center: [90, 90], radius: 10}}", "goal: {ball: {center: [90, 90], radius: 1e-300}}",
+         "goal.ball.radius"},
+        {"obstacles: []", "obstacles: [{mesh: {file: " + std::string(GBT_SOURCE_DIR) + "/meshes}}]", "is a directory"},
+    };
+    int k = 0;
+    for (const auto &[from, to, expected] : cases)
+    {
+        const std::string file = editedScene("extreme" + std::to_string(k++) + ".yaml", from, to);
+        const gbt::test::CliResult r = runCli("plan " + file + " -q --iterations 100 --svg '' --out ''");
+        EXPECT_EQ(r.code, 2) << to << ": " << r.output;
+        EXPECT_NE(r.output.find(expected), std::string::npos) << to << ": " << r.output;
+    }
+}
+
+TEST(CliStrictTest, HugeAndInfiniteTimesRunTheIterationLimit)
+{
+    // Times beyond the int64 nanoseconds of a clock (about 9.2e9 s) and --time inf plan until
+    // the iteration limit; an infinite time without one is refused.
+    const fs::path json = tempDir() / "huge_time.json";
+    const std::string planTime = editedScene("huge_time.yaml", "time: 10", "time: 1e10");
+    for (const std::string &args : {scene("env1_open") + " --time 1e10", scene("env1_open") + " --time 1e300",
+                                    scene("env1_open") + " --time inf", planTime})
+    {
+        fs::remove(json);
+        const gbt::test::CliResult r = runCli("plan " + args + " --iterations 300 -q --svg '' --out " + json.string());
+        EXPECT_TRUE(r.code == 0 || r.code == 3) << args << ": " << r.output;
+        std::ifstream in(json);
+        ASSERT_TRUE(in.good()) << args << ": " << r.output;
+        EXPECT_EQ(nlohmann::json::parse(in)["iterations"], 300) << args;
+    }
+    const gbt::test::CliResult r = runCli("plan " + scene("env1_open") + " --time inf -q --svg '' --out ''");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("--time"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("--iterations"), std::string::npos) << r.output;
+}
+
+TEST(CliStrictTest, UnwritableOutputPathsExitTwoBeforePlanning)
+{
+    // /proc/<new file> passes a permission check (a folder root may write to) but cannot be created.
+    const std::string plan = "plan " + scene("env1_open") + " -q --iterations 10 ";
+    for (const std::string &option : {"--out /proc/gbt_p.json", "--svg /proc/gbt_p.svg", "--trajectory /proc/gbt_t.csv",
+                                      "--export /proc/gbt_e.glb"})
+    {
+        const std::string others = std::string(option.rfind("--out", 0) == 0 ? "" : " --out ''") +
+                                   (option.rfind("--svg", 0) == 0 ? "" : " --svg ''");
+        const gbt::test::CliResult r = runCli(plan + option + others);
+        EXPECT_EQ(r.code, 2) << option << ": " << r.output;
+        EXPECT_NE(r.output.find(option.substr(0, option.find(' '))), std::string::npos) << option << ": " << r.output;
+        EXPECT_NE(r.output.find("/proc/gbt_"), std::string::npos) << option << ": " << r.output;
+        EXPECT_EQ(r.output.find("gbt: planning"), std::string::npos) << option << ": planned before the check";
+    }
+    // The check leaves no file behind where none was, and an existing file as it was.
+    const fs::path fresh = tempDir() / "fresh.json", kept = tempDir() / "kept.json";
+    fs::remove(fresh);
+    std::ofstream(kept) << "kept";
+    const gbt::test::CliResult r = runCli("plan /nonexistent-gbt-dir/scene.yaml -q --svg '' --out " + fresh.string() +
+                                          " --trajectory " + kept.string() + ".csv");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("/nonexistent-gbt-dir/scene.yaml"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(fresh));
+    EXPECT_FALSE(fs::exists(kept.string() + ".csv"));
+    const gbt::test::CliResult again =
+        runCli("plan /nonexistent-gbt-dir/scene.yaml -q --svg '' --out " + kept.string());
+    EXPECT_EQ(again.code, 2) << again.output;
+    std::ifstream in(kept);
+    std::string text;
+    std::getline(in, text);
+    EXPECT_EQ(text, "kept");
 }
