@@ -1,7 +1,7 @@
 # Fuzzing (README "Testing"). The checks live in one small library that two kinds of programs use:
 # gbt_fuzz_replay, always built with the tests, replays the inputs kept under fuzz/regressions as a
 # ctest test; with GBT_BUILD_FUZZERS (clang only) one libFuzzer target per entry point.
-add_library(gbt_fuzz_entry STATIC FuzzScene.cpp FuzzPlan.cpp FuzzMesh.cpp)
+add_library(gbt_fuzz_entry STATIC FuzzScene.cpp FuzzPlan.cpp FuzzMesh.cpp FuzzProblem.cpp)
 target_link_libraries(gbt_fuzz_entry PUBLIC gbt)
 target_compile_definitions(gbt_fuzz_entry PRIVATE GBT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -16,7 +16,7 @@ if(GBT_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "GBT_BUILD_FUZZERS needs clang (libFuzzer); configure with -DCMAKE_CXX_COMPILER=clang++-14")
   endif()
-  foreach(target scene plan mesh)
+  foreach(target scene plan mesh problem)
     string(SUBSTRING ${target} 0 1 first)
     string(TOUPPER ${first} first)
     string(SUBSTRING ${target} 1 -1 rest)

@@ -1,5 +1,6 @@
-// gbt_fuzz_replay <regressions dir>: runs every file of <dir>/scene, <dir>/plan and <dir>/mesh
-// through the check its fuzz target uses; exit 0 if every answer was correct, 1 otherwise.
+// gbt_fuzz_replay <regressions dir>: runs every file of <dir>/scene, <dir>/plan, <dir>/mesh and
+// <dir>/problem through the check its fuzz target uses; exit 0 if every answer was correct, 1
+// otherwise.
 #include "FuzzEntry.h"
 
 #include <algorithm>
@@ -18,8 +19,10 @@ int main(int argc, char **argv)
         return 2;
     }
     using Check = std::string (*)(const std::uint8_t *, std::size_t);
-    const std::vector<std::pair<std::string, Check>> targets{
-        {"scene", gbt::fuzz::checkScene}, {"plan", gbt::fuzz::checkPlan}, {"mesh", gbt::fuzz::checkMesh}};
+    const std::vector<std::pair<std::string, Check>> targets{{"scene", gbt::fuzz::checkScene},
+                                                             {"plan", gbt::fuzz::checkPlan},
+                                                             {"mesh", gbt::fuzz::checkMesh},
+                                                             {"problem", gbt::fuzz::checkProblem}};
     int failures = 0, inputs = 0;
     for (const auto &[name, check] : targets)
     {

@@ -5,7 +5,7 @@
 # over 10 s, leak, or a wrong answer as fuzz/FuzzEntry.h defines it) stops that target, leaves the
 # input under build-asan/fuzz/artifacts/<target>/ and fails the script; fix it, then keep the input under
 # fuzz/regressions/<target>/ (the FuzzRegressions ctest test replays them).
-# Usage: scripts/fuzz.sh [target...]   (targets: scene plan mesh; default all)
+# Usage: scripts/fuzz.sh [target...]   (targets: scene plan mesh problem; default all)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 . scripts/sanitizer-build.sh
@@ -14,19 +14,23 @@ seconds="${GBT_FUZZ_SECONDS:-60}"
 # explores the same inputs first, so a finding in CI can be replayed locally.
 fuzz_seed="${GBT_FUZZ_SEED:-1}"
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(scene plan mesh)
+[ ${#targets[@]} -gt 0 ] || targets=(scene plan mesh problem)
 gbt_sanitizer_build "${targets[@]/#/fuzz_}"
 work="$gbt_sanitizer_dir/fuzz"
 
-# Seeds: scene YAML from examples/; plan JSON from fuzz/seeds/plan; mesh inputs are a format byte
-# (the index of the extension in fuzz/FuzzEntry.cpp's list) followed by the file.
+# Seeds: scene YAML from examples/ and fuzz/seeds/scene (extreme numbers); plan JSON from
+# fuzz/seeds/plan; mesh inputs are a format byte (the index of the extension in fuzz/FuzzEntry.cpp's
+# list) followed by the file; problem inputs (edits of a scene, fuzz/FuzzProblem.cpp) from
+# fuzz/seeds/problem and fuzz/regressions/problem. fuzz/<target>.dict (if any) is the target's
+# libFuzzer dictionary (extreme numbers: 1e308, 1e-300, 1e10, inf, NaN).
 seed()
 {
     local target=$1 dir="$work/seeds/$1"
     rm -rf "$dir" && mkdir -p "$dir"
     case $target in
-    scene) cp examples/scenes/*.yaml examples/bench/*.yaml "$dir"/ ;;
+    scene) cp examples/scenes/*.yaml examples/bench/*.yaml fuzz/seeds/scene/*.yaml "$dir"/ ;;
     plan) cp fuzz/seeds/plan/* "$dir"/ ;;
+    problem) cp fuzz/seeds/problem/* fuzz/regressions/problem/* "$dir"/ ;;
     mesh)
         local exts=(obj stl ply dae gltf glb) f e i
         for f in meshes/* fuzz/seeds/mesh/*; do
@@ -43,12 +47,13 @@ seed()
 # One target: a fresh corpus, its exit status in $work/<target>.rc.
 fuzz_one()
 {
-    local t=$1 rc=0
+    local t=$1 rc=0 dict=()
+    [ -f "fuzz/$t.dict" ] && dict=(-dict="fuzz/$t.dict")
     seed "$t"
     rm -rf "$work/corpus/$t"
     mkdir -p "$work/corpus/$t" "$work/artifacts/$t"
     "$gbt_sanitizer_dir/fuzz/fuzz_$t" -max_total_time="$seconds" -seed="$fuzz_seed" -timeout=10 -rss_limit_mb=2048 \
-        -print_final_stats=1 -artifact_prefix="$work/artifacts/$t/" \
+        "${dict[@]}" -print_final_stats=1 -artifact_prefix="$work/artifacts/$t/" \
         "$work/corpus/$t" "$work/seeds/$t" >"$work/$t.log" 2>&1 || rc=$?
     echo "$rc" >"$work/$t.rc"
 }
