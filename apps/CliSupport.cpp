@@ -128,6 +128,7 @@ void requireWritableDir(const std::string &option, const std::string &path)
     // The test: the missing folders are created and a file in the folder, then whatever the test
     // made is removed again.
     fs::path made;
+    ec.clear();
     if (existing != target)
     {
         made = existing / *target.lexically_relative(existing).begin();

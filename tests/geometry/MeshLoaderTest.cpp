@@ -215,7 +215,7 @@ TEST(MeshLoaderTest, BrokenInputGivesSpecificErrors)
         return std::string("no error");
     };
     EXPECT_EQ(reasonOf("/nonexistent/mesh.obj"), "no such file");
-    EXPECT_EQ(reasonOf(fs::temp_directory_path().string()), "not a regular file");
+    EXPECT_EQ(reasonOf(fs::temp_directory_path().string()), "is a directory, not a mesh file");
 
     const fs::path unsupported = tempFile("mesh.notaformat");
     std::ofstream(unsupported) << "hello\n";
