@@ -387,10 +387,10 @@ TEST(RRBTPlanning, SolvesTheDoubleIntegratorUavSceneWithEveryStepSafe)
 TEST(RRBTPlanning, TinySceneBestPlanIsNoWorseThanAnySimplePathOfItsGraph)
 {
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-    // Seeds 3 and 9: about 40 vertices and 10^3 to 10^4 simple paths searched. (Seed 4 found no
-    // exact plan in 60 iterations once missed measurements were charged at margin 0; seed 5 needs
-    // 10^8 paths.)
-    for (std::uint32_t seed : {3u, 9u})
+    // Seeds 8 and 9: about 40 vertices and 1 880 and 4 597 simple paths searched. (Seed 3, used
+    // before steps bounded their segments, now needs over 10^7 paths; seeds 1, 2, 4-7 and 10 find
+    // no exact plan in 60 iterations.)
+    for (std::uint32_t seed : {8u, 9u})
     {
         io::Scene scene = io::parseScene(kTinyScene, "rrbt_tiny");
         reseed(seed);
