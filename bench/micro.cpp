@@ -376,6 +376,56 @@ BENCHMARK_TEMPLATE(BM_Check, risk::SumOfBoundsChecker, CheckKind::CollisionBound
 BENCHMARK_TEMPLATE(BM_Check, risk::BlackmoreChecker, CheckKind::IsSafe)->Name("BM_Blackmore_IsSafe");
 BENCHMARK_TEMPLATE(BM_Check, risk::BlackmoreChecker, CheckKind::CollisionBound)->Name("BM_Blackmore_CollisionBound");
 
+/// kInputs steps near the gap: the earlier end as beliefsNearGap(), the later end up to 1 m away
+/// (one step of dt 0.1 at up to 10 m/s per axis) with the narrow passage's closed loop,
+/// x2 - mu2 = 0.3 (x1 - mu1) + w, w ~ N(0, 0.04 I): P2 = 0.09 P1 + 0.04 I, Cov(x2, x1) = 0.3 P1.
+std::vector<risk::WorkspaceSegment> segmentsNearGap()
+{
+    std::mt19937_64 rng(59);
+    const auto beliefs = beliefsNearGap();
+    std::vector<risk::WorkspaceSegment> segments(kInputs);
+    for (std::size_t k = 0; k < kInputs; ++k)
+    {
+        auto &s = segments[k];
+        s.from = beliefs[k];
+        s.to.mean = s.from.mean + bench::randomInBox(rng, Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 1));
+        s.to.P = 0.09 * s.from.P + 0.04 * risk::WorkspaceMatrix::Identity(2, 2);
+        s.cross = 0.3 * s.from.P;
+    }
+    return segments;
+}
+
+/// The step's segment test (ChanceChecker::segmentWithinBudget, union bounds first) and its tight
+/// bound (segmentBound, bivariate) of the sum of bounds near the gap, beside BM_SumOfBounds_IsSafe.
+template <CheckKind Kind> void BM_SumOfBoundsSegment(benchmark::State &state)
+{
+    const risk::SumOfBoundsChecker checker(narrowPassageObstacles(), 0.05);
+    const auto segments = segmentsNearGap();
+    std::size_t safe = 0;
+    for (const auto &s : segments)
+        safe += checker.segmentWithinBudget(s, 0.05) ? 1 : 0;
+    const risk::ChanceChecker &base = checker;
+    std::size_t i = 0;
+    for (auto _ : state)
+    {
+        const std::size_t k = i++ & kMask;
+        if constexpr (Kind == CheckKind::IsSafe)
+        {
+            bool r = base.segmentWithinBudget(segments[k], 0.05);
+            benchmark::DoNotOptimize(r);
+        }
+        else
+        {
+            double r = base.segmentBound(segments[k]);
+            benchmark::DoNotOptimize(r);
+        }
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+    state.counters["safe_fraction"] = static_cast<double>(safe) / static_cast<double>(kInputs);
+}
+BENCHMARK_TEMPLATE(BM_SumOfBoundsSegment, CheckKind::IsSafe)->Name("BM_SumOfBounds_SegmentWithinBudget");
+BENCHMARK_TEMPLATE(BM_SumOfBoundsSegment, CheckKind::CollisionBound)->Name("BM_SumOfBounds_SegmentBound");
+
 /// \a n square obstacles of side 2 m scattered uniformly over [0,100]^2 (fixed seed).
 geometry::ObstacleSetPtr scatteredSquares(std::size_t n)
 {

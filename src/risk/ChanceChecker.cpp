@@ -137,49 +137,87 @@ bool ChanceChecker::isValidSegment(const WorkspaceSegment &segment) const
     return isValidBelief(segment.from, d) && isValidBelief(segment.to, d) && segment.cross.allFinite();
 }
 
-double ChanceChecker::segmentPartBound(std::size_t j, const WorkspaceSegment &segment) const
+namespace
 {
-    const geometry::ObstacleSet &obs = *obstacles_;
+/// The two ends' projections on one face: standardised margins t = (b - a^T mu) / sigma and the
+/// correlation of the two projections.
+struct FaceEnds
+{
+    double t1, t2, rho;
+};
+
+/// t = margin / sqrt(var); a degenerate direction (var = 0) gives t = +-inf (probability 1 or 0).
+double standardised(double margin, double var)
+{
+    if (var > 0.0)
+        return margin / std::sqrt(var);
+    return margin >= 0.0 ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
+}
+
+FaceEnds faceEnds(const geometry::ObstacleSet &obs, std::size_t f, const WorkspaceSegment &segment)
+{
     const unsigned d = obs.dimension();
     const double *mu1 = segment.from.mean.data(), *mu2 = segment.to.mean.data();
     const double *P1 = segment.from.P.data(), *P2 = segment.to.P.data(), *C = segment.cross.data();
-    double best = 1.0;
-    for (std::size_t f = obs.faceBegin(j); f < obs.faceBegin(j + 1); ++f)
+    const double *a = obs.normal(f);
+    double am1 = 0.0, am2 = 0.0, v1 = 0.0, v2 = 0.0, c12 = 0.0;
+    for (unsigned r = 0; r < d; ++r)
     {
-        const double *a = obs.normal(f);
-        double am1 = 0.0, am2 = 0.0, v1 = 0.0, v2 = 0.0, c12 = 0.0;
-        for (unsigned r = 0; r < d; ++r)
+        am1 += a[r] * mu1[r];
+        am2 += a[r] * mu2[r];
+        double pa1 = 0.0, pa2 = 0.0, ca = 0.0;
+        for (unsigned c = 0; c < d; ++c)
         {
-            am1 += a[r] * mu1[r];
-            am2 += a[r] * mu2[r];
-            double pa1 = 0.0, pa2 = 0.0, ca = 0.0;
-            for (unsigned c = 0; c < d; ++c)
-            {
-                pa1 += P1[r + c * d] * a[c];
-                pa2 += P2[r + c * d] * a[c];
-                ca += C[r + c * d] * a[c];
-            }
-            v1 += a[r] * pa1;
-            v2 += a[r] * pa2;
-            c12 += a[r] * ca;
+            pa1 += P1[r + c * d] * a[c];
+            pa2 += P2[r + c * d] * a[c];
+            ca += C[r + c * d] * a[c];
         }
-        const double b = obs.offset(f);
-        // A degenerate direction (variance 0) gives t = +-inf: probability 1 or 0 for that end.
-        const auto standardised = [](double margin, double var)
-        {
-            if (var > 0.0)
-                return margin / std::sqrt(var);
-            return margin >= 0.0 ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
-        };
-        const double t1 = standardised(b - am1, v1), t2 = standardised(b - am2, v2);
-        // The face's value lies in [max(Phi1, Phi2), Phi1 + Phi2]: skip the bivariate where even
-        // the lower end cannot improve on the best face so far.
-        if (!(std::max(normalCdf(t1), normalCdf(t2)) < best))
-            continue;
-        const double rho = v1 > 0.0 && v2 > 0.0 ? c12 / std::sqrt(v1 * v2) : 0.0;
-        best = std::min(best, normalUnionBound(t1, t2, std::clamp(rho, -1.0, 1.0)));
+        v1 += a[r] * pa1;
+        v2 += a[r] * pa2;
+        c12 += a[r] * ca;
     }
-    return best;
+    const double b = obs.offset(f);
+    const double rho = v1 > 0.0 && v2 > 0.0 ? std::clamp(c12 / std::sqrt(v1 * v2), -1.0, 1.0) : 0.0;
+    return {standardised(b - am1, v1), standardised(b - am2, v2), rho};
+}
+} // namespace
+
+double ChanceChecker::segmentPartBound(std::size_t j, const WorkspaceSegment &segment, SegmentPart part) const
+{
+    // Every face gives a sound bound (a segment with both ends beyond it misses the part); the
+    // smallest is wanted. A face's value lies in [Phi(M), 2 Phi(M)], M = max(t1, t2): the face of
+    // the smallest M gives the cheap ends of the part's value (Phi(M) below it: every face's value
+    // is at least its own Phi(M); the union bound Phi(t1) + Phi(t2) above), and the tight value is
+    // the smallest bivariate value (normalUnionBound()) of the faces whose M is within 1 of it.
+    const geometry::ObstacleSet &obs = *obstacles_;
+    const std::size_t begin = obs.faceBegin(j), end = obs.faceBegin(j + 1);
+    if (begin == end)
+        return 1.0;
+    double bestM = std::numeric_limits<double>::infinity();
+    FaceEnds best{0.0, 0.0, 0.0};
+    for (std::size_t f = begin; f < end; ++f)
+    {
+        const FaceEnds e = faceEnds(obs, f, segment);
+        const double M = std::max(e.t1, e.t2);
+        if (M < bestM || f == begin)
+        {
+            bestM = M;
+            best = e;
+        }
+    }
+    if (part == SegmentPart::Lower)
+        return normalCdf(bestM);
+    if (part == SegmentPart::Union)
+        return std::min(1.0, normalCdf(best.t1) + normalCdf(best.t2));
+    double value = normalUnionBound(best.t1, best.t2, best.rho);
+    for (std::size_t f = begin; f < end; ++f)
+    {
+        const FaceEnds e = faceEnds(obs, f, segment);
+        const double M = std::max(e.t1, e.t2);
+        if (M < bestM + 1.0 && !(e.t1 == best.t1 && e.t2 == best.t2))
+            value = std::min(value, normalUnionBound(e.t1, e.t2, e.rho));
+    }
+    return value;
 }
 
 double ChanceChecker::segmentBound(const WorkspaceSegment &segment) const
@@ -188,7 +226,7 @@ double ChanceChecker::segmentBound(const WorkspaceSegment &segment) const
         return 1.0;
     double sum = 0.0;
     for (std::size_t j = 0; j < obstacles_->size() && sum < 1.0; ++j)
-        sum += segmentPartBound(j, segment);
+        sum += segmentPartBound(j, segment, SegmentPart::Tight);
     return std::min(1.0, sum);
 }
 
@@ -196,10 +234,23 @@ bool ChanceChecker::segmentWithinBudget(const WorkspaceSegment &segment, double 
 {
     if (!isValidSegment(segment))
         return false;
+    // The cheap ends first: the parts' union bounds (never below the tight sum) within the budget
+    // accept, their lower ends (never above it) beyond the budget refuse; only between the two is
+    // the tight sum computed.
+    double upper = 0.0, lower = 0.0;
+    for (std::size_t j = 0; j < obstacles_->size() && lower <= budget; ++j)
+    {
+        upper += segmentPartBound(j, segment, SegmentPart::Union);
+        lower += segmentPartBound(j, segment, SegmentPart::Lower);
+    }
+    if (upper <= budget)
+        return true;
+    if (lower > budget)
+        return false;
     double sum = 0.0;
     for (std::size_t j = 0; j < obstacles_->size(); ++j)
     {
-        sum += segmentPartBound(j, segment);
+        sum += segmentPartBound(j, segment, SegmentPart::Tight);
         if (!(sum <= budget))
             return false;
     }

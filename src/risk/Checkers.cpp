@@ -62,8 +62,13 @@ bool BlackmoreChecker::segmentWithinBudget(const WorkspaceSegment &segment, doub
         return false;
     const auto N = static_cast<double>(obstacles_->size());
     for (std::size_t j = 0; j < obstacles_->size(); ++j)
-        if (!(N * segmentPartBound(j, segment) <= budget))
+    {
+        if (N * segmentPartBound(j, segment, SegmentPart::Union) <= budget)
+            continue;
+        if (N * segmentPartBound(j, segment, SegmentPart::Lower) > budget ||
+            !(N * segmentPartBound(j, segment) <= budget))
             return false;
+    }
     return true;
 }
 
@@ -151,6 +156,7 @@ struct CulledSumOfBoundsChecker::SegmentQuery
     static constexpr unsigned kEnds = 2;
     const CulledSumOfBoundsChecker &checker;
     const WorkspaceSegment &segment;
+    SegmentPart part; // the parts' bounds, their (cheaper) union bounds or their lower ends
     void box(double k, double *lo, double *hi) const
     {
         double lo2[3], hi2[3];
@@ -162,7 +168,7 @@ struct CulledSumOfBoundsChecker::SegmentQuery
             hi[r] = std::max(hi[r], hi2[r]);
         }
     }
-    double term(std::size_t j) const { return checker.segmentPartBound(j, segment); }
+    double term(std::size_t j) const { return checker.segmentPartBound(j, segment, part); }
 };
 
 template <class Query>
@@ -232,14 +238,24 @@ double CulledSumOfBoundsChecker::segmentBound(const WorkspaceSegment &segment) c
 {
     if (!isValidSegment(segment))
         return 1.0;
-    return std::min(1.0, bound(SegmentQuery{*this, segment}, std::numeric_limits<double>::infinity(), false));
+    return std::min(
+        1.0, bound(SegmentQuery{*this, segment, SegmentPart::Tight}, std::numeric_limits<double>::infinity(), false));
 }
 
 bool CulledSumOfBoundsChecker::segmentWithinBudget(const WorkspaceSegment &segment, double budget) const
 {
     if (!isValidSegment(segment))
         return false;
-    return std::min(1.0, bound(SegmentQuery{*this, segment}, budget, true)) <= budget;
+    // The cheap ends first: the parts' union bounds (never below their tight values) within the
+    // budget accept; the lower ends of the parts in the first box beyond it refuse (the first box's
+    // tight sum, and so the grown box's, then exceeds the budget, and so does every bound of the
+    // two); only between the two is the tight sum computed.
+    if (std::min(1.0, bound(SegmentQuery{*this, segment, SegmentPart::Union}, budget, true)) <= budget)
+        return true;
+    std::size_t count = 0;
+    if (nearSum(SegmentQuery{*this, segment, SegmentPart::Lower}, k_, budget, count) > budget)
+        return false;
+    return std::min(1.0, bound(SegmentQuery{*this, segment, SegmentPart::Tight}, budget, true)) <= budget;
 }
 
 MonteCarloEstimate clopperPearson(std::size_t hits, std::size_t n, double confidence)

@@ -46,8 +46,11 @@ double normalUnionBound(double t1, double t2, double rho)
         return upper;
     const double s = std::sqrt((1.0 - rho) * (1.0 + rho));
     const double beta = (t1 > 0.0) == (t2 > 0.0) ? 0.0 : 0.5;
-    const double phi2 = 0.5 * p1 + 0.5 * p2 - boost::math::owens_t(t1, (t2 - rho * t1) / (t1 * s)) -
-                        boost::math::owens_t(t2, (t1 - rho * t2) / (t2 * s)) - beta;
+    // Double precision throughout (Boost.Math promotes double to long double by default, several
+    // times slower); its error is far below the relative margin added below.
+    using Fast = boost::math::policies::policy<boost::math::policies::promote_double<false>>;
+    const double phi2 = 0.5 * p1 + 0.5 * p2 - boost::math::owens_t(t1, (t2 - rho * t1) / (t1 * s), Fast()) -
+                        boost::math::owens_t(t2, (t1 - rho * t2) / (t2 * s), Fast()) - beta;
     const double value = (p1 + p2 - phi2) * (1.0 + 1e-12);
     if (!std::isfinite(value))
         return upper;

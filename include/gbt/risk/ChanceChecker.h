@@ -74,7 +74,8 @@ public:
     /// the segment sum of bounds, sum_j min_i P(a_i^T x_from <= b_i or a_i^T x_to <= b_i) over every
     /// part (segmentPartBound()).
     virtual double segmentBound(const WorkspaceSegment &segment) const;
-    /// \brief True if segmentBound(segment) <= \a budget. Default: the sum above, stopping once it
+    /// \brief True if segmentBound(segment) <= \a budget. Default: decided on the parts' union bounds
+    /// and lower ends (SegmentPart) where they suffice, else the sum above, stopping once it
     /// exceeds the budget.
     virtual bool segmentWithinBudget(const WorkspaceSegment &segment, double budget) const;
     /// \brief The risk budget Delta.
@@ -86,10 +87,24 @@ protected:
     /// \brief For part j: min over faces of t_i = (b_i - a_i^T mu) / sigma_i, so that
     /// P(x in part j) <= Phi(t_min) (each face's halfspace contains the part).
     double minStandardisedMargin(std::size_t j, const WorkspaceBelief &belief) const;
-    /// \brief For part j: min over faces i of P(a_i^T x_from <= b_i or a_i^T x_to <= b_i)
-    /// (normalUnionBound() of the two standardised margins and their correlation), a bound on
-    /// P(the segment meets part j): a segment whose two ends lie beyond one face misses the part.
-    double segmentPartBound(std::size_t j, const WorkspaceSegment &segment) const;
+    /// \brief Which value of a part's segment bound segmentPartBound() computes.
+    enum class SegmentPart
+    {
+        /// The smallest bivariate value (normalUnionBound() of the two ends' standardised margins
+        /// and their correlation) over the faces near the best: the part's bound.
+        Tight,
+        /// The union bound Phi(t1) + Phi(t2) of the face whose larger margin M = max(t1, t2) is
+        /// smallest: cheaper, never below that face's tight value.
+        Union,
+        /// Phi(M) of that face: no face's value lies below it (each is at least its own Phi(M)), so
+        /// it is a lower end of the tight value, for deciding a budget without computing it.
+        Lower
+    };
+    /// \brief For part j: a face's P(a_i^T x_from <= b_i or a_i^T x_to <= b_i), a bound on
+    /// P(the segment meets part j) (a segment whose two ends lie beyond one face misses the part),
+    /// or the lower end of the smallest such value (\a part).
+    double segmentPartBound(std::size_t j, const WorkspaceSegment &segment,
+                            SegmentPart part = SegmentPart::Tight) const;
     /// \brief True if both ends are isValidBelief() and the cross covariance is finite.
     bool isValidSegment(const WorkspaceSegment &segment) const;
 
