@@ -3,7 +3,7 @@
 #include "gbt/risk/Checkers.h"
 #include "gbt/risk/EllipsoidChecker.h"
 #include "gbt/risk/Gaussian.h"
-#include "gbt/util/Names.h"
+#include "gbt/util/Registry.h"
 
 #include <Eigen/Cholesky>
 #include <algorithm>
@@ -206,45 +206,53 @@ bool ChanceChecker::segmentWithinBudget(const WorkspaceSegment &segment, double 
     return std::min(1.0, sum) <= budget;
 }
 
+namespace
+{
+using Ptr = geometry::ObstacleSetPtr;
+
+/// The checkers, one entry each; the first is the default.
+const util::Registry<CheckerInfo> &registry()
+{
+    static const util::Registry<CheckerInfo> checkers(
+        {{SumOfBoundsChecker::kName,
+          "the union bound: the sum over the parts of each part's single-face Gaussian bound", true,
+          [](Ptr obstacles, double delta, const CheckerOptions &options) -> ChanceCheckerPtr
+          {
+              if (obstacles && options.cullingMinParts > 0 && obstacles->size() >= options.cullingMinParts)
+                  return std::make_shared<CulledSumOfBoundsChecker>(
+                      std::move(obstacles), delta, options.cullingTailShare, options.cullingMinTailShare);
+              return std::make_shared<SumOfBoundsChecker>(std::move(obstacles), delta);
+          }},
+         {BlackmoreChecker::kName, "Blackmore, Ono and Williams (2011): N times the largest part bound", true,
+          [](Ptr obstacles, double delta, const CheckerOptions &) -> ChanceCheckerPtr
+          { return std::make_shared<BlackmoreChecker>(std::move(obstacles), delta); }},
+         {EllipsoidChecker::kName, "the tail mass outside the largest k-sigma ellipsoid that touches no obstacle", true,
+          [](Ptr obstacles, double delta, const CheckerOptions &) -> ChanceCheckerPtr
+          { return std::make_shared<EllipsoidChecker>(std::move(obstacles), delta); }},
+         {MonteCarloChecker::kName, "sampled estimate with a Clopper-Pearson upper limit (the ground truth)", false,
+          [](Ptr obstacles, double delta, const CheckerOptions &options) -> ChanceCheckerPtr
+          {
+              return std::make_shared<MonteCarloChecker>(std::move(obstacles), delta, options.monteCarloSamples,
+                                                         options.monteCarloConfidence, options.seed);
+          }}});
+    return checkers;
+}
+} // namespace
+
 const std::vector<CheckerInfo> &checkerRegistry()
 {
-    using Ptr = geometry::ObstacleSetPtr;
-    static const std::vector<CheckerInfo> registry{
-        {"sum_of_bounds", "the union bound: the sum over the parts of each part's single-face Gaussian bound", true,
-         [](Ptr obstacles, double delta, const CheckerOptions &options) -> ChanceCheckerPtr
-         {
-             if (obstacles && options.cullingMinParts > 0 && obstacles->size() >= options.cullingMinParts)
-                 return std::make_shared<CulledSumOfBoundsChecker>(
-                     std::move(obstacles), delta, options.cullingTailShare, options.cullingMinTailShare);
-             return std::make_shared<SumOfBoundsChecker>(std::move(obstacles), delta);
-         }},
-        {"blackmore", "Blackmore, Ono and Williams (2011): N times the largest part bound", true,
-         [](Ptr obstacles, double delta, const CheckerOptions &) -> ChanceCheckerPtr
-         { return std::make_shared<BlackmoreChecker>(std::move(obstacles), delta); }},
-        {"ellipsoid", "the tail mass outside the largest k-sigma ellipsoid that touches no obstacle", true,
-         [](Ptr obstacles, double delta, const CheckerOptions &) -> ChanceCheckerPtr
-         { return std::make_shared<EllipsoidChecker>(std::move(obstacles), delta); }},
-        {"monte_carlo", "sampled estimate with a Clopper-Pearson upper limit (the ground truth)", false,
-         [](Ptr obstacles, double delta, const CheckerOptions &options) -> ChanceCheckerPtr
-         {
-             return std::make_shared<MonteCarloChecker>(std::move(obstacles), delta, options.monteCarloSamples,
-                                                        options.monteCarloConfidence, options.seed);
-         }}};
-    return registry;
+    return registry().entries();
 }
 
 std::vector<std::string> checkerNames()
 {
-    std::vector<std::string> names;
-    for (const CheckerInfo &c : checkerRegistry())
-        names.push_back(c.name);
-    return names;
+    return registry().names();
 }
 
 std::vector<std::string> boundCheckerNames()
 {
     std::vector<std::string> names;
-    for (const CheckerInfo &c : checkerRegistry())
+    for (const CheckerInfo &c : registry())
         if (c.isBound)
             names.push_back(c.name);
     return names;
@@ -252,15 +260,12 @@ std::vector<std::string> boundCheckerNames()
 
 const std::string &defaultCheckerName()
 {
-    return checkerRegistry().front().name;
+    return registry().defaultEntry().name;
 }
 
 ChanceCheckerPtr makeChecker(const std::string &name, geometry::ObstacleSetPtr obstacles, double delta,
                              const CheckerOptions &options)
 {
-    for (const CheckerInfo &c : checkerRegistry())
-        if (c.name == name)
-            return c.make(std::move(obstacles), delta, options);
-    throw std::invalid_argument("unknown checker '" + name + "' (expected " + util::listOf(checkerNames()) + ")");
+    return registry().at(name, "checker").make(std::move(obstacles), delta, options);
 }
 } // namespace gbt::risk

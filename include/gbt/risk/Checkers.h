@@ -20,8 +20,10 @@ class BlackmoreChecker : public ChanceChecker
 public:
     /// \brief A checker for \a obstacles with budget \a delta.
     BlackmoreChecker(geometry::ObstacleSetPtr obstacles, double delta);
-    /// \brief "blackmore".
-    std::string name() const override { return "blackmore"; }
+    /// \brief The name in scene files and in the checker registry: "blackmore".
+    static constexpr const char *kName = "blackmore";
+    /// \brief kName.
+    std::string name() const override { return kName; }
     /// \brief N max_j p_j.
     double collisionBound(const WorkspaceBelief &belief) const override;
     /// \brief The erfinv test above (with no parts: always safe).
@@ -43,8 +45,10 @@ class SumOfBoundsChecker : public ChanceChecker
 public:
     /// \brief A checker for \a obstacles with budget \a delta.
     SumOfBoundsChecker(geometry::ObstacleSetPtr obstacles, double delta);
-    /// \brief "sum_of_bounds".
-    std::string name() const override { return "sum_of_bounds"; }
+    /// \brief The name in scene files and in the checker registry: "sum_of_bounds".
+    static constexpr const char *kName = "sum_of_bounds";
+    /// \brief kName.
+    std::string name() const override { return kName; }
     /// \brief sum_j p_j.
     double collisionBound(const WorkspaceBelief &belief) const override;
     /// \brief sum_j p_j <= Delta, stopping early once the sum exceeds Delta.
@@ -89,8 +93,8 @@ public:
     /// 0 < minTailShare <= tailShare.
     CulledSumOfBoundsChecker(geometry::ObstacleSetPtr obstacles, double delta, double tailShare,
                              double minTailShare = 1e-6);
-    /// \brief "sum_of_bounds" (the same bound family; culling is an implementation choice).
-    std::string name() const override { return "sum_of_bounds"; }
+    /// \brief SumOfBoundsChecker::kName (the same bound family; culling is an implementation choice).
+    std::string name() const override { return SumOfBoundsChecker::kName; }
     /// \brief The smaller bound of the two boxes (the plain sum if nothing is culled).
     double collisionBound(const WorkspaceBelief &belief) const override;
     /// \brief collisionBound() <= Delta, stopping early where the answer is known.
@@ -154,8 +158,10 @@ public:
     /// \brief An estimator with \a samples draws per check at two-sided \a confidence.
     MonteCarloChecker(geometry::ObstacleSetPtr obstacles, double delta, std::size_t samples, double confidence,
                       std::uint64_t seed);
-    /// \brief "monte_carlo".
-    std::string name() const override { return "monte_carlo"; }
+    /// \brief The name in scene files and in the checker registry: "monte_carlo".
+    static constexpr const char *kName = "monte_carlo";
+    /// \brief kName.
+    std::string name() const override { return kName; }
     /// \brief Upper confidence limit of the estimate.
     double collisionBound(const WorkspaceBelief &belief) const override;
     /// \brief The estimate with its interval, with \a samples draws (0: the configured count).

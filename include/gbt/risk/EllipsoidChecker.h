@@ -46,8 +46,10 @@ public:
     /// \brief A checker for \a obstacles with budget \a delta in (0, 1).
     EllipsoidChecker(geometry::ObstacleSetPtr obstacles, double delta, const EllipsoidCheckerOptions &options = {});
     ~EllipsoidChecker() override;
-    /// \brief "ellipsoid".
-    std::string name() const override { return "ellipsoid"; }
+    /// \brief The name in scene files and in the checker registry: "ellipsoid".
+    static constexpr const char *kName = "ellipsoid";
+    /// \brief kName.
+    std::string name() const override { return kName; }
     /// \brief 1 - F_chi2(k*^2; d), k* the largest verified obstacle-free k (1 if the mean is inside).
     double collisionBound(const WorkspaceBelief &belief) const override;
     /// \brief Mean outside every obstacle and E_{k_Delta} touching none.
