@@ -1,6 +1,6 @@
 #include "gbt/belief/BeliefMetric.h"
 
-#include "gbt/util/Names.h"
+#include "gbt/util/Registry.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -228,29 +228,36 @@ double EuclideanMetric::distance(const double *mu1, const double *, const double
     return std::sqrt(d2);
 }
 
+namespace
+{
+/// The metrics, one entry each; the first is the default.
+const util::Registry<MetricInfo> &registry()
+{
+    static const util::Registry<MetricInfo> metrics({{WassersteinMetric::kName,
+                                                      {"w2"},
+                                                      "the 2-Wasserstein distance of the beliefs",
+                                                      [] { return std::make_shared<WassersteinMetric>(); }},
+                                                     {EuclideanMetric::kName, {"l2"}, "the distance of the means", [] {
+                                                          return std::make_shared<EuclideanMetric>();
+                                                      }}});
+    return metrics;
+}
+} // namespace
+
 const std::vector<MetricInfo> &metricRegistry()
 {
-    static const std::vector<MetricInfo> registry{
-        {"wasserstein",
-         {"w2"},
-         "the 2-Wasserstein distance of the beliefs",
-         [] { return std::make_shared<WassersteinMetric>(); }},
-        {"euclidean", {"l2"}, "the distance of the means", [] { return std::make_shared<EuclideanMetric>(); }}};
-    return registry;
+    return registry().entries();
 }
 
 std::vector<std::string> metricNames()
 {
-    std::vector<std::string> names;
-    for (const MetricInfo &m : metricRegistry())
-        names.push_back(m.name);
-    return names;
+    return registry().names();
 }
 
 std::vector<std::string> metricNamesAndAliases()
 {
     std::vector<std::string> names;
-    for (const MetricInfo &m : metricRegistry())
+    for (const MetricInfo &m : registry())
     {
         names.push_back(m.name);
         names.insert(names.end(), m.aliases.begin(), m.aliases.end());
@@ -260,18 +267,12 @@ std::vector<std::string> metricNamesAndAliases()
 
 std::string canonicalMetricName(const std::string &name)
 {
-    for (const MetricInfo &m : metricRegistry())
-        if (m.name == name || std::find(m.aliases.begin(), m.aliases.end(), name) != m.aliases.end())
-            return m.name;
-    return "";
+    const MetricInfo *m = registry().find(name);
+    return m ? m->name : "";
 }
 
 BeliefMetricPtr makeMetric(const std::string &name)
 {
-    const std::string canonical = canonicalMetricName(name);
-    for (const MetricInfo &m : metricRegistry())
-        if (m.name == canonical)
-            return m.make();
-    throw std::invalid_argument("unknown metric '" + name + "' (expected " + util::listOf(metricNames()) + ")");
+    return registry().at(name, "metric").make();
 }
 } // namespace gbt::belief

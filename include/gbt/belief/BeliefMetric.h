@@ -55,8 +55,10 @@ using BeliefMetricPtr = std::shared_ptr<const BeliefMetric>;
 class WassersteinMetric : public BeliefMetric
 {
 public:
-    /// \brief "wasserstein".
-    std::string name() const override { return "wasserstein"; }
+    /// \brief The name in scene files, plans and the metric registry: "wasserstein".
+    static constexpr const char *kName = "wasserstein";
+    /// \brief kName.
+    std::string name() const override { return kName; }
     /// \brief W2 between the two beliefs.
     double distance(const double *mu1, const double *P1, const double *mu2, const double *P2,
                     unsigned n) const override;
@@ -113,8 +115,10 @@ private:
 class EuclideanMetric : public BeliefMetric
 {
 public:
-    /// \brief "euclidean".
-    std::string name() const override { return "euclidean"; }
+    /// \brief The name in scene files, plans and the metric registry: "euclidean".
+    static constexpr const char *kName = "euclidean";
+    /// \brief kName.
+    std::string name() const override { return kName; }
     /// \brief |mu1 - mu2|.
     double distance(const double *mu1, const double *P1, const double *mu2, const double *P2,
                     unsigned n) const override;
