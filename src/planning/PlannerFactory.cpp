@@ -2,12 +2,11 @@
 
 #include "gbt/planning/BeliefSST.h"
 #include "gbt/planning/RRBT.h"
-#include "gbt/util/Names.h"
+#include "gbt/util/Registry.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <map>
 #include <ompl/control/planners/est/EST.h>
 #include <ompl/control/planners/kpiece/KPIECE1.h>
 #include <ompl/control/planners/pdst/PDST.h>
@@ -40,47 +39,38 @@ template <typename P> ompl::base::PlannerPtr sst(const SiPtr &si, const PlannerC
     p->setPruningRadius(config.pruningRadius);
     return p;
 }
+
+/// The planners, one entry each; the first is the default.
+const util::Registry<PlannerInfo> &registry()
+{
+    static const util::Registry<PlannerInfo> planners(
+        {{"sst", "gbt's belief-SST (belief-A, Ho, Sunberg and Lahijanian 2022)", true, sst<BeliefSST>},
+         {"rrt", "OMPL's control RRT", false, withGoalBias<ompl::control::RRT>},
+         {"est", "OMPL's control EST", false, withGoalBias<ompl::control::EST>},
+         {"kpiece1", "OMPL's control KPIECE1", false, withGoalBias<ompl::control::KPIECE1>},
+         {"pdst", "OMPL's control PDST", false, withGoalBias<ompl::control::PDST>},
+         {"ompl_sst", "OMPL 1.5.2's control SST (its pruning never removes a node; for comparison)", false,
+          sst<ompl::control::SST>},
+         {"rrbt", "the Rapidly-exploring Random Belief Tree baseline (Bry and Roy 2011)", false, withGoalBias<RRBT>}});
+    return planners;
+}
 } // namespace
 
 const std::vector<PlannerInfo> &plannerRegistry()
 {
-    using Factory = ompl::base::PlannerPtr (*)(const SiPtr &, const PlannerConfig &);
-    static const std::map<std::string, Factory> factories{{"sst", sst<BeliefSST>},
-                                                          {"rrt", withGoalBias<ompl::control::RRT>},
-                                                          {"est", withGoalBias<ompl::control::EST>},
-                                                          {"kpiece1", withGoalBias<ompl::control::KPIECE1>},
-                                                          {"pdst", withGoalBias<ompl::control::PDST>},
-                                                          {"ompl_sst", sst<ompl::control::SST>},
-                                                          {"rrbt", withGoalBias<RRBT>}};
-    static const std::vector<PlannerInfo> registry = []
-    {
-        std::vector<PlannerInfo> out;
-        for (const problem::PlannerName &p : problem::plannerCatalog())
-        {
-            const auto f = factories.find(p.name);
-            if (f == factories.end())
-                throw std::logic_error("planner '" + p.name + "' of the catalogue has no factory");
-            out.push_back({p.name, p.description, p.tracksPathRisk, f->second});
-        }
-        return out;
-    }();
-    return registry;
+    return registry().entries();
 }
 
 const std::vector<std::string> &plannerNames()
 {
-    return problem::plannerNames();
+    return registry().names();
 }
 
 ompl::base::PlannerPtr makePlanner(const std::string &name, const ompl::control::SpaceInformationPtr &si,
                                    const PlannerConfig &config)
 {
-    for (const PlannerInfo &p : plannerRegistry())
-        if (p.name == name)
-            return p.make(si, config);
-    throw std::invalid_argument("unknown planner '" + name + "' (expected " + util::listOf(plannerNames()) + ")");
+    return registry().at(name, "planner").make(si, config);
 }
-
 namespace
 {
 /// The items of \a text separated by \a sep.
@@ -159,3 +149,12 @@ void setPlannerParam(ompl::base::Planner &planner, const std::string &name, cons
                                     planner.getName() + (range.empty() ? std::string() : " (range " + range + ")"));
 }
 } // namespace gbt::planning
+
+namespace gbt::problem
+{
+// Declared with the planner settings, so that io reads the names without including planning.
+const std::vector<std::string> &plannerNames()
+{
+    return planning::plannerNames();
+}
+} // namespace gbt::problem

@@ -16,9 +16,8 @@ namespace gbt::planning
 /// planner settings, with their defaults.
 using PlannerConfig = problem::PlannerSettings;
 
-/// \brief A planner of the registry (plannerRegistry()): the catalogue entry (problem::plannerCatalog(),
-/// the single list that the scene parser, the CLI help, the studies and the planner tests use) with
-/// its factory.
+/// \brief A planner of the registry (plannerRegistry(): the single list that the scene parser, the
+/// CLI help, the studies and the planner tests use) with its factory.
 struct PlannerInfo
 {
     /// \brief Name used in scene files (planner.name) and on the command line.

@@ -1,6 +1,6 @@
 /// \file PlannerSettings.h
 /// \brief The planner settings of a problem with their defaults (the one place they are defined),
-/// and the catalogue of planner names that the scene parser, the CLI and the planner factory share.
+/// and the planner names that the scene parser reads.
 #pragma once
 
 #include <Eigen/Core>
@@ -61,20 +61,8 @@ struct PlannerSettings
     double radiusDecay{1.0};
 };
 
-/// \brief A planner of the catalogue: what the scene parser and the help texts know of it (its
-/// factory is planning::plannerRegistry(), keyed by these names).
-struct PlannerName
-{
-    /// \brief Name used in scene files (planner.name) and on the command line.
-    std::string name;
-    /// \brief One line for help texts.
-    std::string description;
-    /// \brief True if it tracks the risk spent along a branch, as path-wise risk (chance.risk: path) needs.
-    bool tracksPathRisk{false};
-};
-
-/// \brief Every planner; the first one is the default of planner.name (PlannerSettings::name).
-const std::vector<PlannerName> &plannerCatalog();
-/// \brief The names of plannerCatalog(), in its order.
+/// \brief The planner names, in the order of the planner registry (planning::plannerRegistry(), the
+/// one table of planners); the first one is the default of planner.name (PlannerSettings::name).
+/// Declared here so that the scene parser reads them without depending on planning.
 const std::vector<std::string> &plannerNames();
 } // namespace gbt::problem

@@ -26,7 +26,7 @@ struct ChanceSettings
     std::string checker{risk::defaultCheckerName()};
     /// \brief Risk allocation: false bounds the collision probability at every time step by Delta;
     /// true bounds the sum of the per-step bounds along the whole plan by Delta (needs a planner
-    /// that tracks the risk along a branch, problem::PlannerName::tracksPathRisk).
+    /// that tracks the risk along a branch, planning::PlannerInfo::tracksPathRisk).
     bool pathRisk{false};
 };
 
