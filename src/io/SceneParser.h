@@ -59,6 +59,9 @@ private:
     void parseRobot(const YAML::Node &node, Scene &scene) const;
     /// \brief start: mean and covariance, checked against the workspace and velocity bounds.
     void parseStart(const YAML::Node &node, Scene &scene) const;
+    /// \brief start.mean: the full state, or the position alone where the model allows it (zero
+    /// velocity), inside the workspace and velocity bounds and, for the unicycle, fast enough.
+    void parseStartMean(const YAML::Node &mean, const std::string &path, Scene &scene) const;
     /// \brief goal: a region inside the workspace.
     void parseGoal(const YAML::Node &node, Scene &scene) const;
     /// \brief chance: p_safe, checker, measurement margin and risk allocation.

@@ -32,14 +32,18 @@ std::string SceneParser::parseName(const YAML::Node &node) const
 void SceneParser::parseWorkspace(const YAML::Node &node, Scene &scene)
 {
     requireMap(node, "workspace");
-    checkKeys(node, "workspace", {"bounds"});
-    const YAML::Node bounds = require(node, "workspace", "bounds");
-    if (!bounds.IsSequence() || bounds.size() == 0 || !bounds[0].IsSequence())
-        fail("workspace.bounds", "expected one [lo, hi] pair per axis (2 or 3 axes)");
-    if (bounds.size() != 2 && bounds.size() != 3)
-        fail("workspace.bounds", "expected 2 or 3 axes (a 2D or 3D workspace), got " + std::to_string(bounds.size()));
-    d_ = static_cast<unsigned>(bounds.size());
-    perAxisBounds(bounds, "workspace.bounds", d_, "axis", scene.workspaceLower, scene.workspaceUpper);
+    readKeys(node, "workspace",
+             {{"bounds",
+               [&](const YAML::Node &bounds, const std::string &path)
+               {
+                   if (!bounds.IsSequence() || bounds.size() == 0 || !bounds[0].IsSequence())
+                       fail(path, "expected one [lo, hi] pair per axis (2 or 3 axes)");
+                   if (bounds.size() != 2 && bounds.size() != 3)
+                       fail(path, "expected 2 or 3 axes (a 2D or 3D workspace), got " + std::to_string(bounds.size()));
+                   d_ = static_cast<unsigned>(bounds.size());
+                   perAxisBounds(bounds, path, d_, "axis", scene.workspaceLower, scene.workspaceUpper);
+               },
+               true}});
 }
 
 void SceneParser::parseRobot(const YAML::Node &node, Scene &scene) const
@@ -53,44 +57,52 @@ void SceneParser::parseRobot(const YAML::Node &node, Scene &scene) const
 void SceneParser::parseStart(const YAML::Node &node, Scene &scene) const
 {
     requireMap(node, "start");
-    checkKeys(node, "start", {"mean", "covariance"});
+    const unsigned n = scene.system.stateDim();
+    readKeys(
+        node, "start",
+        {{"mean", [&](const YAML::Node &mean, const std::string &path) { parseStartMean(mean, path, scene); }, true},
+         {"covariance",
+          [&](const YAML::Node &v, const std::string &path) { scene.startCovariance = spdScalarOrMatrix(v, path, n); },
+          true}});
+}
+
+void SceneParser::parseStartMean(const YAML::Node &mean, const std::string &path, Scene &scene) const
+{
     const unsigned n = scene.system.stateDim();
     const bool unicycle = scene.system.model == "linearized_unicycle";
     const ModelEntry *entry = findModel(scene.system.model);
     const bool secondOrder = entry != nullptr && entry->info.positionOnlyStart;
-    const YAML::Node mean = require(node, "start", "mean");
     if (unicycle && !(mean.IsSequence() && mean.size() == n))
-        fail("start.mean", "linearized_unicycle needs the full start state [x, y, vx, vy] (" + std::to_string(n) +
-                               " numbers) with a speed of at least system.min_speed = " + formatNumber(scene.minSpeed) +
-                               " m/s: the linearization is singular at zero speed");
+        fail(path, "linearized_unicycle needs the full start state [x, y, vx, vy] (" + std::to_string(n) +
+                       " numbers) with a speed of at least system.min_speed = " + formatNumber(scene.minSpeed) +
+                       " m/s: the linearization is singular at zero speed");
     if (secondOrder && mean.IsSequence() && mean.size() == d_)
     {
         scene.startMean = Eigen::VectorXd::Zero(n);
-        scene.startMean.head(d_) = vector(mean, "start.mean", d_);
+        scene.startMean.head(d_) = vector(mean, path, d_);
     }
     else if (secondOrder && !(mean.IsSequence() && mean.size() == n))
-        fail("start.mean", "expected a list of " + std::to_string(n) + " numbers (or " + std::to_string(d_) +
-                               ": the position, with zero velocity)");
+        fail(path, "expected a list of " + std::to_string(n) + " numbers (or " + std::to_string(d_) +
+                       ": the position, with zero velocity)");
     else
-        scene.startMean = vector(mean, "start.mean", n);
+        scene.startMean = vector(mean, path, n);
 
     for (unsigned i = 0; i < d_; ++i)
         if (scene.startMean[i] < scene.workspaceLower[i] || scene.startMean[i] > scene.workspaceUpper[i])
-            fail("start.mean", "the start position lies outside the workspace bounds (axis " + std::to_string(i) +
-                                   ": " + formatNumber(scene.startMean[i]) + ")");
+            fail(path, "the start position lies outside the workspace bounds (axis " + std::to_string(i) + ": " +
+                           formatNumber(scene.startMean[i]) + ")");
     if (scene.velocityLower.size() == static_cast<Eigen::Index>(d_))
         for (unsigned i = 0; i < d_; ++i)
         {
             const double v = scene.startMean[d_ + i];
             if (v < scene.velocityLower[i] || v > scene.velocityUpper[i])
-                fail("start.mean", "the start velocity lies outside system.velocity_bounds (axis " + std::to_string(i) +
-                                       ": " + formatNumber(v) + ")");
+                fail(path, "the start velocity lies outside system.velocity_bounds (axis " + std::to_string(i) + ": " +
+                               formatNumber(v) + ")");
         }
     if (unicycle && !(scene.startMean.tail(d_).norm() >= scene.minSpeed))
-        fail("start.mean", "the start speed " + formatNumber(scene.startMean.tail(d_).norm()) +
-                               " m/s is below system.min_speed = " + formatNumber(scene.minSpeed) +
-                               " m/s (the linearized unicycle is singular at zero speed)");
-    scene.startCovariance = spdScalarOrMatrix(require(node, "start", "covariance"), "start.covariance", n);
+        fail(path, "the start speed " + formatNumber(scene.startMean.tail(d_).norm()) +
+                       " m/s is below system.min_speed = " + formatNumber(scene.minSpeed) +
+                       " m/s (the linearized unicycle is singular at zero speed)");
 }
 
 void SceneParser::parseGoal(const YAML::Node &node, Scene &scene) const
