@@ -49,8 +49,9 @@ add_test(NAME InstalledPackageConsumer
 # COST: its seconds in a Release run (cmake/GbtTestCosts.cmake says why).
 set_tests_properties(InstalledPackageConsumer PROPERTIES TIMEOUT 300 COST 18)
 
-# The module dependency graph (include/gbt/<module>, src/<module>): no cycle, and io and planning
-# independent of each other in both directions (both build on problem/).
+# The module dependency graph (include/gbt/<module>, src/<module>): no cycle, io and planning
+# independent of each other in both directions (both build on problem/), and model below risk (the
+# normal CDF it needs is in util/).
 add_test(NAME ModuleGraph
-  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} "-DFORBIDDEN=io>planning;planning>io"
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} "-DFORBIDDEN=io>planning;planning>io;model>risk"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/modules/ModuleGraph.cmake)

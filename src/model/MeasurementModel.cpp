@@ -1,7 +1,7 @@
 #include "gbt/model/MeasurementModel.h"
 
 #include "gbt/model/LinearSystem.h"
-#include "gbt/risk/Gaussian.h"
+#include "gbt/util/Normal.h"
 
 #include <algorithm>
 #include <cmath>
@@ -54,14 +54,14 @@ bool holds(const geometry::Region &region, const double *x, const double *h, dou
 /// P(a^T x <= b) for the scalar a^T x ~ N(am, var): 1 or 0 for a degenerate direction.
 double below(double b, double am, double var)
 {
-    return var > 0.0 ? risk::normalCdf((b - am) / std::sqrt(var)) : (am <= b ? 1.0 : 0.0);
+    return var > 0.0 ? util::normalCdf((b - am) / std::sqrt(var)) : (am <= b ? 1.0 : 0.0);
 }
 
 /// P(a^T x > b) for the scalar a^T x ~ N(am, var), taken in the tail itself (not 1 - P(a^T x <= b),
 /// which rounds a tail below 1.1e-16 to 0): 0 or 1 for a degenerate direction.
 double above(double b, double am, double var)
 {
-    return var > 0.0 ? risk::normalCdf((am - b) / std::sqrt(var)) : (am > b ? 1.0 : 0.0);
+    return var > 0.0 ? util::normalCdf((am - b) / std::sqrt(var)) : (am > b ? 1.0 : 0.0);
 }
 
 /// Union bound on P(x outside the polytope) for x ~ N(x, P): sum over the faces of P(a^T x > b).

@@ -10,11 +10,6 @@
 
 namespace gbt::risk
 {
-double normalCdf(double t)
-{
-    return 0.5 * std::erfc(-t * M_SQRT1_2);
-}
-
 double sqrt2ErfInv(double x)
 {
     if (!(x > -1.0 && x < 1.0))

@@ -2,10 +2,12 @@
 /// \brief Standard normal CDF and quantiles used by the chance constraints.
 #pragma once
 
+#include "gbt/util/Normal.h"
+
 namespace gbt::risk
 {
-/// \brief Phi(t) = P(N(0,1) <= t), accurate in both tails (erfc).
-double normalCdf(double t);
+/// \brief Phi(t) = P(N(0,1) <= t): util::normalCdf, which lives in util so that model can use it.
+using util::normalCdf;
 /// \brief Phi^-1(p) for p in (0, 1), via Boost.Math's erf_inv.
 /// \throws std::domain_error outside (0, 1) or if the quantile is not finite.
 double normalQuantile(double p);
