@@ -7,7 +7,6 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <ompl/control/spaces/RealVectorControlSpace.h>
 #include <stdexcept>
 
@@ -188,7 +187,7 @@ void BeliefPropagator::propagate(const ompl::base::State *state, const ompl::con
         if ((segmentWorld_ && segmentWorld_->segmentHits(previous, to->values)) ||
             (segmentTest_ && !segmentTest_(previous, to->values)))
         {
-            std::fill(to->values, to->values + n_, std::numeric_limits<double>::quiet_NaN());
+            belief::BeliefStateSpace::markBlocked(to->values, n_);
             return;
         }
     }

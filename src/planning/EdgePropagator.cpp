@@ -64,8 +64,8 @@ EdgeResult EdgePropagator::run(const ompl::base::State *from, const ompl::contro
         step.state = next_;
         propagator_->advance(x, u, y, Replay ? &step.report : nullptr);
         step.blocked = propagator_->segmentBlocked(x, y);
-        // A blocked step fails without consulting the validity checker (as the NaN mean that
-        // model::BeliefPropagator::propagate() leaves on such a step fails its bounds check).
+        // A blocked step fails without consulting the validity checker, as the blocked state of
+        // model::BeliefPropagator::propagate() does (belief::BeliefStateSpace::markBlocked()).
         step.valid = !step.blocked && si_->isValid(next_);
         if (riskChecker_ != nullptr && (Replay || step.valid))
         {

@@ -457,6 +457,21 @@ TEST(BeliefStateSpaceTest, BoundsApplyToTheMeanOnly)
     EXPECT_DOUBLE_EQ(space->getMeasure(), 3.0 * 5.0 * 7.0 * 9.0);
 }
 
+TEST(BeliefStateSpaceTest, BlockedStateFailsTheBoundsAndKeepsTheCovariances)
+{
+    const unsigned n = 4;
+    auto space = makeSpace(n, 2);
+    StateHolder h(space);
+    double *values = h.state->as<BeliefStateSpace::StateType>()->values;
+    EXPECT_FALSE(BeliefStateSpace::isBlocked(values, n));
+    const MatrixXd S = sigmaOf(h.state, n), L = lambdaOf(h.state, n);
+    BeliefStateSpace::markBlocked(values, n);
+    EXPECT_TRUE(BeliefStateSpace::isBlocked(values, n));
+    EXPECT_FALSE(space->satisfiesBounds(h.state)) << "no bounds check accepts a blocked state";
+    EXPECT_EQ(sigmaOf(h.state, n), S);
+    EXPECT_EQ(lambdaOf(h.state, n), L);
+}
+
 TEST(BeliefStateSpaceTest, InterpolateEndpointsAndMidpoint)
 {
     std::mt19937 gen(103);

@@ -57,6 +57,21 @@ TEST(ThinWall, PropagationAcrossTheWallIsRejected)
     si->freeState(result);
 }
 
+TEST(ThinWall, PropagationAcrossTheWallEndsOnABlockedState)
+{
+    Fixture f(scene());
+    const auto &si = f.problem.spaceInformation();
+    const unsigned n = si->getStateSpace()->as<belief::BeliefStateSpace>()->stateDim();
+    ompl::base::State *result = si->allocState();
+    f.setControl(40.0, 0.0); // 8 -> 12 in one step, across the wall
+    f.problem.propagator()->propagate(f.start, f.control, si->getPropagationStepSize(), result);
+    EXPECT_TRUE(belief::BeliefStateSpace::isBlocked(result->as<belief::BeliefStateSpace::StateType>()->values, n));
+    f.setControl(10.0, 0.0); // 8 -> 9: towards the wall, not across it
+    f.problem.propagator()->propagate(f.start, f.control, si->getPropagationStepSize(), result);
+    EXPECT_FALSE(belief::BeliefStateSpace::isBlocked(result->as<belief::BeliefStateSpace::StateType>()->values, n));
+    si->freeState(result);
+}
+
 TEST(ThinWall, PlanJumpingTheWallIsNotVerified)
 {
     Fixture f(scene());

@@ -6,6 +6,9 @@
 #include "gbt/belief/CovarianceSampler.h"
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <ompl/base/StateSampler.h>
 #include <ompl/base/StateSpace.h>
 #include <ompl/base/spaces/RealVectorBounds.h>
@@ -76,6 +79,16 @@ inline double packedTrace(const double *packed, unsigned n)
 /// The raw layout (mean | Sigma packed | Lambda packed | missCharge | missHere) is also that of the
 /// arrays of model::BeliefPropagator::step() and advance(); read and write the covariances through
 /// the accessors below (sigmaOf(), setSigma(), ...), which also work on such raw arrays.
+///
+/// Blocked steps (markBlocked(), isBlocked()): OMPL's control planners check only the states a
+/// propagation reaches (SpaceInformation::propagateWhileValid calls the StatePropagator once per
+/// step of dt, then the validity checker), and a StatePropagator has no way to report that a step
+/// is inadmissible. So model::BeliefPropagator::propagate() reports a step it refuses (its mean
+/// segment meets an obstacle part, or its segment test fails) by ending the propagation on a state
+/// no validity check accepts: markBlocked() writes NaN into the mean, which fails every bounds
+/// check (satisfiesBounds(), and so risk::BeliefValidityChecker), and the planners keep only the
+/// steps before it. gbt's own planners test the step directly (planning::EdgePropagator) and fail
+/// it in the same way.
 class BeliefStateSpace : public ompl::base::StateSpace
 {
 public:
@@ -130,6 +143,19 @@ public:
     static constexpr unsigned beliefValueCount(unsigned n) { return n + 2 * packedSymmetricCount(n); }
     /// \brief beliefValueCount(n) + 2: every value of a state (the miss accounting included).
     static constexpr unsigned valueCount(unsigned n) { return beliefValueCount(n) + 2; }
+
+    /// \brief Marks the raw state \a values (StateType layout, dimension n) as the end of a blocked
+    /// step: NaN in every mean entry, which no bounds check accepts (see the class comment).
+    static void markBlocked(double *values, unsigned n)
+    {
+        std::fill(values, values + n, std::numeric_limits<double>::quiet_NaN());
+    }
+    /// \brief True if the mean of the raw state \a values (StateType layout, dimension n) has a NaN
+    /// entry, as markBlocked() leaves it.
+    static bool isBlocked(const double *values, unsigned n)
+    {
+        return std::any_of(values, values + n, [](double v) { return std::isnan(v); });
+    }
 
     /// \brief Sigma of the raw belief \a values (StateType layout) as a full n x n matrix.
     static Eigen::MatrixXd sigmaOf(const double *values, unsigned n)

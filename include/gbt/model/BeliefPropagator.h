@@ -58,11 +58,9 @@ struct StepReport
 /// risk::ChanceGoal add missCharge to their bounds.
 ///
 /// Thin walls: with segment obstacles set (setSegmentObstacles()), propagate() also tests the
-/// segment of nominal means between consecutive steps against the obstacle parts. OMPL's control
-/// planners only check the states a propagation reaches (propagateWhileValid calls propagate() once
-/// per step of dt, then the validity checker), so a step that crosses a part ends the propagation
-/// with a result whose mean is NaN: every BeliefStateSpace bounds check, and so
-/// risk::BeliefValidityChecker, rejects it, and the planners keep only the steps before.
+/// segment of nominal means between consecutive steps against the obstacle parts, and ends the
+/// propagation on a blocked state (belief::BeliefStateSpace::markBlocked(), whose class comment
+/// says why) at a step that crosses a part.
 ///
 /// The robot's motion between the steps: positionCrossCovariance() gives the covariance of two
 /// consecutive true positions, and a segment test set with setSegmentTest() (the planning layer's

@@ -21,8 +21,8 @@ WorkspaceBelief workspaceMarginal(const double *values, unsigned n, unsigned d);
 /// without a charge, checker->withinBudget(Delta - missCharge) with one (model::BeliefPropagator
 /// explains why the charge is added). OMPL's control planners call it after every propagation step
 /// (SpaceInformation::propagateWhileValid with the step size set to dt), which gives the chance
-/// constraint at every time step. A step whose mean segment crosses an obstacle part leaves a NaN
-/// mean (model::BeliefPropagator's segment test), which fails the bounds check: thin walls cannot
+/// constraint at every time step. A step that model::BeliefPropagator refuses ends on a blocked
+/// state (belief::BeliefStateSpace::markBlocked()), which fails the bounds check: thin walls cannot
 /// be jumped between two checked states.
 ///
 /// Between the steps: a step's motion is admissible (isSegmentValid()) if the checker's segment
