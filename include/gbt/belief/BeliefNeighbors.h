@@ -647,7 +647,7 @@ private:
     std::size_t box_;    // doubles of a cell's box: lows then highs of key axes g_ .. kd_ - 1
     std::size_t stride_; // doubles per cell entry
     // Nearest searches sort their candidates by key distance first, where distance() costs more
-    // than the sort: not for n = 2 (W2 in closed form, measured in BM_BeliefSST_Scene).
+    // than the sort: not for n = 2 (W2 in closed form; bench/planner.cpp, BM_BeliefSST_Scene).
     bool sortCandidates_{space_->stateDim() > 2};
     std::vector<std::vector<double>> cells_; // per cell: empty, or its box then its entries
     std::vector<std::uint64_t> occupied_;    // bit i: cells_[i] is not empty

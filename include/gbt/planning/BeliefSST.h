@@ -101,7 +101,8 @@ public:
     /// the Pareto front of its nodes. A costlier branch that has just localized (small Sigma,
     /// large Lambda, the same Sigma + Lambda that W2 sees) then survives its cheaper uncertain
     /// neighbour. If false: SST's rule, the cheapest node of a witness prunes the others.
-    /// Default false (measured: it did not raise solve rates on the localize-then-pass scenes).
+    /// Default false: it did not raise solve rates on the localize-then-pass scenes (compared by
+    /// examples/bench/localize.yaml).
     void setSigmaDominance(bool on) { sigmaDominance_ = on; }
     /// \brief True under witness dominance in cost and tr Sigma.
     bool getSigmaDominance() const { return sigmaDominance_; }

@@ -146,8 +146,9 @@ public:
     /// \brief Factor on the RRG connection radius gamma (log n / n)^(1/dim), where gamma =
     /// 2 (1 + 1/dim)^(1/dim) (volume / unit-ball volume)^(1/dim) (Karaman and Frazzoli) and dim the
     /// mean dimension n; the radius is also capped by the range. Default 1.0 (Karaman and
-    /// Frazzoli's bound for asymptotic optimality). Measured on env1-3 (10 s, seeds 1-2): 0.5
-    /// finds env2's first solution 2-4x sooner but ends about 0.5% costlier.
+    /// Frazzoli's bound for asymptotic optimality). A smaller factor can find a first solution
+    /// sooner but end costlier (compare with gbt bench, params: {radius_factor: f};
+    /// docs/bench-format.md).
     void setRadiusFactor(double f) { radiusFactor_ = f; }
     /// \brief The connection radius factor.
     double getRadiusFactor() const { return radiusFactor_; }

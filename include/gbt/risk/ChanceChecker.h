@@ -115,9 +115,9 @@ struct CheckerOptions
     /// near). Default 1e-6: 10^4 steps of a path-wise plan spend 1 % of Delta on tails.
     double cullingMinTailShare{1e-6};
     /// \brief sum_of_bounds only: worlds of at least this many parts use broadphase culling
-    /// (CulledSumOfBoundsChecker), smaller ones the plain sum; 0 never culls. Default 16, from
-    /// bench/culling.cpp: culling is already faster from about 4 parts, but below 16 the plain sum
-    /// costs under 0.5 us a check, so there the tighter bound (no tail alpha) is worth more.
+    /// (CulledSumOfBoundsChecker), smaller ones the plain sum; 0 never culls. Default 16: culling
+    /// pays in time from a few parts on (bench/culling.cpp measures where), but in small worlds the
+    /// plain sum is cheap enough that its tighter bound (no tail alpha) is worth more.
     std::size_t cullingMinParts{kDefaultCullingMinParts};
     /// \brief Default of cullingMinParts.
     static constexpr std::size_t kDefaultCullingMinParts = 16;
