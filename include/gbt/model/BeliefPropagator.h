@@ -40,20 +40,10 @@ struct StepReport
 /// as in the paper; see MeasurementModel for why gbt's scenes use a margin). Sigma+ and
 /// Lambda+ are symmetrised after every step. Uses fixed-size Eigen kernels for n = 2, 3, 4, 6.
 ///
-/// Missed measurements (the state's missCharge and missHere, belief::BeliefStateSpace): the
-/// belief at step t is the law of the true state in the counterfactual execution X' in which
-/// every measurement the plan counts on arrives (with the planned R) and no other is used. Real
-/// execution X uses exactly the counted measurements that arrive. Couple X and X' on the same
-/// noises: by induction over the steps they coincide up to step t unless some counted measurement
-/// at a step s < t is missed in X', and x_t depends on the measurements of steps s < t only, so
-///
-///     P(x_t in an obstacle) <= bound_t + P(some counted s < t missed in X')
-///                           <= bound_t + sum_{counted s < t} missBound_s = bound_t + missCharge_t,
-///
-/// missBound_s bounding P(x'_s outside the region, or in a region of another R) for x'_s ~ the
-/// predicted belief N(x_nominal_s, Sigma-_s + F Lambda_{s-1} F^T) (MeasurementModel::missBound()).
-/// The same holds for the goal at the last step and for the union over all steps (path-wise
-/// risk: sum_t bound_t + missCharge_T). advance() keeps the two numbers: missCharge_t =
+/// Missed measurements (the state's missCharge and missHere, belief::BeliefStateSpace): a step's
+/// collision and goal bounds hold with missCharge_t added, the sum of the miss bounds
+/// (MeasurementModel::missBound()) of the measurements counted on before step t; docs/math.md,
+/// "3. Measurement accounting", proves it. advance() keeps the two numbers: missCharge_t =
 /// missCharge_{t-1} + missHere_{t-1}, missHere_t = missBound_t; risk::BeliefValidityChecker and
 /// risk::ChanceGoal add missCharge to their bounds.
 ///

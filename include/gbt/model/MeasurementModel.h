@@ -37,16 +37,12 @@ void validateNoise(const Eigen::MatrixXd &R);
 ///
 /// The margin alone is not a guarantee: a counted measurement is still missed with the
 /// probability that the true position lies outside the region (or inside a region of another
-/// noise that wins there), and missing it can raise every later Sigma + Lambda. Nor is the
-/// converse safe: a measurement the plan did NOT count on can raise a later position variance
-/// too (for a second-order model the Kalman gain moves the velocity estimate, and the feedback
-/// then acts on it; double integrator with LQR weights 100/1: one extra measurement raised a later
-/// position variance from 0.02367 to 0.02492). gbt therefore executes (sim::ClosedLoopSimulator)
-/// with exactly the measurements the plan counted on, and charges their misses:
-/// missBound() bounds P(miss) at a counted step s under the counterfactual execution in which
-/// every counted measurement arrives (x_s ~ N(mean, P) of the predicted belief), and
-/// model::BeliefPropagator adds the bounds of the steps before t to step t's chance constraint
-/// (see there for the argument).
+/// noise that wins there), and a measurement the plan did NOT count on can raise a later position
+/// variance too (for a second-order model the Kalman gain moves the velocity estimate, and the
+/// feedback then acts on it). gbt therefore executes (sim::ClosedLoopSimulator) with exactly the
+/// measurements the plan counted on and charges their misses: missBound() bounds P(miss) at a
+/// counted step, and model::BeliefPropagator adds the bounds of the steps before t to step t's
+/// chance constraint (docs/math.md, "3. Measurement accounting", has the argument).
 class MeasurementModel
 {
 public:

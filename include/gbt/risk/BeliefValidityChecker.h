@@ -18,12 +18,12 @@ WorkspaceBelief workspaceMarginal(const double *values, unsigned n, unsigned d);
 /// \brief A belief is valid if its mean lies in the bounds, its mean velocity (state entries d to
 /// 2d - 1) has at least the minimum speed if one is set, and the checker accepts its position
 /// marginal with the budget left after the state's missed-measurement charge: checker->isSafe()
-/// without a charge, checker->withinBudget(Delta - missCharge) with one (model::BeliefPropagator
-/// explains why the charge is added). OMPL's control planners call it after every propagation step
-/// (SpaceInformation::propagateWhileValid with the step size set to dt), which gives the chance
-/// constraint at every time step. A step that model::BeliefPropagator refuses ends on a blocked
-/// state (belief::BeliefStateSpace::markBlocked()), which fails the bounds check: thin walls cannot
-/// be jumped between two checked states.
+/// without a charge, checker->withinBudget(Delta - missCharge) with one (docs/math.md, "3.
+/// Measurement accounting", says why the charge is added). OMPL's control planners call it after
+/// every propagation step (SpaceInformation::propagateWhileValid with the step size set to dt),
+/// which gives the chance constraint at every time step. A step that model::BeliefPropagator
+/// refuses ends on a blocked state (belief::BeliefStateSpace::markBlocked()), which fails the
+/// bounds check: thin walls cannot be jumped between two checked states.
 ///
 /// Between the steps: a step's motion is admissible (isSegmentValid()) if the checker's segment
 /// bound of the straight segment between the two positions (ChanceChecker::segmentBound(), with
