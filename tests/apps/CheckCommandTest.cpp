@@ -86,8 +86,9 @@ TEST(CheckCommand, TwoDimensionalSceneWithPlanStates)
 {
     const fs::path dir = tempDir();
     const fs::path plan = dir / "p.json", csv = dir / "c.csv", all = dir / "all.csv";
-    ASSERT_EQ(runCli("plan " + scene("env3_block") + " --time 0.5 --seed 3 -q --svg '' --out " + plan.string()).code,
-              0);
+    const auto planned = runCli("plan " + scene("env3_block") + gbt::test::kPlanIterations +
+                                "--seed 3 -q --svg '' --out " + plan.string());
+    ASSERT_EQ(planned.code, 0) << planned.output;
     fs::remove(csv);
     const Result r = runCli("check " + scene("env3_block") + " --samples 40 --mc-samples 20000 --control --plan " +
                             plan.string() + " --csv " + csv.string() + " --csv-all " + all.string());

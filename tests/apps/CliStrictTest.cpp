@@ -89,8 +89,9 @@ TEST(CliStrictTest, PlanOfAnotherSceneFileIsRefusedUnlessForced)
 {
     const fs::path dir = tempDir();
     const fs::path json = dir / "p.json", edited = dir / "edited.yaml";
-    ASSERT_EQ(runCli("plan " + scene("env3_block") + " --time 0.5 --seed 3 -q --svg '' --out " + json.string()).code,
-              0);
+    const auto planned = runCli("plan " + scene("env3_block") + gbt::test::kPlanIterations +
+                                "--seed 3 -q --svg '' --out " + json.string());
+    ASSERT_EQ(planned.code, 0) << planned.output;
     std::ifstream in(json);
     const auto doc = nlohmann::json::parse(in);
     const auto &p = doc.at("provenance");

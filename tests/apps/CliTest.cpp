@@ -35,8 +35,8 @@ TEST(CliTest, PlansSceneAndWritesPlanAndPicture)
     const fs::path json = dir / "p.json", svg = dir / "p.svg";
     fs::remove(json);
     fs::remove(svg);
-    const Result r = runCli("plan " + scene("env3_block") + " --time 1 --seed 3 -q --out " + json.string() + " --svg " +
-                            svg.string());
+    const Result r = runCli("plan " + scene("env3_block") + gbt::test::kPlanIterations + "--seed 3 -q --out " +
+                            json.string() + " --svg " + svg.string());
     ASSERT_EQ(r.code, 0) << r.output;
     ASSERT_TRUE(fs::exists(json));
     ASSERT_TRUE(fs::exists(svg));
@@ -52,8 +52,8 @@ TEST(CliTest, PlansSceneAndWritesPlanAndPicture)
 TEST(CliTest, DefaultSceneIsPlannedWithoutArguments)
 {
     const fs::path dir = tempDir();
-    const Result r =
-        runCli("plan --time 0.5 -q --out " + (dir / "d.json").string() + " --svg " + (dir / "d.svg").string());
+    const Result r = runCli(std::string("plan") + gbt::test::kPlanIterations + "-q --out " + (dir / "d.json").string() +
+                            " --svg " + (dir / "d.svg").string());
     EXPECT_EQ(r.code, 0) << r.output;
     EXPECT_NE(r.output.find("'default'"), std::string::npos) << r.output;
 }
@@ -121,8 +121,9 @@ TEST(CliTest, SimulatesAPlan)
 {
     const fs::path dir = tempDir();
     const fs::path json = dir / "s.json", svg = dir / "s.svg";
-    ASSERT_EQ(runCli("plan " + scene("env3_block") + " --time 0.5 --seed 3 -q --svg '' --out " + json.string()).code,
-              0);
+    const auto planned = runCli("plan " + scene("env3_block") + gbt::test::kPlanIterations +
+                                "--seed 3 -q --svg '' --out " + json.string());
+    ASSERT_EQ(planned.code, 0) << planned.output;
     const Result r = runCli("simulate " + scene("env3_block") + " " + json.string() + " --rollouts 500 --svg " +
                             svg.string() + " --draw 5");
     EXPECT_EQ(r.code, 0) << r.output;

@@ -215,7 +215,7 @@ TEST(BeliefSSTTest, PruningKeepsTreeSmallerThanRRT)
         scene.planner.name = i == 0 ? "sst" : "rrt";
         reseedOmpl(3);
         BeliefProblem problem(io::problemDescription(scene));
-        const Plan plan = problem.solve(60.0, {}, 20000);
+        const Plan plan = problem.solve(600.0, {}, 20000);
         EXPECT_FALSE(plan.exact);
         sizes[i] = plan.treeSize;
         if (i == 0)
@@ -238,7 +238,7 @@ TEST(BeliefSSTTest, IterationLimitedRunsAreRepeatable)
     {
         reseedOmpl(42);
         BeliefProblem problem(io::problemDescription(scene));
-        const Plan plan = problem.solve(60.0, {}, 3000);
+        const Plan plan = problem.solve(600.0, {}, 3000);
         cost[i] = plan.cost;
         tree[i] = plan.treeSize;
     }

@@ -106,7 +106,7 @@ TEST_P(ThinWallPlanner, TreeStaysOnTheStartSide)
     io::Scene s = scene();
     s.planner.name = GetParam();
     BeliefProblem problem(io::problemDescription(s));
-    const Plan plan = problem.solve(30.0, {}, 3000);
+    const Plan plan = problem.solve(600.0, {}, 3000);
     EXPECT_FALSE(plan.exact);
     EXPECT_FALSE(problem.problemDefinition()->hasExactSolution())
         << "the planner itself must not claim a solution behind the wall";
@@ -134,7 +134,7 @@ TEST_P(ThinWallPlanner, WithoutTheSegmentTestTheTreeJumpsTheWall)
     BeliefProblem problem(io::problemDescription(s));
     problem.propagator()->setSegmentObstacles(nullptr);
     problem.validityChecker()->setSegmentCheck(false);
-    problem.solve(30.0, {}, 3000);
+    problem.solve(600.0, {}, 3000);
     ompl::base::PlannerData data(problem.spaceInformation());
     problem.planner()->getPlannerData(data);
     unsigned beyond = 0;
