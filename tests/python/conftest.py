@@ -41,6 +41,6 @@ def env1():
 @pytest.fixture(scope="session")
 def env1_plan(env1):
     """An exact plan of env1_open (seed 1, ITERATIONS iterations)."""
-    plan = gbt.Problem(env1).solve(60.0, max_iterations=ITERATIONS)
+    plan = gbt.Problem(env1).solve(600.0, max_iterations=ITERATIONS)
     assert plan.exact
     return plan

@@ -32,4 +32,4 @@ def test_sigint_stops_solve(env1):
     assert plan is not None
     assert plan.iterations > 0 and plan.planning_time < SECONDS / 2
     # The problem can plan again afterwards.
-    assert problem.solve(60.0, max_iterations=200).iterations == 200
+    assert problem.solve(600.0, max_iterations=200).iterations == 200

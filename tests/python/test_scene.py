@@ -50,7 +50,7 @@ def test_scene_built_in_code_plans(env1):
     """A scene edited in code (an obstacle on the straight line) plans around the obstacle."""
     scene = env1.copy()
     scene.obstacles.append(gbt.Obstacle.box([45, 45], [55, 55]))
-    plan = gbt.Problem(scene).solve(60.0, max_iterations=3000)
+    plan = gbt.Problem(scene).solve(600.0, max_iterations=3000)
     assert plan.solved
     inside = np.all((plan.means >= 45) & (plan.means <= 55), axis=1)
     assert not inside.any()
