@@ -57,6 +57,21 @@ TEST(ThinWall, PropagationAcrossTheWallIsRejected)
     si->freeState(result);
 }
 
+TEST(ThinWall, PropagationAcrossTheWallEndsOnABlockedState)
+{
+    Fixture f(scene());
+    const auto &si = f.problem.spaceInformation();
+    const unsigned n = si->getStateSpace()->as<belief::BeliefStateSpace>()->stateDim();
+    ompl::base::State *result = si->allocState();
+    f.setControl(40.0, 0.0); // 8 -> 12 in one step, across the wall
+    f.problem.propagator()->propagate(f.start, f.control, si->getPropagationStepSize(), result);
+    EXPECT_TRUE(belief::BeliefStateSpace::isBlocked(result->as<belief::BeliefStateSpace::StateType>()->values, n));
+    f.setControl(10.0, 0.0); // 8 -> 9: towards the wall, not across it
+    f.problem.propagator()->propagate(f.start, f.control, si->getPropagationStepSize(), result);
+    EXPECT_FALSE(belief::BeliefStateSpace::isBlocked(result->as<belief::BeliefStateSpace::StateType>()->values, n));
+    si->freeState(result);
+}
+
 TEST(ThinWall, PlanJumpingTheWallIsNotVerified)
 {
     Fixture f(scene());
@@ -91,7 +106,7 @@ TEST_P(ThinWallPlanner, TreeStaysOnTheStartSide)
     io::Scene s = scene();
     s.planner.name = GetParam();
     BeliefProblem problem(io::problemDescription(s));
-    const Plan plan = problem.solve(30.0, {}, 3000);
+    const Plan plan = problem.solve(600.0, {}, 3000);
     EXPECT_FALSE(plan.exact);
     EXPECT_FALSE(problem.problemDefinition()->hasExactSolution())
         << "the planner itself must not claim a solution behind the wall";
@@ -119,7 +134,7 @@ TEST_P(ThinWallPlanner, WithoutTheSegmentTestTheTreeJumpsTheWall)
     BeliefProblem problem(io::problemDescription(s));
     problem.propagator()->setSegmentObstacles(nullptr);
     problem.validityChecker()->setSegmentCheck(false);
-    problem.solve(30.0, {}, 3000);
+    problem.solve(600.0, {}, 3000);
     ompl::base::PlannerData data(problem.spaceInformation());
     problem.planner()->getPlannerData(data);
     unsigned beyond = 0;
