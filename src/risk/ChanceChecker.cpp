@@ -220,6 +220,30 @@ double ChanceChecker::segmentPartBound(std::size_t j, const WorkspaceSegment &se
     return value;
 }
 
+double ChanceChecker::segmentPartEnds(std::size_t j, const WorkspaceSegment &segment, double &unionBound) const
+{
+    // The first pass of segmentPartBound(): the face of the smallest larger margin.
+    const geometry::ObstacleSet &obs = *obstacles_;
+    const std::size_t begin = obs.faceBegin(j), end = obs.faceBegin(j + 1);
+    unionBound = 1.0;
+    if (begin == end)
+        return 1.0;
+    double bestM = std::numeric_limits<double>::infinity();
+    FaceEnds best{0.0, 0.0, 0.0};
+    for (std::size_t f = begin; f < end; ++f)
+    {
+        const FaceEnds e = faceEnds(obs, f, segment);
+        const double M = std::max(e.t1, e.t2);
+        if (M < bestM || f == begin)
+        {
+            bestM = M;
+            best = e;
+        }
+    }
+    unionBound = std::min(1.0, normalCdf(best.t1) + normalCdf(best.t2));
+    return normalCdf(bestM);
+}
+
 double ChanceChecker::segmentBound(const WorkspaceSegment &segment) const
 {
     if (!isValidSegment(segment))
@@ -240,8 +264,9 @@ bool ChanceChecker::segmentWithinBudget(const WorkspaceSegment &segment, double 
     double upper = 0.0, lower = 0.0;
     for (std::size_t j = 0; j < obstacles_->size() && lower <= budget; ++j)
     {
-        upper += segmentPartBound(j, segment, SegmentPart::Union);
-        lower += segmentPartBound(j, segment, SegmentPart::Lower);
+        double u = 1.0;
+        lower += segmentPartEnds(j, segment, u);
+        upper += u;
     }
     if (upper <= budget)
         return true;

@@ -246,16 +246,56 @@ bool CulledSumOfBoundsChecker::segmentWithinBudget(const WorkspaceSegment &segme
 {
     if (!isValidSegment(segment))
         return false;
-    // The cheap ends first: the parts' union bounds (never below their tight values) within the
-    // budget accept; the lower ends of the parts in the first box beyond it refuse (the first box's
-    // tight sum, and so the grown box's, then exceeds the budget, and so does every bound of the
-    // two); only between the two is the tight sum computed.
-    if (std::min(1.0, bound(SegmentQuery{*this, segment, SegmentPart::Union}, budget, true)) <= budget)
-        return true;
+    // The cheap ends first, from one walk of the first box: the parts' union bounds (never below
+    // their tight values) accept where bound() on them would (the same steps, the grown box only
+    // where bound() grows it); the lower ends of the first box's parts beyond the budget refuse
+    // (the first box's tight sum, and so the grown box's, then exceeds the budget, and so does
+    // every bound of the two); only between the two is the tight sum computed.
+    const SegmentQuery query{*this, segment, SegmentPart::Union};
+    double lo[3], hi[3];
+    query.box(k_, lo, hi);
+    double s0 = 0.0, lower = 0.0;
     std::size_t count = 0;
-    if (nearSum(SegmentQuery{*this, segment, SegmentPart::Lower}, k_, budget, count) > budget)
+    world_->forEachOverlap(lo, hi,
+                           [&](std::size_t j)
+                           {
+                               double u = 1.0;
+                               lower += segmentPartEnds(j, segment, u);
+                               s0 += u;
+                               ++count;
+                               return !(lower > budget);
+                           });
+    if (lower > budget)
         return false;
+    if (unionAccepts(query, s0, count, budget))
+        return true;
     return std::min(1.0, bound(SegmentQuery{*this, segment, SegmentPart::Tight}, budget, true)) <= budget;
+}
+
+bool CulledSumOfBoundsChecker::unionAccepts(const SegmentQuery &query, double s0, std::size_t count,
+                                            double budget) const
+{
+    // bound(query, budget, true) <= budget, given the first box's sum s0 over its count parts.
+    constexpr double ends = SegmentQuery::kEnds;
+    if (s0 > budget)
+        return false;
+    if (count == obstacles_->size())
+        return std::min(1.0, s0) <= budget;
+    const double tail0 = ends * tail0_;
+    const double b0 = tail0 + s0;
+    if (b0 <= budget)
+        return true;
+    const double target = 0.01 * s0;
+    if (tail0 <= target)
+        return false;
+    auto level = ladder_.begin();
+    while (level + 1 != ladder_.end() && ends * level->first > target)
+        ++level;
+    if (!(level->first < tail0_))
+        return false;
+    std::size_t grown = 0;
+    const double s1 = nearSum(query, level->second, budget, grown);
+    return std::min(1.0, std::min(b0, grown == obstacles_->size() ? s1 : ends * level->first + s1)) <= budget;
 }
 
 MonteCarloEstimate clopperPearson(std::size_t hits, std::size_t n, double confidence)

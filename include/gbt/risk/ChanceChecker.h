@@ -105,6 +105,10 @@ protected:
     /// or the lower end of the smallest such value (\a part).
     double segmentPartBound(std::size_t j, const WorkspaceSegment &segment,
                             SegmentPart part = SegmentPart::Tight) const;
+    /// \brief Both cheap ends of part j's segment bound in one pass over its faces: returns
+    /// segmentPartBound(j, segment, SegmentPart::Lower) and writes segmentPartBound(j, segment,
+    /// SegmentPart::Union) to \a unionBound.
+    double segmentPartEnds(std::size_t j, const WorkspaceSegment &segment, double &unionBound) const;
     /// \brief True if both ends are isValidBelief() and the cross covariance is finite.
     bool isValidSegment(const WorkspaceSegment &segment) const;
 
