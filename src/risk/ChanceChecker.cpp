@@ -182,6 +182,27 @@ FaceEnds faceEnds(const geometry::ObstacleSet &obs, std::size_t f, const Workspa
 }
 } // namespace
 
+namespace
+{
+/// The face of part j whose larger standardised margin M = max(t1, t2) is smallest (\a best) and
+/// that M; the part must have faces.
+double bestFace(const geometry::ObstacleSet &obs, std::size_t j, const WorkspaceSegment &segment, FaceEnds &best)
+{
+    double bestM = std::numeric_limits<double>::infinity();
+    for (std::size_t f = obs.faceBegin(j); f < obs.faceBegin(j + 1); ++f)
+    {
+        const FaceEnds e = faceEnds(obs, f, segment);
+        const double M = std::max(e.t1, e.t2);
+        if (M < bestM || f == obs.faceBegin(j))
+        {
+            bestM = M;
+            best = e;
+        }
+    }
+    return bestM;
+}
+} // namespace
+
 double ChanceChecker::segmentPartBound(std::size_t j, const WorkspaceSegment &segment, SegmentPart part) const
 {
     // Every face gives a sound bound (a segment with both ends beyond it misses the part); the
@@ -189,28 +210,19 @@ double ChanceChecker::segmentPartBound(std::size_t j, const WorkspaceSegment &se
     // the smallest M gives the cheap ends of the part's value (Phi(M) below it: every face's value
     // is at least its own Phi(M); the union bound Phi(t1) + Phi(t2) above), and the tight value is
     // the smallest bivariate value (normalUnionBound()) of the faces whose M is within 1 of it.
-    const geometry::ObstacleSet &obs = *obstacles_;
-    const std::size_t begin = obs.faceBegin(j), end = obs.faceBegin(j + 1);
-    if (begin == end)
-        return 1.0;
-    double bestM = std::numeric_limits<double>::infinity();
-    FaceEnds best{0.0, 0.0, 0.0};
-    for (std::size_t f = begin; f < end; ++f)
+    if (part != SegmentPart::Tight)
     {
-        const FaceEnds e = faceEnds(obs, f, segment);
-        const double M = std::max(e.t1, e.t2);
-        if (M < bestM || f == begin)
-        {
-            bestM = M;
-            best = e;
-        }
+        double unionBound = 1.0;
+        const double lower = segmentPartEnds(j, segment, unionBound);
+        return part == SegmentPart::Lower ? lower : unionBound;
     }
-    if (part == SegmentPart::Lower)
-        return normalCdf(bestM);
-    if (part == SegmentPart::Union)
-        return std::min(1.0, normalCdf(best.t1) + normalCdf(best.t2));
+    const geometry::ObstacleSet &obs = *obstacles_;
+    if (obs.faceBegin(j) == obs.faceBegin(j + 1))
+        return 1.0;
+    FaceEnds best{0.0, 0.0, 0.0};
+    const double bestM = bestFace(obs, j, segment, best);
     double value = normalUnionBound(best.t1, best.t2, best.rho);
-    for (std::size_t f = begin; f < end; ++f)
+    for (std::size_t f = obs.faceBegin(j); f < obs.faceBegin(j + 1); ++f)
     {
         const FaceEnds e = faceEnds(obs, f, segment);
         const double M = std::max(e.t1, e.t2);
@@ -222,24 +234,12 @@ double ChanceChecker::segmentPartBound(std::size_t j, const WorkspaceSegment &se
 
 double ChanceChecker::segmentPartEnds(std::size_t j, const WorkspaceSegment &segment, double &unionBound) const
 {
-    // The first pass of segmentPartBound(): the face of the smallest larger margin.
     const geometry::ObstacleSet &obs = *obstacles_;
-    const std::size_t begin = obs.faceBegin(j), end = obs.faceBegin(j + 1);
     unionBound = 1.0;
-    if (begin == end)
+    if (obs.faceBegin(j) == obs.faceBegin(j + 1))
         return 1.0;
-    double bestM = std::numeric_limits<double>::infinity();
     FaceEnds best{0.0, 0.0, 0.0};
-    for (std::size_t f = begin; f < end; ++f)
-    {
-        const FaceEnds e = faceEnds(obs, f, segment);
-        const double M = std::max(e.t1, e.t2);
-        if (M < bestM || f == begin)
-        {
-            bestM = M;
-            best = e;
-        }
-    }
+    const double bestM = bestFace(obs, j, segment, best);
     unionBound = std::min(1.0, normalCdf(best.t1) + normalCdf(best.t2));
     return normalCdf(bestM);
 }

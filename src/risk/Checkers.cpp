@@ -190,13 +190,20 @@ double CulledSumOfBoundsChecker::nearSum(const Query &query, double k, double st
 
 template <class Query> double CulledSumOfBoundsChecker::bound(const Query &query, double budget, bool decideOnly) const
 {
+    std::size_t count = 0;
+    const double s0 = nearSum(query, k_, budget, count);
+    return boundFrom(query, s0, count, budget, decideOnly);
+}
+
+template <class Query>
+double CulledSumOfBoundsChecker::boundFrom(const Query &query, double s0, std::size_t count, double budget,
+                                           bool decideOnly) const
+{
     // Stopping a sum once it exceeds the budget keeps the answer: the terms are non-negative and
     // the grown box's parts include the first box's, so every bound then exceeds the budget.
     // Each end of the query outside its box is charged: kEnds times a belief's tail.
     constexpr double ends = Query::kEnds;
     const std::size_t all = obstacles_->size();
-    std::size_t count = 0;
-    const double s0 = nearSum(query, k_, budget, count);
     if (s0 > budget || count == all)
         return s0;
     const double tail0 = ends * tail0_;
@@ -267,35 +274,9 @@ bool CulledSumOfBoundsChecker::segmentWithinBudget(const WorkspaceSegment &segme
                            });
     if (lower > budget)
         return false;
-    if (unionAccepts(query, s0, count, budget))
+    if (std::min(1.0, boundFrom(query, s0, count, budget, true)) <= budget)
         return true;
     return std::min(1.0, bound(SegmentQuery{*this, segment, SegmentPart::Tight}, budget, true)) <= budget;
-}
-
-bool CulledSumOfBoundsChecker::unionAccepts(const SegmentQuery &query, double s0, std::size_t count,
-                                            double budget) const
-{
-    // bound(query, budget, true) <= budget, given the first box's sum s0 over its count parts.
-    constexpr double ends = SegmentQuery::kEnds;
-    if (s0 > budget)
-        return false;
-    if (count == obstacles_->size())
-        return std::min(1.0, s0) <= budget;
-    const double tail0 = ends * tail0_;
-    const double b0 = tail0 + s0;
-    if (b0 <= budget)
-        return true;
-    const double target = 0.01 * s0;
-    if (tail0 <= target)
-        return false;
-    auto level = ladder_.begin();
-    while (level + 1 != ladder_.end() && ends * level->first > target)
-        ++level;
-    if (!(level->first < tail0_))
-        return false;
-    std::size_t grown = 0;
-    const double s1 = nearSum(query, level->second, budget, grown);
-    return std::min(1.0, std::min(b0, grown == obstacles_->size() ? s1 : ends * level->first + s1)) <= budget;
 }
 
 MonteCarloEstimate clopperPearson(std::size_t hits, std::size_t n, double confidence)

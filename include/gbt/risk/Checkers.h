@@ -121,9 +121,10 @@ private:
     template <class Query> double nearSum(const Query &query, double k, double stopAbove, std::size_t &count) const;
     /// The bound; with \a decideOnly, any value on the right side of \a budget once that is known.
     template <class Query> double bound(const Query &query, double budget, bool decideOnly) const;
-    /// True if bound() of the parts' union bounds is within \a budget, given the first box's sum
-    /// \a s0 over its \a count parts (one walk fewer than calling it).
-    bool unionAccepts(const SegmentQuery &query, double s0, std::size_t count, double budget) const;
+    /// bound() given the first box's sum \a s0 over its \a count parts (a caller that has walked
+    /// the first box already).
+    template <class Query>
+    double boundFrom(const Query &query, double s0, std::size_t count, double budget, bool decideOnly) const;
 
     const geometry::CollisionWorld *world_; // owned by obstacles_
     double alpha_;
